@@ -1,0 +1,393 @@
+//! One case: its parameters resolved over the study's base and checked, its stable id
+//! (a hash of the physics it simulates, independent of how the study was written) and
+//! its human label.
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::Arc;
+
+use super::error::StudyError;
+use super::expand::Assignment;
+use super::params::{CaseParams, DampingMode, ModelKind};
+use super::presets::Material;
+use super::registry::{self, PARAMS};
+use super::source::{KeyPath, SourceMap};
+use super::value::Value;
+use crate::mechanism::trajectory::Trajectory;
+
+/// One case of a study, ready to simulate.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// Position in the study's expansion order, from 0.
+    pub index: usize,
+    /// 16 hex digits of a BLAKE3 hash of the canonical physics (see [`case_id`]).
+    pub case_id: String,
+    /// Human label, e.g. `eq21-steel-d0.020-m36.64`.
+    pub label: String,
+    pub params: CaseParams,
+    /// The limb material (mechanism only).
+    pub material: Option<Material>,
+    /// The trajectory (mechanism only), shared by every case that uses it.
+    pub trajectory: Option<Arc<Trajectory>>,
+}
+
+impl Case {
+    /// Every resolved parameter that applies to this case's model, by dotted path.
+    /// The material's constants follow `material` as `material.youngs_modulus` (Pa),
+    /// `material.shear_modulus` (Pa) and `material.density` (kg/m³).
+    pub fn parameters(&self) -> Vec<(&'static str, Value)> {
+        let mut out: Vec<(&'static str, Value)> = applicable(&self.params)
+            .map(|p| (p.path, (p.get)(&self.params)))
+            .collect();
+        if let Some(m) = &self.material {
+            let at = out
+                .iter()
+                .position(|(p, _)| *p == "material")
+                .map_or(out.len(), |i| i + 1);
+            let constants = [
+                ("material.youngs_modulus", Value::Real(m.youngs_modulus)),
+                ("material.shear_modulus", Value::Real(m.shear_modulus)),
+                ("material.density", Value::Real(m.density)),
+            ];
+            out.splice(at..at, constants);
+        }
+        out
+    }
+}
+
+/// The parameters that mean something for these params (model and damping mode).
+pub fn applicable(params: &CaseParams) -> impl Iterator<Item = &'static registry::Param> + '_ {
+    PARAMS.iter().filter(move |p| {
+        p.applies_to(params.model) && registry::damping_param_applies(p.path, params.damping.mode)
+    })
+}
+
+/// What a case is checked against while it is resolved.
+pub(super) struct Context<'a> {
+    pub source: &'a SourceMap,
+    pub base: &'a CaseParams,
+    pub materials: &'a BTreeMap<String, Material>,
+    pub trajectories: &'a BTreeMap<String, Arc<Trajectory>>,
+    /// Fingerprints of the trajectories checked at every step time, by
+    /// (trajectory, dt bits, duration bits).
+    pub motions: HashMap<(String, u64, u64), String>,
+}
+
+fn assigned(param: usize, assignments: &[Assignment]) -> Option<KeyPath> {
+    assignments
+        .iter()
+        .rev()
+        .find(|a| a.param == param)
+        .map(|a| a.origin.clone())
+}
+
+/// Where a parameter's value of this case was written: its grid/case/sample entry, else
+/// its key outside the grids.
+fn origin(param: usize, assignments: &[Assignment]) -> KeyPath {
+    assigned(param, assignments).unwrap_or_else(|| KeyPath::parse(PARAMS[param].toml_path))
+}
+
+fn param_index(path: &str) -> usize {
+    registry::find(path).map(|(i, _)| i).unwrap_or(0)
+}
+
+/// Applies the assignments over the base and checks the result.
+pub(super) fn resolve(ctx: &mut Context, assignments: &[Assignment]) -> Result<Case, StudyError> {
+    let source = ctx.source;
+    let mut params = ctx.base.clone();
+    for a in assignments {
+        let param = &PARAMS[a.param];
+        if !param.applies_to(params.model) {
+            let owner = param.model.map_or("", |m| m.name());
+            return Err(StudyError::at(
+                source,
+                &a.origin,
+                format!(
+                    "`{}` belongs to model \"{owner}\", but this study's model is \"{}\"",
+                    param.path,
+                    params.model.name()
+                ),
+            )
+            .valid(format!("parameters of model \"{}\"", params.model.name())));
+        }
+        let value = param.admits(&a.value).map_err(|valid| {
+            StudyError::at(
+                source,
+                &a.origin,
+                format!("{} is not a valid `{}`", a.value, param.path),
+            )
+            .valid(valid)
+        })?;
+        (param.set)(&mut params, value);
+    }
+    for a in assignments {
+        let path = PARAMS[a.param].path;
+        if !registry::damping_param_applies(path, params.damping.mode) {
+            let mode = registry::damping_mode_name(params.damping.mode);
+            return Err(StudyError::at(
+                source,
+                &a.origin,
+                format!("`{path}` has no effect with damping.mode = \"{mode}\""),
+            )
+            .valid(damping_hint(path)));
+        }
+    }
+    check_timing(source, &params, assignments)?;
+    let (material, trajectory, motion) = match params.model {
+        ModelKind::Duffing => (None, None, None),
+        ModelKind::Mechanism => {
+            let (material, trajectory, motion) = resolve_mechanism(ctx, &params, assignments)?;
+            (Some(material), Some(trajectory), Some(motion))
+        }
+    };
+    let case_id = case_id(&params, material.as_ref(), motion.as_deref());
+    Ok(Case {
+        index: 0,
+        case_id,
+        label: String::new(),
+        params,
+        material,
+        trajectory,
+    })
+}
+
+pub(super) fn damping_hint(path: &str) -> &'static str {
+    match path {
+        "damping.a_m" | "damping.a_k" => "set damping.mode = \"coefficients\" to give a_m and a_k",
+        "damping.f_min_hz" => "set damping.mode = \"modal\" to use f_min_hz",
+        "damping.frequency_a_hz" | "damping.frequency_b_hz" => {
+            "set damping.mode = \"rayleigh\" to damp at two fixed frequencies"
+        }
+        _ => "damping.ratio applies to modes \"rayleigh\" and \"modal\"",
+    }
+}
+
+fn check_timing(
+    source: &SourceMap,
+    p: &CaseParams,
+    assignments: &[Assignment],
+) -> Result<(), StudyError> {
+    let sim = &p.simulation;
+    let ratio = sim.time_unit / sim.dt;
+    if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-9 * ratio.max(1.0) {
+        let (unit, dt) = (
+            param_index("simulation.time_unit"),
+            param_index("simulation.dt"),
+        );
+        let at = assigned(unit, assignments)
+            .or_else(|| assigned(dt, assignments))
+            .unwrap_or_else(|| origin(unit, assignments));
+        return Err(StudyError::at(
+            source,
+            &at,
+            format!(
+                "time_unit = {} s is not a whole multiple of dt = {} s ({ratio} steps)",
+                sim.time_unit, sim.dt
+            ),
+        )
+        .valid(format!(
+            "a whole multiple of dt, e.g. {} s",
+            round_12(sim.dt * ratio.round().max(1.0))
+        )));
+    }
+    if sim.duration < sim.dt {
+        return Err(StudyError::at(
+            source,
+            &origin(param_index("simulation.duration"), assignments),
+            format!(
+                "duration = {} s is shorter than one step dt = {} s",
+                sim.duration, sim.dt
+            ),
+        )
+        .valid("a duration ≥ dt"));
+    }
+    if p.model == ModelKind::Mechanism
+        && p.damping.mode == DampingMode::Rayleigh
+        && p.damping.frequency_a_hz == p.damping.frequency_b_hz
+    {
+        return Err(StudyError::at(
+            source,
+            &origin(param_index("damping.frequency_b_hz"), assignments),
+            "the two Rayleigh frequencies are equal",
+        )
+        .valid("two different frequencies in Hz"));
+    }
+    Ok(())
+}
+
+/// `x` rounded to 12 significant digits, for messages without float noise.
+fn round_12(x: f64) -> f64 {
+    format!("{x:.11e}").parse().unwrap_or(x)
+}
+
+fn resolve_mechanism(
+    ctx: &mut Context,
+    p: &CaseParams,
+    assignments: &[Assignment],
+) -> Result<(Material, Arc<Trajectory>, String), StudyError> {
+    let source = ctx.source;
+    let m = &p.mechanism;
+    let material = *ctx.materials.get(&m.material).ok_or_else(|| {
+        StudyError::at(
+            source,
+            &origin(param_index("material"), assignments),
+            format!("unknown material \"{}\"", m.material),
+        )
+        .valid(format!(
+            "one of {}, or a [materials.{}] table",
+            names(ctx.materials),
+            m.material
+        ))
+        .suggest(&m.material, ctx.materials.keys().map(String::as_str))
+    })?;
+    let trajectory = ctx
+        .trajectories
+        .get(&m.trajectory)
+        .cloned()
+        .ok_or_else(|| {
+            StudyError::at(
+                source,
+                &origin(param_index("trajectory"), assignments),
+                format!("unknown trajectory \"{}\"", m.trajectory),
+            )
+            .valid(format!(
+                "one of {}, or a [trajectories.{}] table",
+                names(ctx.trajectories),
+                m.trajectory
+            ))
+            .suggest(&m.trajectory, ctx.trajectories.keys().map(String::as_str))
+        })?;
+    let sim = &p.simulation;
+    let key = (
+        m.trajectory.clone(),
+        sim.dt.to_bits(),
+        sim.duration.to_bits(),
+    );
+    let motion = match ctx.motions.get(&key) {
+        Some(fingerprint) => fingerprint.clone(),
+        None => {
+            let times = (0..=sim.steps()).map(|n| n as f64 * sim.dt);
+            let fingerprint = trajectory.fingerprint(times).map_err(|(t, component)| {
+                let at = KeyPath::default().key("trajectories").key(&m.trajectory).key(component);
+                StudyError::at(source, &at, format!(
+                    "trajectory \"{}\": {component}(t) or its derivatives are not finite at t = {t} s",
+                    m.trajectory
+                )).valid("an expression finite with finite first and second derivatives over 0 ≤ t ≤ duration")
+            })?;
+            ctx.motions.insert(key, fingerprint.clone());
+            fingerprint
+        }
+    };
+    Ok((material, trajectory, motion))
+}
+
+fn names<V>(map: &BTreeMap<String, V>) -> String {
+    map.keys()
+        .map(|k| format!("\"{k}\""))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The stable id of a case: BLAKE3 of its canonical physics — every parameter that
+/// changes the simulated motion, with names resolved to what they mean (the material's
+/// E, G, ρ; the trajectory's exact jets at every step time; fixed-frequency damping as
+/// a_M, a_K) — so the
+/// same physical case has the same id in any study, however it was written. Solver
+/// choice, validity thresholds, indicator and output settings are not part of it.
+pub fn case_id(p: &CaseParams, material: Option<&Material>, motion: Option<&str>) -> String {
+    let mut text = format!("kedsweep-case-v1\nmodel={}\n", p.model.name());
+    for param in applicable(p).filter(|q| q.physics) {
+        match param.path {
+            "trajectory" | "material" => continue,
+            "damping.mode"
+            | "damping.ratio"
+            | "damping.frequency_a_hz"
+            | "damping.frequency_b_hz"
+            | "damping.a_m"
+            | "damping.a_k"
+                if p.damping.mode != DampingMode::Modal =>
+            {
+                continue;
+            }
+            _ => {}
+        }
+        text.push_str(&format!("{}={}\n", param.path, (param.get)(p).canonical()));
+    }
+    if p.model == ModelKind::Mechanism {
+        if let Some((a_m, a_k)) = p.damping.coefficients() {
+            text.push_str(&format!(
+                "damping={},{}\n",
+                Value::Real(a_m).canonical(),
+                Value::Real(a_k).canonical()
+            ));
+        }
+    }
+    if let Some(m) = material {
+        let r = |x: f64| Value::Real(x).canonical();
+        text.push_str(&format!(
+            "material={},{},{}\n",
+            r(m.youngs_modulus),
+            r(m.shear_modulus),
+            r(m.density)
+        ));
+    }
+    if let Some(motion) = motion {
+        text.push_str(&format!("motion={motion}\n"));
+    }
+    blake3::hash(text.as_bytes()).to_hex()[..16].to_string()
+}
+
+/// Formats with `decimals` if that is exact, else like [`short`].
+fn fixed_or_short(x: f64, decimals: usize) -> String {
+    let fixed = format!("{x:.decimals$}");
+    if fixed.parse::<f64>() == Ok(x) {
+        fixed
+    } else {
+        short(x)
+    }
+}
+
+/// The shortest exact form if it is short, else 4 significant digits (labels are for
+/// people; the case id is the exact identity).
+fn short(x: f64) -> String {
+    let exact = format!("{x}");
+    if exact.len() <= 8 {
+        return exact;
+    }
+    let digits = (3 - x.abs().log10().floor() as i64).max(0) as usize;
+    let fixed = format!("{x:.digits$}");
+    if fixed.len() <= 10 {
+        fixed
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// The label of a case: `trajectory-material-dD-mM` for the mechanism, `duffing` for the
+/// Duffing model, then `-name=value` for every other parameter the study varies.
+pub fn label(p: &CaseParams, varied: &[usize]) -> String {
+    let m = &p.mechanism;
+    let mut label = match p.model {
+        ModelKind::Mechanism => format!(
+            "{}-{}-d{}-m{}",
+            m.trajectory,
+            m.material,
+            fixed_or_short(m.diameter, 3),
+            fixed_or_short(m.platform_mass, 2)
+        ),
+        ModelKind::Duffing => "duffing".to_string(),
+    };
+    for &i in varied {
+        let param = &PARAMS[i];
+        if ["trajectory", "material", "diameter", "platform_mass"].contains(&param.path) {
+            continue;
+        }
+        let name = param.path.rsplit('.').next().unwrap_or(param.path);
+        let value = match (param.get)(p) {
+            Value::Text(s) => s,
+            Value::Real(x) => short(x),
+            other => other.to_string().replace(' ', ""),
+        };
+        label.push_str(&format!("-{name}={value}"));
+    }
+    label
+}

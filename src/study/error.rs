@@ -1,0 +1,165 @@
+//! Study errors: what is wrong, where (file:line:column and key path), what would be
+//! valid, and a "did you mean" for misspelled keys and names.
+
+use std::fmt;
+
+use super::source::{KeyPath, Location, SourceMap};
+
+/// A study file that cannot be used as written. Displayed as
+///
+/// ```text
+/// studies/x.toml:12:12: grid[0].diameter: -0.01 is not a valid diameter
+///   valid: a limb diameter in m, > 0
+///   did you mean `diameter`?
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyError(Box<StudyErrorDetail>);
+
+/// The parts of a [`StudyError`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyErrorDetail {
+    pub location: Option<Location>,
+    pub key: Option<String>,
+    pub problem: String,
+    pub valid: Option<String>,
+    pub suggestion: Option<String>,
+}
+
+impl std::ops::Deref for StudyError {
+    type Target = StudyErrorDetail;
+    fn deref(&self) -> &StudyErrorDetail {
+        &self.0
+    }
+}
+
+impl StudyError {
+    /// An error at a key of the study file.
+    pub fn at(source: &SourceMap, key: &KeyPath, problem: impl Into<String>) -> Self {
+        StudyError(Box::new(StudyErrorDetail {
+            location: Some(source.locate(key)),
+            key: Some(key.to_string()).filter(|k| !k.is_empty()),
+            problem: problem.into(),
+            valid: None,
+            suggestion: None,
+        }))
+    }
+
+    /// An error that concerns no one place (e.g. an unreadable file).
+    pub fn general(problem: impl Into<String>) -> Self {
+        StudyError(Box::new(StudyErrorDetail {
+            location: None,
+            key: None,
+            problem: problem.into(),
+            valid: None,
+            suggestion: None,
+        }))
+    }
+
+    pub fn valid(mut self, valid: impl Into<String>) -> Self {
+        self.0.valid = Some(valid.into());
+        self
+    }
+
+    /// Adds "did you mean" with the closest of `candidates`, if one is close enough.
+    pub fn suggest<'a>(
+        mut self,
+        word: &str,
+        candidates: impl IntoIterator<Item = &'a str>,
+    ) -> Self {
+        self.0.suggestion = closest(word, candidates).map(str::to_string);
+        self
+    }
+}
+
+impl fmt::Display for StudyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(location) = &self.location {
+            write!(f, "{location}: ")?;
+        }
+        if let Some(key) = &self.key {
+            write!(f, "{key}: ")?;
+        }
+        write!(f, "{}", self.problem)?;
+        if let Some(valid) = &self.valid {
+            write!(f, "\n  valid: {valid}")?;
+        }
+        if let Some(suggestion) = &self.suggestion {
+            write!(f, "\n  did you mean `{suggestion}`?")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for StudyError {}
+
+/// The candidate closest to `word` by normalised Damerau–Levenshtein similarity, if it is
+/// similar enough to be a plausible typo.
+pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    candidates
+        .into_iter()
+        .map(|c| (strsim::normalized_damerau_levenshtein(word, c), c))
+        .filter(|(score, _)| *score >= 0.6)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, c)| c)
+}
+
+/// Turns a toml/serde deserialisation error into a located study error, adding "did you
+/// mean" to serde's "unknown field/variant `x`, expected one of `a`, `b`" messages.
+pub fn from_toml(source: &SourceMap, error: &toml::de::Error) -> StudyError {
+    let message = error.message().trim().to_string();
+    let mut result = StudyError::general(message.clone());
+    result.0.location = error.span().map(|span| source.at_offset(span.start));
+    if let Some((word, expected)) = unknown_word(&message) {
+        result.0.problem = message
+            .split(", expected")
+            .next()
+            .unwrap_or(&message)
+            .to_string();
+        result = result
+            .valid(expected.join(", "))
+            .suggest(&word, expected.iter().map(String::as_str));
+        if result.suggestion.is_none() {
+            // A known parameter in the wrong section: say where it belongs.
+            let home = super::registry::PARAMS
+                .iter()
+                .find(|p| p.toml_path.rsplit('.').next() == Some(word.as_str()));
+            if let Some(param) = home {
+                result.0.suggestion = Some(param.toml_path.to_string());
+            }
+        }
+    }
+    result
+}
+
+/// Parses serde's "unknown field `w`, expected one of `a`, `b`" (or "expected `a` or `b`").
+fn unknown_word(message: &str) -> Option<(String, Vec<String>)> {
+    let rest = message
+        .strip_prefix("unknown field ")
+        .or_else(|| message.strip_prefix("unknown variant "))?;
+    let mut quoted = rest.split('`').skip(1).step_by(2).map(str::to_string);
+    let word = quoted.next()?;
+    Some((word, quoted.collect()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closest_finds_typos_and_ignores_strangers() {
+        let names = ["steel", "aluminium"];
+        assert_eq!(closest("aluminum", names), Some("aluminium"));
+        assert_eq!(closest("stel", names), Some("steel"));
+        assert_eq!(closest("titanium", names), None);
+    }
+
+    #[test]
+    fn unknown_word_reads_serde_messages() {
+        let (w, e) =
+            unknown_word("unknown field `diamter`, expected one of `diameter`, `name`").unwrap();
+        assert_eq!(w, "diamter");
+        assert_eq!(e, vec!["diameter", "name"]);
+        let (w, e) = unknown_word("unknown variant `rst`, expected `rest` or `static`").unwrap();
+        assert_eq!((w.as_str(), e.len()), ("rst", 2));
+    }
+}

@@ -1,0 +1,331 @@
+//! Grid expansion: `[[grid]]` blocks (each a factorial product, in file order, the last
+//! axis varying fastest), then `[[case]]` entries, then `[sample]` draws — as lists of
+//! parameter assignments over the study's base parameters. Counted before built, so
+//! an oversized grid is refused before it takes memory.
+
+use super::axis::{self, Axis};
+use super::error::StudyError;
+use super::registry::{self, Check};
+use super::source::{KeyPath, SourceMap};
+use super::value::Value;
+use crate::rng::SplitMix64;
+
+/// One parameter set by a grid, case or sample, with where it was written.
+#[derive(Debug, Clone)]
+pub struct Assignment {
+    pub param: usize,
+    pub value: Value,
+    pub origin: KeyPath,
+}
+
+/// The default cap on the number of cases (`--max-cases` raises it).
+pub const DEFAULT_MAX_CASES: u64 = 1_000_000;
+
+fn lookup(source: &SourceMap, at: &KeyPath, name: &str) -> Result<usize, StudyError> {
+    registry::find(name).map(|(i, _)| i).ok_or_else(|| {
+        StudyError::at(source, at, format!("unknown parameter `{name}`"))
+            .valid("trajectory, material, diameter, platform_mass, or a dotted path such as simulation.dt, damping.ratio, duffing.forcing_amplitude (see the README's parameter list)")
+            .suggest(name, registry::all_names())
+    })
+}
+
+/// A grid, case or sample table's entries as `(dotted name, value, key path)`. TOML's
+/// dotted keys (`duffing.forcing_amplitude = …`) arrive as nested tables and are joined
+/// back; a table with `from`, `to` or `steps` is a range, not a namespace.
+pub fn flatten(table: &toml::Table, at: &KeyPath) -> Vec<(String, toml::Value, KeyPath)> {
+    let mut out = Vec::new();
+    for (name, value) in table {
+        let key = at.clone().key(name);
+        match value {
+            toml::Value::Table(inner)
+                if !["from", "to", "steps"]
+                    .iter()
+                    .any(|k| inner.contains_key(*k)) =>
+            {
+                for (sub, v, k) in flatten(inner, &key) {
+                    out.push((format!("{name}.{sub}"), v, k));
+                }
+            }
+            _ => out.push((name.clone(), value.clone(), key)),
+        }
+    }
+    out
+}
+
+/// The number of cases all blocks give before duplicates are removed.
+pub fn count(grid: &[toml::Table], cases: usize, sample: Option<u64>) -> u128 {
+    let grid: u128 = grid
+        .iter()
+        .map(|b| {
+            flatten(b, &KeyPath::default())
+                .iter()
+                .map(|(_, v, _)| axis::count(v))
+                .product::<u128>()
+        })
+        .sum();
+    grid + cases as u128 + sample.unwrap_or(0) as u128
+}
+
+/// Refuses a study whose case count is above the cap.
+pub fn check_count(source: &SourceMap, total: u128, max_cases: u64) -> Result<(), StudyError> {
+    if total > max_cases as u128 {
+        return Err(StudyError::at(
+            source,
+            &KeyPath::default().key("grid"),
+            format!("the study expands to {total} cases, more than the limit of {max_cases}"),
+        )
+        .valid(format!(
+            "at most {max_cases} cases, or pass --max-cases {total} to allow this many"
+        )));
+    }
+    Ok(())
+}
+
+/// Expands the `[[grid]]` blocks.
+pub fn grid(
+    source: &SourceMap,
+    blocks: &[toml::Table],
+) -> Result<Vec<Vec<Assignment>>, StudyError> {
+    let mut out = Vec::new();
+    for (b, block) in blocks.iter().enumerate() {
+        let at = KeyPath::default().key("grid").index(b);
+        if block.is_empty() {
+            return Err(StudyError::at(source, &at, "an empty [[grid]] block")
+                .valid("at least one axis, e.g. diameter = [0.01, 0.04]"));
+        }
+        let mut axes: Vec<Axis> = Vec::new();
+        for (name, spec, key) in flatten(block, &at) {
+            let index = lookup(source, &key, &name)?;
+            let axis = axis::read(source, &key, index, &registry::PARAMS[index], &spec)?;
+            if axes.iter().any(|a| a.param == index) {
+                return Err(StudyError::at(
+                    source,
+                    &key,
+                    format!(
+                        "`{}` is given twice in this block",
+                        registry::PARAMS[index].path
+                    ),
+                )
+                .valid("each parameter once per [[grid]] block"));
+            }
+            axes.push(axis);
+        }
+        // Odometer over the axes, last axis fastest.
+        let mut digits = vec![0usize; axes.len()];
+        loop {
+            out.push(
+                axes.iter()
+                    .zip(&digits)
+                    .map(|(a, &d)| {
+                        let (value, origin) = a.values[d].clone();
+                        Assignment {
+                            param: a.param,
+                            value,
+                            origin,
+                        }
+                    })
+                    .collect(),
+            );
+            let mut k = axes.len();
+            loop {
+                if k == 0 {
+                    break;
+                }
+                k -= 1;
+                digits[k] += 1;
+                if digits[k] < axes[k].values.len() {
+                    break;
+                }
+                digits[k] = 0;
+            }
+            if digits.iter().all(|&d| d == 0) {
+                break;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The explicit `[[case]]` entries: one value per key.
+pub fn cases(
+    source: &SourceMap,
+    entries: &[toml::Table],
+) -> Result<Vec<Vec<Assignment>>, StudyError> {
+    entries
+        .iter()
+        .enumerate()
+        .map(|(c, entry)| {
+            flatten(entry, &KeyPath::default().key("case").index(c))
+                .into_iter()
+                .map(|(name, v, key)| {
+                    let param = lookup(source, &key, &name)?;
+                    let value = Value::from_toml(&v).ok_or_else(|| {
+                        StudyError::at(source, &key, format!("{v} is not a parameter value"))
+                            .valid(registry::PARAMS[param].valid_text())
+                    })?;
+                    Ok(Assignment {
+                        param,
+                        value,
+                        origin: key,
+                    })
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// How `[sample]` draws its points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SampleMethod {
+    LatinHypercube,
+    Uniform,
+}
+
+/// A validated `[sample]`: `n` points over `{ from, to [, scale] }` ranges.
+pub struct Sample {
+    pub n: usize,
+    pub method: SampleMethod,
+    pub seed: u64,
+    /// (param, from, to, log, key)
+    pub ranges: Vec<(usize, f64, f64, bool, KeyPath)>,
+}
+
+pub fn read_sample(
+    source: &SourceMap,
+    raw: &super::schema::RawSample,
+) -> Result<Sample, StudyError> {
+    let at = KeyPath::default().key("sample");
+    if !(1..=i64::from(u32::MAX)).contains(&raw.n) {
+        return Err(StudyError::at(
+            source,
+            &at.clone().key("n"),
+            format!("n = {} points", raw.n),
+        )
+        .valid("an integer ≥ 1"));
+    }
+    let method = match raw.method.as_deref() {
+        None | Some("latin-hypercube") => SampleMethod::LatinHypercube,
+        Some("uniform") => SampleMethod::Uniform,
+        Some(other) => {
+            return Err(StudyError::at(
+                source,
+                &at.clone().key("method"),
+                format!("unknown method \"{other}\""),
+            )
+            .valid("\"latin-hypercube\" or \"uniform\"")
+            .suggest(other, ["latin-hypercube", "uniform"]));
+        }
+    };
+    let mut ranges = Vec::new();
+    for (name, spec, key) in flatten(&raw.ranges, &at.clone().key("ranges")) {
+        let name = name.as_str();
+        let param = lookup(source, &key, name)?;
+        if !matches!(
+            registry::PARAMS[param].check,
+            Check::Positive | Check::NonNegative | Check::Finite | Check::Range { .. }
+        ) {
+            return Err(StudyError::at(source, &key, format!("`{name}` cannot be sampled"))
+                .valid("a real-valued parameter (use a [[grid]] list for names, integers and switches)"));
+        }
+        let valid = "{ from = A, to = B } or { from = A, to = B, scale = \"log\" }";
+        let table = spec.as_table().ok_or_else(|| {
+            StudyError::at(source, &key, "a sample range is a table").valid(valid)
+        })?;
+        let get = |k: &str| match table.get(k) {
+            Some(toml::Value::Float(x)) if x.is_finite() => Some(*x),
+            Some(toml::Value::Integer(i)) => Some(*i as f64),
+            _ => None,
+        };
+        for k in table.keys() {
+            if !["from", "to", "scale"].contains(&k.as_str()) {
+                return Err(StudyError::at(
+                    source,
+                    &key.clone().key(k),
+                    format!("unknown range key `{k}`"),
+                )
+                .valid(valid)
+                .suggest(k, ["from", "to", "scale"]));
+            }
+        }
+        let (Some(from), Some(to)) = (get("from"), get("to")) else {
+            return Err(StudyError::at(
+                source,
+                &key,
+                "a sample range needs finite `from` and `to`",
+            )
+            .valid(valid));
+        };
+        let log = match table.get("scale").and_then(|s| s.as_str()) {
+            None | Some("linear") => false,
+            Some("log") => true,
+            Some(other) => {
+                return Err(StudyError::at(
+                    source,
+                    &key.clone().key("scale"),
+                    format!("unknown scale \"{other}\""),
+                )
+                .valid("\"linear\" or \"log\""));
+            }
+        };
+        if log && (from <= 0.0 || to <= 0.0) {
+            return Err(
+                StudyError::at(source, &key, "a log range needs from, to > 0").valid(valid),
+            );
+        }
+        ranges.push((param, from, to, log, key));
+    }
+    if ranges.is_empty() {
+        return Err(
+            StudyError::at(source, &at.key("ranges"), "[sample] has no ranges")
+                .valid("[sample.ranges] with e.g. diameter = { from = 0.01, to = 0.04 }"),
+        );
+    }
+    Ok(Sample {
+        n: raw.n as usize,
+        method,
+        seed: raw.seed.unwrap_or(0) as u64,
+        ranges,
+    })
+}
+
+/// Draws the sample: Latin hypercube (one point per stratum along every axis) or
+/// independent uniform draws, in [from, to] (or log-uniform), from the seed alone.
+pub fn sample(s: &Sample) -> Vec<Vec<Assignment>> {
+    let mut rng = SplitMix64::new(s.seed);
+    let dims = s.ranges.len();
+    let unit: Vec<Vec<f64>> = match s.method {
+        SampleMethod::Uniform => (0..s.n)
+            .map(|_| (0..dims).map(|_| rng.next_f64()).collect())
+            .collect(),
+        SampleMethod::LatinHypercube => {
+            let strata: Vec<Vec<usize>> = (0..dims).map(|_| rng.permutation(s.n)).collect();
+            (0..s.n)
+                .map(|i| {
+                    (0..dims)
+                        .map(|d| (strata[d][i] as f64 + rng.next_f64()) / s.n as f64)
+                        .collect()
+                })
+                .collect()
+        }
+    };
+    unit.into_iter()
+        .map(|point| {
+            point
+                .iter()
+                .zip(&s.ranges)
+                .map(|(&u, (param, from, to, log, key))| {
+                    let x = if *log {
+                        (from.ln() + u * (to.ln() - from.ln())).exp()
+                    } else {
+                        from + u * (to - from)
+                    };
+                    Assignment {
+                        param: *param,
+                        value: Value::Real(x),
+                        origin: key.clone(),
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}

@@ -1,0 +1,447 @@
+//! Study files: a TOML mirror ([`schema`]) validated into a [`Study`] whose cases are
+//! fully resolved, checked and identified. Pipeline: read → deserialise (unknown keys
+//! refused) → base parameters (MODEL.md defaults + the study's sections) → materials and
+//! trajectories → expansion (grid blocks, explicit cases, samples) → per-case resolution
+//! and checks → duplicates removed by case id → labels.
+
+pub mod axis;
+pub mod case;
+pub mod error;
+pub mod expand;
+pub mod params;
+pub mod presets;
+pub mod registry;
+pub mod schema;
+pub mod settings;
+pub mod source;
+pub mod value;
+
+use std::collections::{BTreeMap, HashSet};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+pub use case::Case;
+pub use error::StudyError;
+pub use params::{CaseParams, ModelKind};
+
+use crate::mechanism::expression::VALID_NAMES;
+use crate::mechanism::trajectory::Trajectory;
+use presets::{Material, TrajectoryText};
+use schema::{RawModel, RawStudy};
+use settings::{Indicators, Output};
+use source::{KeyPath, SourceMap};
+use value::Value;
+
+/// Options of loading that come from the command line, not the file.
+#[derive(Debug, Clone)]
+pub struct LoadOptions {
+    /// The largest number of cases accepted (`--max-cases`).
+    pub max_cases: u64,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions {
+            max_cases: expand::DEFAULT_MAX_CASES,
+        }
+    }
+}
+
+/// A validated study: every case resolved, checked and identified.
+#[derive(Debug, Clone)]
+pub struct Study {
+    pub name: String,
+    pub description: String,
+    pub path: PathBuf,
+    pub model: ModelKind,
+    /// The study file's text as read.
+    pub source_text: String,
+    pub materials: BTreeMap<String, Material>,
+    pub trajectories: BTreeMap<String, Arc<Trajectory>>,
+    /// The parameters every case starts from.
+    pub base: CaseParams,
+    pub indicators: Indicators,
+    pub output: Output,
+    /// The cases, in expansion order, without duplicates.
+    pub cases: Vec<Case>,
+    /// Registry indices of the parameters whose value differs between cases.
+    pub varied: Vec<usize>,
+}
+
+impl Study {
+    /// Reads and validates a study file.
+    pub fn load(path: &Path, options: &LoadOptions) -> Result<Study, StudyError> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            StudyError::general(format!("cannot read study file {}: {e}", path.display()))
+                .valid("a readable TOML study file, e.g. studies/paper.toml")
+        })?;
+        Study::from_text(path, text, options)
+    }
+
+    /// Validates a study from its text; `path` names it in messages.
+    pub fn from_text(
+        path: &Path,
+        text: String,
+        options: &LoadOptions,
+    ) -> Result<Study, StudyError> {
+        let source = SourceMap::new(path, text);
+        let raw: RawStudy =
+            toml::from_str(&source.text).map_err(|e| error::from_toml(&source, &e))?;
+        let model = match raw.model {
+            RawModel::Mechanism => ModelKind::Mechanism,
+            RawModel::Duffing => ModelKind::Duffing,
+        };
+        check_sections(&source, &raw, model)?;
+        let base = base_params(&source, &raw, model)?;
+        let materials = materials(&source, &raw)?;
+        let trajectories = trajectories(&source, &raw)?;
+        let indicators = settings::read_indicators(&source, model, raw.indicators.as_ref())?;
+        let output = settings::read_output(&source, raw.output.as_ref())?;
+
+        let sample = raw
+            .sample
+            .as_ref()
+            .map(|s| expand::read_sample(&source, s))
+            .transpose()?;
+        let total = expand::count(
+            &raw.grid,
+            raw.case.len(),
+            sample.as_ref().map(|s| s.n as u64),
+        );
+        expand::check_count(&source, total, options.max_cases)?;
+        let mut assignment_lists = expand::grid(&source, &raw.grid)?;
+        assignment_lists.extend(expand::cases(&source, &raw.case)?);
+        if let Some(sample) = &sample {
+            assignment_lists.extend(expand::sample(sample));
+        }
+        if assignment_lists.is_empty() {
+            assignment_lists.push(Vec::new()); // no grid: the base case alone
+        }
+
+        let mut ctx = case::Context {
+            source: &source,
+            base: &base,
+            materials: &materials,
+            trajectories: &trajectories,
+            motions: Default::default(),
+        };
+        let mut seen = HashSet::new();
+        let mut cases = Vec::new();
+        for assignments in &assignment_lists {
+            let case = case::resolve(&mut ctx, assignments)?;
+            if seen.insert(case.case_id.clone()) {
+                cases.push(case);
+            }
+        }
+        let assigned: HashSet<usize> = assignment_lists.iter().flatten().map(|a| a.param).collect();
+        let varied = varied(&cases, &assigned);
+        for (index, case) in cases.iter_mut().enumerate() {
+            case.index = index;
+            case.label = case::label(&case.params, &varied);
+        }
+        Ok(Study {
+            name: raw.name,
+            description: raw.description,
+            path: path.to_path_buf(),
+            model,
+            source_text: source.text,
+            materials,
+            trajectories,
+            base,
+            indicators,
+            output,
+            cases,
+            varied,
+        })
+    }
+}
+
+/// Sections that belong to the other model are refused rather than ignored.
+fn check_sections(source: &SourceMap, raw: &RawStudy, model: ModelKind) -> Result<(), StudyError> {
+    let foreign: &[(&str, bool)] = match model {
+        ModelKind::Mechanism => &[("duffing", raw.duffing.is_some())],
+        ModelKind::Duffing => &[
+            ("mechanism", raw.mechanism.is_some()),
+            ("damping", raw.damping.is_some()),
+            ("materials", !raw.materials.is_empty()),
+            ("trajectories", !raw.trajectories.is_empty()),
+        ],
+    };
+    for (section, present) in foreign {
+        if *present {
+            return Err(StudyError::at(source, &KeyPath::default().key(section), format!(
+                "[{section}] does not apply to model \"{}\"", model.name()
+            )).valid(match model {
+                ModelKind::Mechanism => "set model = \"duffing\" to use [duffing]",
+                ModelKind::Duffing => "the Duffing model takes [duffing], [simulation], [indicators], [output] and grids over duffing.* and simulation.*",
+            }));
+        }
+    }
+    if model == ModelKind::Duffing && raw.simulation.as_ref().is_some_and(|s| s.gravity.is_some()) {
+        return Err(StudyError::at(
+            source,
+            &KeyPath::parse("simulation.gravity"),
+            "gravity does not apply to model \"duffing\"",
+        )
+        .valid("remove simulation.gravity"));
+    }
+    Ok(())
+}
+
+/// `(toml path, value)` for every field a mirror section sets.
+macro_rules! written {
+    ($out:ident, $section:literal, $raw:expr, [$($field:ident),* $(,)?]) => {
+        if let Some(raw) = &$raw {
+            $( if let Some(v) = &raw.$field {
+                $out.push((concat!($section, ".", stringify!($field)), Value::from(v.clone())));
+            } )*
+        }
+    };
+}
+
+impl From<f64> for Value {
+    fn from(x: f64) -> Self {
+        Value::Real(x)
+    }
+}
+impl From<i64> for Value {
+    fn from(i: i64) -> Self {
+        Value::Integer(i)
+    }
+}
+impl From<bool> for Value {
+    fn from(b: bool) -> Self {
+        Value::Bool(b)
+    }
+}
+impl From<String> for Value {
+    fn from(s: String) -> Self {
+        Value::Text(s)
+    }
+}
+impl From<Vec<f64>> for Value {
+    fn from(v: Vec<f64>) -> Self {
+        Value::Reals(v)
+    }
+}
+impl From<[[f64; 3]; 3]> for Value {
+    fn from(m: [[f64; 3]; 3]) -> Self {
+        Value::Reals(m.iter().flatten().copied().collect())
+    }
+}
+
+/// MODEL.md defaults overlaid with the study's sections, each value checked where written.
+fn base_params(
+    source: &SourceMap,
+    raw: &RawStudy,
+    model: ModelKind,
+) -> Result<CaseParams, StudyError> {
+    let mut w: Vec<(&'static str, Value)> = Vec::new();
+    written!(
+        w,
+        "mechanism",
+        raw.mechanism,
+        [
+            trajectory,
+            material,
+            base_radius_upu,
+            base_radius_ups,
+            platform_radius,
+            base_angles_deg,
+            platform_angles_deg,
+            cylinder_length,
+            piston_length,
+            diameter,
+            piston_diameter,
+            cylinder_elements,
+            piston_elements,
+            platform_mass,
+            platform_inertia,
+            validity_limit,
+            rotation_limit
+        ]
+    );
+    written!(
+        w,
+        "duffing",
+        raw.duffing,
+        [
+            mass,
+            damping,
+            linear_stiffness,
+            cubic_stiffness,
+            forcing_amplitude,
+            forcing_frequency,
+            initial_displacement,
+            initial_velocity
+        ]
+    );
+    written!(
+        w,
+        "simulation",
+        raw.simulation,
+        [
+            duration,
+            dt,
+            time_unit,
+            newmark_gamma,
+            newmark_beta,
+            initial,
+            nonlinear,
+            gravity,
+            solver
+        ]
+    );
+    written!(
+        w,
+        "damping",
+        raw.damping,
+        [
+            mode,
+            ratio,
+            frequency_a_hz,
+            frequency_b_hz,
+            a_m,
+            a_k,
+            f_min_hz
+        ]
+    );
+    // Coefficients given without a mode mean the coefficient mode.
+    if let Some(d) = &raw.damping {
+        if d.mode.is_none() && (d.a_m.is_some() || d.a_k.is_some()) {
+            w.insert(0, ("damping.mode", Value::Text("coefficients".into())));
+        }
+    }
+    let mut params = CaseParams::defaults_for(model);
+    for (path, value) in w {
+        let Some((_, param)) = registry::find(path) else {
+            continue;
+        };
+        let at = KeyPath::parse(path);
+        let value = param.admits(&value).map_err(|valid| {
+            let err = StudyError::at(
+                source,
+                &at,
+                format!("{value} is not a valid `{}`", param.path),
+            )
+            .valid(valid);
+            match (&value, param.check) {
+                (Value::Text(s), registry::Check::OneOf(words)) => {
+                    err.suggest(s, words.iter().copied())
+                }
+                _ => err,
+            }
+        })?;
+        (param.set)(&mut params, value);
+    }
+    // Damping keys written in the file must mean something in the damping mode in effect.
+    for (path, _) in raw_damping_keys(raw) {
+        if !registry::damping_param_applies(path, params.damping.mode) {
+            let mode = registry::damping_mode_name(params.damping.mode);
+            return Err(StudyError::at(
+                source,
+                &KeyPath::parse(path),
+                format!("`{path}` has no effect with damping.mode = \"{mode}\""),
+            )
+            .valid(case::damping_hint(path)));
+        }
+    }
+    Ok(params)
+}
+
+fn raw_damping_keys(raw: &RawStudy) -> Vec<(&'static str, Value)> {
+    let mut w = Vec::new();
+    written!(
+        w,
+        "damping",
+        raw.damping,
+        [ratio, frequency_a_hz, frequency_b_hz, a_m, a_k, f_min_hz]
+    );
+    w
+}
+
+fn materials(source: &SourceMap, raw: &RawStudy) -> Result<BTreeMap<String, Material>, StudyError> {
+    let mut out: BTreeMap<String, Material> = presets::MATERIALS
+        .iter()
+        .map(|(n, m)| (n.to_string(), *m))
+        .collect();
+    for (name, m) in &raw.materials {
+        let at = KeyPath::default().key("materials").key(name);
+        for (key, value, what) in [
+            (
+                "youngs_modulus",
+                m.youngs_modulus,
+                "Young's modulus E in Pa",
+            ),
+            ("shear_modulus", m.shear_modulus, "shear modulus G in Pa"),
+            ("density", m.density, "density ρ in kg/m³"),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(StudyError::at(
+                    source,
+                    &at.clone().key(key),
+                    format!("{value} is not a valid {key}"),
+                )
+                .valid(format!("a {what}, > 0")));
+            }
+        }
+        out.insert(
+            name.clone(),
+            Material {
+                youngs_modulus: m.youngs_modulus,
+                shear_modulus: m.shear_modulus,
+                density: m.density,
+            },
+        );
+    }
+    Ok(out)
+}
+
+fn trajectories(
+    source: &SourceMap,
+    raw: &RawStudy,
+) -> Result<BTreeMap<String, Arc<Trajectory>>, StudyError> {
+    let mut out = BTreeMap::new();
+    for (name, text) in presets::paper_trajectories() {
+        let parsed = Trajectory::parse(name, &text).expect("built-in trajectories parse");
+        out.insert(name.to_string(), Arc::new(parsed));
+    }
+    for (name, t) in &raw.trajectories {
+        let zero = || "0".to_string();
+        let text = TrajectoryText {
+            x: t.x.text(),
+            y: t.y.text(),
+            z: t.z.text(),
+            alpha: t.alpha.as_ref().map_or_else(zero, |e| e.text()),
+            beta: t.beta.as_ref().map_or_else(zero, |e| e.text()),
+        };
+        let parsed = Trajectory::parse(name, &text).map_err(|(component, e)| {
+            let at = KeyPath::default()
+                .key("trajectories")
+                .key(name)
+                .key(component);
+            StudyError::at(source, &at, e.to_string()).valid(VALID_NAMES)
+        })?;
+        out.insert(name.clone(), Arc::new(parsed));
+    }
+    Ok(out)
+}
+
+/// The parameters the study assigns whose value is not the same in every case (values
+/// derived from them, like a scaled platform inertia, are not listed).
+fn varied(cases: &[Case], assigned: &HashSet<usize>) -> Vec<usize> {
+    let Some(first) = cases.first() else {
+        return Vec::new();
+    };
+    registry::PARAMS
+        .iter()
+        .enumerate()
+        .filter(|(i, p)| {
+            assigned.contains(i) && {
+                let v0 = (p.get)(&first.params);
+                cases.iter().any(|c| (p.get)(&c.params) != v0)
+            }
+        })
+        .map(|(i, _)| i)
+        .collect()
+}

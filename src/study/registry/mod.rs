@@ -1,0 +1,207 @@
+//! The table of every case parameter: its dotted path (as in the study file, the grid
+//! and `plan --json`), unit, valid range, and how to read and set it. One table serves
+//! the grid, validation, case identity and every output. The table itself is in
+//! `table.rs`.
+
+mod table;
+
+pub use table::PARAMS;
+
+use super::params::{CaseParams, DampingMode, ModelKind};
+use super::value::Value;
+
+/// What values a parameter takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Check {
+    /// A number > 0.
+    Positive,
+    /// A number ≥ 0.
+    NonNegative,
+    /// Any finite number.
+    Finite,
+    /// A number in `[lo, hi]` (`open_lo`: lo excluded).
+    Range {
+        lo: f64,
+        hi: f64,
+        open_lo: bool,
+    },
+    /// An integer in `[lo, hi]`.
+    Integer {
+        lo: i64,
+        hi: i64,
+    },
+    /// One of the listed words.
+    OneOf(&'static [&'static str]),
+    /// A name looked up among the study's materials or trajectories.
+    Name,
+    Bool,
+    /// `n` finite numbers.
+    Reals(usize),
+}
+
+/// One case parameter.
+pub struct Param {
+    /// Canonical dotted path: `diameter`, `simulation.dt`, `damping.ratio`, …
+    pub path: &'static str,
+    /// Where it is written outside a grid (`mechanism.diameter`).
+    pub toml_path: &'static str,
+    /// The model it belongs to; `None`: every model.
+    pub model: Option<ModelKind>,
+    pub check: Check,
+    pub unit: &'static str,
+    pub doc: &'static str,
+    /// Whether it changes the simulated physics (and so the case id); solver choice
+    /// and validity thresholds do not.
+    pub physics: bool,
+    pub get: fn(&CaseParams) -> Value,
+    pub set: fn(&mut CaseParams, Value),
+}
+
+impl Param {
+    pub fn applies_to(&self, model: ModelKind) -> bool {
+        self.model.is_none_or(|m| m == model)
+    }
+
+    /// Checks a value against the parameter's kind and range; `Err` says what is valid.
+    pub fn admits(&self, value: &Value) -> Result<Value, String> {
+        let valid = self.valid_text();
+        let number = match value {
+            Value::Real(x) => Some(*x),
+            Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        };
+        let ok = match (self.check, value) {
+            (Check::Positive, _) => number.is_some_and(|x| x.is_finite() && x > 0.0),
+            (Check::NonNegative, _) => number.is_some_and(|x| x.is_finite() && x >= 0.0),
+            (Check::Finite, _) => number.is_some_and(f64::is_finite),
+            (Check::Range { lo, hi, open_lo }, _) => number.is_some_and(|x| {
+                x.is_finite() && x <= hi && if open_lo { x > lo } else { x >= lo }
+            }),
+            (Check::Integer { lo, hi }, Value::Integer(i)) => (lo..=hi).contains(i),
+            (Check::OneOf(words), Value::Text(s)) => words.contains(&s.as_str()),
+            (Check::Name, Value::Text(_)) | (Check::Bool, Value::Bool(_)) => true,
+            (Check::Reals(n), Value::Reals(v)) => v.len() == n && v.iter().all(|x| x.is_finite()),
+            _ => false,
+        };
+        if !ok {
+            return Err(valid);
+        }
+        // Numbers are stored as reals where reals are expected.
+        Ok(match (self.check, number) {
+            (Check::Integer { .. }, _) | (_, None) => value.clone(),
+            (_, Some(x)) => Value::Real(x),
+        })
+    }
+
+    /// What a valid value looks like, for messages.
+    pub fn valid_text(&self) -> String {
+        let what = match self.check {
+            Check::Positive => "a number > 0".to_string(),
+            Check::NonNegative => "a number ≥ 0".to_string(),
+            Check::Finite => "a finite number".to_string(),
+            Check::Range {
+                lo,
+                hi,
+                open_lo: false,
+            } => format!("a number in [{lo}, {hi}]"),
+            Check::Range {
+                lo,
+                hi,
+                open_lo: true,
+            } => format!("a number in ({lo}, {hi}]"),
+            Check::Integer { lo, hi } => format!("an integer from {lo} to {hi}"),
+            Check::OneOf(words) => format!("one of {}", quoted(words)),
+            Check::Name => "a name".to_string(),
+            Check::Bool => "true or false".to_string(),
+            Check::Reals(n) => format!("an array of {n} numbers"),
+        };
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(", in {}", self.unit)
+        };
+        format!("{what} ({}{unit})", self.doc)
+    }
+}
+
+fn quoted(words: &[&str]) -> String {
+    words
+        .iter()
+        .map(|w| format!("\"{w}\""))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+pub fn damping_mode_name(mode: DampingMode) -> &'static str {
+    match mode {
+        DampingMode::Rayleigh => "rayleigh",
+        DampingMode::Coefficients => "coefficients",
+        DampingMode::Modal => "modal",
+    }
+}
+
+/// The damping parameters that mean something in a given mode.
+pub fn damping_param_applies(path: &str, mode: DampingMode) -> bool {
+    match path {
+        "damping.ratio" => mode != DampingMode::Coefficients,
+        "damping.frequency_a_hz" | "damping.frequency_b_hz" => mode == DampingMode::Rayleigh,
+        "damping.a_m" | "damping.a_k" => mode == DampingMode::Coefficients,
+        "damping.f_min_hz" => mode == DampingMode::Modal,
+        _ => true,
+    }
+}
+
+/// Finds a parameter by canonical path or by where it is written (`mechanism.diameter`).
+pub fn find(path: &str) -> Option<(usize, &'static Param)> {
+    PARAMS
+        .iter()
+        .enumerate()
+        .find(|(_, p)| p.path == path || p.toml_path == path)
+}
+
+/// Every name a grid may use, for "did you mean".
+pub fn all_names() -> impl Iterator<Item = &'static str> {
+    PARAMS.iter().flat_map(|p| [p.path, p.toml_path])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_parameter_reads_back_what_it_sets() {
+        for model in [ModelKind::Mechanism, ModelKind::Duffing] {
+            let base = CaseParams::defaults_for(model);
+            for param in PARAMS.iter().filter(|p| p.applies_to(model)) {
+                let value = (param.get)(&base);
+                let admitted = param.admits(&value).unwrap_or_else(|valid| {
+                    panic!("default of {} = {value} refused: {valid}", param.path)
+                });
+                let mut p = base.clone();
+                (param.set)(&mut p, admitted.clone());
+                assert_eq!((param.get)(&p), admitted, "{}", param.path);
+            }
+        }
+    }
+
+    #[test]
+    fn paths_are_unique() {
+        let mut names: Vec<&str> = PARAMS.iter().map(|p| p.path).collect();
+        names.sort();
+        names.dedup();
+        assert_eq!(names.len(), PARAMS.len());
+    }
+
+    #[test]
+    fn ranges_refuse_what_is_outside() {
+        let (_, beta) = find("simulation.newmark_beta").unwrap();
+        assert!(beta.admits(&Value::Real(0.0)).is_err());
+        assert!(beta.admits(&Value::Real(0.25)).is_ok());
+        let (_, n) = find("mechanism.cylinder_elements").unwrap();
+        assert!(
+            n.admits(&Value::Real(3.0)).is_err(),
+            "elements must be integers"
+        );
+        assert!(n.admits(&Value::Integer(0)).is_err());
+    }
+}

@@ -1,0 +1,498 @@
+//! The parameter table: one entry per case parameter, in the order `plan --json` lists
+//! them. A flat table, long by nature.
+
+use super::{Check, Param, damping_mode_name};
+use crate::study::params::{DampingMode, Initial, ModelKind, Solver};
+use crate::study::value::Value;
+
+fn real(v: &Value) -> f64 {
+    match v {
+        Value::Real(x) => *x,
+        Value::Integer(i) => *i as f64,
+        _ => f64::NAN,
+    }
+}
+
+fn integer(v: &Value) -> i64 {
+    if let Value::Integer(i) = v { *i } else { 0 }
+}
+
+fn text(v: &Value) -> String {
+    if let Value::Text(s) = v {
+        s.clone()
+    } else {
+        String::new()
+    }
+}
+
+fn reals(v: &Value) -> Vec<f64> {
+    if let Value::Reals(x) = v {
+        x.clone()
+    } else {
+        Vec::new()
+    }
+}
+
+const MECH: Option<ModelKind> = Some(ModelKind::Mechanism);
+const DUFF: Option<ModelKind> = Some(ModelKind::Duffing);
+
+/// Declares a real-valued parameter stored at `$($field).+` of `CaseParams`.
+macro_rules! real_param {
+    ($path:expr, $toml:expr, $model:expr, $check:expr, $unit:expr, $doc:expr, $($field:ident).+) => {
+        Param {
+            path: $path, toml_path: $toml, model: $model, check: $check, unit: $unit,
+            doc: $doc, physics: true,
+            get: |p| Value::Real(p.$($field).+),
+            set: |p, v| p.$($field).+ = real(&v),
+        }
+    };
+}
+
+/// Every case parameter.
+pub static PARAMS: &[Param] = &[
+    Param {
+        path: "trajectory",
+        toml_path: "mechanism.trajectory",
+        model: MECH,
+        check: Check::Name,
+        unit: "",
+        doc: "trajectory name",
+        physics: true,
+        get: |p| Value::Text(p.mechanism.trajectory.clone()),
+        set: |p, v| p.mechanism.trajectory = text(&v),
+    },
+    Param {
+        path: "material",
+        toml_path: "mechanism.material",
+        model: MECH,
+        check: Check::Name,
+        unit: "",
+        doc: "limb material name",
+        physics: true,
+        get: |p| Value::Text(p.mechanism.material.clone()),
+        set: |p, v| p.mechanism.material = text(&v),
+    },
+    real_param!(
+        "diameter",
+        "mechanism.diameter",
+        MECH,
+        Check::Positive,
+        "m",
+        "limb section diameter",
+        mechanism.diameter
+    ),
+    Param {
+        path: "piston_diameter",
+        toml_path: "mechanism.piston_diameter",
+        model: MECH,
+        check: Check::Positive,
+        unit: "m",
+        doc: "piston section diameter (default: diameter)",
+        physics: true,
+        get: |p| Value::Real(p.mechanism.effective_piston_diameter()),
+        set: |p, v| p.mechanism.piston_diameter = Some(real(&v)),
+    },
+    real_param!(
+        "platform_mass",
+        "mechanism.platform_mass",
+        MECH,
+        Check::Positive,
+        "kg",
+        "platform mass m_0",
+        mechanism.platform_mass
+    ),
+    Param {
+        path: "mechanism.platform_inertia",
+        toml_path: "mechanism.platform_inertia",
+        model: MECH,
+        check: Check::Reals(9),
+        unit: "kg·m²",
+        doc: "platform inertia I_B, row-major (default: the paper's, scaled by mass)",
+        physics: true,
+        get: |p| Value::Reals(p.mechanism.effective_platform_inertia().to_vec()),
+        set: |p, v| p.mechanism.platform_inertia = reals(&v).try_into().ok(),
+    },
+    real_param!(
+        "mechanism.base_radius_upu",
+        "mechanism.base_radius_upu",
+        MECH,
+        Check::Positive,
+        "m",
+        "base joint radius of the UPU limb",
+        mechanism.base_radius_upu
+    ),
+    real_param!(
+        "mechanism.base_radius_ups",
+        "mechanism.base_radius_ups",
+        MECH,
+        Check::Positive,
+        "m",
+        "base joint radius of the UPS limbs",
+        mechanism.base_radius_ups
+    ),
+    real_param!(
+        "mechanism.platform_radius",
+        "mechanism.platform_radius",
+        MECH,
+        Check::Positive,
+        "m",
+        "platform joint radius",
+        mechanism.platform_radius
+    ),
+    Param {
+        path: "mechanism.base_angles_deg",
+        toml_path: "mechanism.base_angles_deg",
+        model: MECH,
+        check: Check::Reals(5),
+        unit: "degrees",
+        doc: "base joint angles φ_1..φ_5",
+        physics: true,
+        get: |p| Value::Reals(p.mechanism.base_angles_deg.clone()),
+        set: |p, v| p.mechanism.base_angles_deg = reals(&v),
+    },
+    Param {
+        path: "mechanism.platform_angles_deg",
+        toml_path: "mechanism.platform_angles_deg",
+        model: MECH,
+        check: Check::Reals(5),
+        unit: "degrees",
+        doc: "platform joint angles ψ_1..ψ_5",
+        physics: true,
+        get: |p| Value::Reals(p.mechanism.platform_angles_deg.clone()),
+        set: |p, v| p.mechanism.platform_angles_deg = reals(&v),
+    },
+    real_param!(
+        "mechanism.cylinder_length",
+        "mechanism.cylinder_length",
+        MECH,
+        Check::Positive,
+        "m",
+        "cylinder length l_c",
+        mechanism.cylinder_length
+    ),
+    real_param!(
+        "mechanism.piston_length",
+        "mechanism.piston_length",
+        MECH,
+        Check::Positive,
+        "m",
+        "piston length l_p",
+        mechanism.piston_length
+    ),
+    Param {
+        path: "mechanism.cylinder_elements",
+        toml_path: "mechanism.cylinder_elements",
+        model: MECH,
+        check: Check::Integer { lo: 1, hi: 200 },
+        unit: "",
+        doc: "beam elements on the cylinder n_c",
+        physics: true,
+        get: |p| Value::Integer(p.mechanism.cylinder_elements),
+        set: |p, v| p.mechanism.cylinder_elements = integer(&v),
+    },
+    Param {
+        path: "mechanism.piston_elements",
+        toml_path: "mechanism.piston_elements",
+        model: MECH,
+        check: Check::Integer { lo: 1, hi: 200 },
+        unit: "",
+        doc: "beam elements on the exposed piston n_p",
+        physics: true,
+        get: |p| Value::Integer(p.mechanism.piston_elements),
+        set: |p, v| p.mechanism.piston_elements = integer(&v),
+    },
+    Param {
+        physics: false,
+        ..real_param!(
+            "mechanism.validity_limit",
+            "mechanism.validity_limit",
+            MECH,
+            Check::Range {
+                lo: 0.0,
+                hi: 1.0,
+                open_lo: true
+            },
+            "",
+            "largest platform-joint displacement as a fraction of the shortest limb",
+            mechanism.validity_limit
+        )
+    },
+    Param {
+        physics: false,
+        ..real_param!(
+            "mechanism.rotation_limit",
+            "mechanism.rotation_limit",
+            MECH,
+            Check::Positive,
+            "rad",
+            "largest platform rotation |θ_0| of a valid case",
+            mechanism.rotation_limit
+        )
+    },
+    real_param!(
+        "duffing.mass",
+        "duffing.mass",
+        DUFF,
+        Check::Positive,
+        "kg",
+        "mass m",
+        duffing.mass
+    ),
+    real_param!(
+        "duffing.damping",
+        "duffing.damping",
+        DUFF,
+        Check::NonNegative,
+        "N·s/m",
+        "viscous damping c",
+        duffing.damping
+    ),
+    real_param!(
+        "duffing.linear_stiffness",
+        "duffing.linear_stiffness",
+        DUFF,
+        Check::Finite,
+        "N/m",
+        "linear stiffness k1",
+        duffing.linear_stiffness
+    ),
+    real_param!(
+        "duffing.cubic_stiffness",
+        "duffing.cubic_stiffness",
+        DUFF,
+        Check::Finite,
+        "N/m³",
+        "cubic stiffness k3",
+        duffing.cubic_stiffness
+    ),
+    real_param!(
+        "duffing.forcing_amplitude",
+        "duffing.forcing_amplitude",
+        DUFF,
+        Check::Finite,
+        "N",
+        "forcing amplitude F",
+        duffing.forcing_amplitude
+    ),
+    real_param!(
+        "duffing.forcing_frequency",
+        "duffing.forcing_frequency",
+        DUFF,
+        Check::Positive,
+        "rad/s",
+        "forcing frequency Ω",
+        duffing.forcing_frequency
+    ),
+    real_param!(
+        "duffing.initial_displacement",
+        "duffing.initial_displacement",
+        DUFF,
+        Check::Finite,
+        "m",
+        "x(0)",
+        duffing.initial_displacement
+    ),
+    real_param!(
+        "duffing.initial_velocity",
+        "duffing.initial_velocity",
+        DUFF,
+        Check::Finite,
+        "m/s",
+        "x'(0)",
+        duffing.initial_velocity
+    ),
+    real_param!(
+        "simulation.duration",
+        "simulation.duration",
+        None,
+        Check::Positive,
+        "s",
+        "simulated time",
+        simulation.duration
+    ),
+    real_param!(
+        "simulation.dt",
+        "simulation.dt",
+        None,
+        Check::Positive,
+        "s",
+        "Newmark time step",
+        simulation.dt
+    ),
+    real_param!(
+        "simulation.time_unit",
+        "simulation.time_unit",
+        None,
+        Check::Positive,
+        "s",
+        "time unit with frozen matrices, a whole multiple of dt",
+        simulation.time_unit
+    ),
+    real_param!(
+        "simulation.newmark_gamma",
+        "simulation.newmark_gamma",
+        None,
+        Check::Range {
+            lo: 0.0,
+            hi: 1.0,
+            open_lo: false
+        },
+        "",
+        "Newmark γ (λ1)",
+        simulation.newmark_gamma
+    ),
+    real_param!(
+        "simulation.newmark_beta",
+        "simulation.newmark_beta",
+        None,
+        Check::Range {
+            lo: 0.0,
+            hi: 0.5,
+            open_lo: true
+        },
+        "",
+        "Newmark β (λ2)",
+        simulation.newmark_beta
+    ),
+    Param {
+        path: "simulation.initial",
+        toml_path: "simulation.initial",
+        model: None,
+        check: Check::OneOf(&["static", "rest"]),
+        unit: "",
+        doc: "initial state",
+        physics: true,
+        get: |p| {
+            Value::Text(match p.simulation.initial {
+                Initial::Static => "static".into(),
+                Initial::Rest => "rest".into(),
+            })
+        },
+        set: |p, v| {
+            p.simulation.initial = if text(&v) == "rest" {
+                Initial::Rest
+            } else {
+                Initial::Static
+            }
+        },
+    },
+    Param {
+        path: "simulation.nonlinear",
+        toml_path: "simulation.nonlinear",
+        model: None,
+        check: Check::Bool,
+        unit: "",
+        doc: "geometric nonlinearity of the limbs",
+        physics: true,
+        get: |p| Value::Bool(p.simulation.nonlinear),
+        set: |p, v| p.simulation.nonlinear = v == Value::Bool(true),
+    },
+    Param {
+        path: "simulation.gravity",
+        toml_path: "simulation.gravity",
+        model: MECH,
+        check: Check::Reals(3),
+        unit: "m/s²",
+        doc: "gravity in {A}, x along the base normal",
+        physics: true,
+        get: |p| Value::Reals(p.simulation.gravity.clone()),
+        set: |p, v| p.simulation.gravity = reals(&v),
+    },
+    Param {
+        path: "simulation.solver",
+        toml_path: "simulation.solver",
+        model: None,
+        check: Check::OneOf(&["sparse", "dense"]),
+        unit: "",
+        doc: "linear solver",
+        physics: false,
+        get: |p| {
+            Value::Text(match p.simulation.solver {
+                Solver::Sparse => "sparse".into(),
+                Solver::Dense => "dense".into(),
+            })
+        },
+        set: |p, v| {
+            p.simulation.solver = if text(&v) == "dense" {
+                Solver::Dense
+            } else {
+                Solver::Sparse
+            }
+        },
+    },
+    Param {
+        path: "damping.mode",
+        toml_path: "damping.mode",
+        model: MECH,
+        check: Check::OneOf(&["rayleigh", "coefficients", "modal"]),
+        unit: "",
+        doc: "how Rayleigh damping is given",
+        physics: true,
+        get: |p| Value::Text(damping_mode_name(p.damping.mode).into()),
+        set: |p, v| {
+            p.damping.mode = match text(&v).as_str() {
+                "coefficients" => DampingMode::Coefficients,
+                "modal" => DampingMode::Modal,
+                _ => DampingMode::Rayleigh,
+            }
+        },
+    },
+    real_param!(
+        "damping.ratio",
+        "damping.ratio",
+        MECH,
+        Check::Range {
+            lo: 0.0,
+            hi: 1.0,
+            open_lo: false
+        },
+        "",
+        "damping ratio ζ",
+        damping.ratio
+    ),
+    real_param!(
+        "damping.frequency_a_hz",
+        "damping.frequency_a_hz",
+        MECH,
+        Check::Positive,
+        "Hz",
+        "first fixed Rayleigh frequency",
+        damping.frequency_a_hz
+    ),
+    real_param!(
+        "damping.frequency_b_hz",
+        "damping.frequency_b_hz",
+        MECH,
+        Check::Positive,
+        "Hz",
+        "second fixed Rayleigh frequency",
+        damping.frequency_b_hz
+    ),
+    real_param!(
+        "damping.a_m",
+        "damping.a_m",
+        MECH,
+        Check::NonNegative,
+        "1/s",
+        "mass-proportional coefficient a_M",
+        damping.a_m
+    ),
+    real_param!(
+        "damping.a_k",
+        "damping.a_k",
+        MECH,
+        Check::NonNegative,
+        "s",
+        "stiffness-proportional coefficient a_K",
+        damping.a_k
+    ),
+    real_param!(
+        "damping.f_min_hz",
+        "damping.f_min_hz",
+        MECH,
+        Check::NonNegative,
+        "Hz",
+        "lowest natural frequency counted by modal damping",
+        damping.f_min_hz
+    ),
+];
