@@ -1,0 +1,16 @@
+//! kedsweep: parameter studies of flexible parallel robots.
+//!
+//! The pipeline, in the order data moves:
+//! - [`study`]: a TOML study file → a validated [`study::Study`] of resolved, identified
+//!   cases (grids, explicit cases, samples);
+//! - [`mechanism`]: the rigid motion of the 4-UPS-UPU mechanism (trajectories with exact
+//!   derivatives);
+//! - [`plan`]: what `kedsweep plan` prints.
+//!
+//! `docs/MODEL.md` is the model; `README.md` the user's guide.
+
+pub mod cli;
+pub mod mechanism;
+pub mod plan;
+pub mod rng;
+pub mod study;
