@@ -1,0 +1,95 @@
+//! `kedsweep plan` through the binary: output, JSON shape, exit codes.
+
+use std::process::Command;
+
+fn kedsweep(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_kedsweep"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn plan_json_is_one_object_with_every_case_and_its_parameters() {
+    let (code, stdout, stderr) = kedsweep(&["plan", "studies/paper.toml", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let json: serde_json::Value =
+        serde_json::from_str(&stdout).expect("stdout is exactly one JSON value");
+    assert_eq!(json["study"], "paper");
+    assert_eq!(json["count"], 18);
+    let cases = json["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 18);
+    let first = &cases[0];
+    assert_eq!(first["index"], 0);
+    assert_eq!(first["label"], "eq21-steel-d0.020-m36.64");
+    assert_eq!(first["case_id"].as_str().unwrap().len(), 16);
+    let p = &first["parameters"];
+    assert_eq!(p["trajectory"], "eq21");
+    assert_eq!(p["material"], "steel");
+    assert_eq!(p["diameter"], 0.02);
+    assert_eq!(p["platform_mass"], 36.64);
+    assert_eq!(p["material.youngs_modulus"], 2.1e11);
+    assert_eq!(p["simulation.dt"], 1e-4);
+    assert_eq!(p["simulation.initial"], "rest");
+    assert_eq!(p["mechanism.cylinder_elements"], 3);
+    assert!(stderr.is_empty(), "{stderr}");
+}
+
+#[test]
+fn plan_prints_a_table_with_the_count_and_the_varied_parameters() {
+    let (code, stdout, _) = kedsweep(&["plan", "studies/paper.toml"]);
+    assert_eq!(code, 0);
+    let mut lines = stdout.lines();
+    assert_eq!(
+        lines.next(),
+        Some("study \"paper\" (model 4-ups-upu): 18 cases")
+    );
+    let header: Vec<&str> = lines.next().unwrap().split_whitespace().collect();
+    assert_eq!(
+        header,
+        [
+            "index",
+            "case_id",
+            "label",
+            "trajectory",
+            "material",
+            "diameter",
+            "platform_mass"
+        ]
+    );
+    assert_eq!(lines.count(), 18);
+}
+
+#[test]
+fn bad_input_exits_2_with_the_message_on_stderr() {
+    let (code, stdout, stderr) = kedsweep(&["plan", "studies/no-such-study.toml"]);
+    assert_eq!(code, 2);
+    assert!(stdout.is_empty());
+    assert!(
+        stderr.starts_with("error: cannot read study file studies/no-such-study.toml:"),
+        "{stderr}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "name = \"x\"\n[[grid]]\ndiameter = [0.02, -0.01]\n").unwrap();
+    let before = std::fs::read(&bad).unwrap();
+    let (code, stdout, stderr) = kedsweep(&["plan", bad.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 2);
+    assert!(stdout.is_empty(), "no JSON on failure");
+    assert!(
+        stderr.contains("bad.toml:3:19: grid[0].diameter[1]: -0.01 is not a valid `diameter`"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read(&bad).unwrap(),
+        before,
+        "the study file is untouched"
+    );
+    let (code, _, stderr) = kedsweep(&["plan"]);
+    assert_eq!(code, 2, "clap usage errors are bad input too: {stderr}");
+}
