@@ -14,3 +14,4 @@ pub mod mechanism;
 pub mod plan;
 pub mod rng;
 pub mod study;
+pub mod vec3;

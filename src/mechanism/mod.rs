@@ -1,4 +1,7 @@
-//! The mechanism's rigid motion: trajectory expressions with exact derivatives.
+//! The mechanism's rigid motion: geometry, trajectory expressions with exact
+//! derivatives, and the inverse kinematics of every pose.
 
 pub mod expression;
+pub mod geometry;
+pub mod kinematics;
 pub mod trajectory;

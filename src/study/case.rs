@@ -2,7 +2,7 @@
 //! (a hash of the physics it simulates, independent of how the study was written) and
 //! its human label.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::sync::Arc;
 
 use super::error::StudyError;
@@ -12,6 +12,8 @@ use super::presets::Material;
 use super::registry::{self, PARAMS};
 use super::source::{KeyPath, SourceMap};
 use super::value::Value;
+use crate::mechanism::geometry::Geometry;
+use crate::mechanism::kinematics::stroke_violation;
 use crate::mechanism::trajectory::Trajectory;
 
 /// One case of a study, ready to simulate.
@@ -70,6 +72,8 @@ pub(super) struct Context<'a> {
     /// Fingerprints of the trajectories checked at every step time, by
     /// (trajectory, dt bits, duration bits).
     pub motions: HashMap<(String, u64, u64), String>,
+    /// (motion fingerprint, geometry) pairs whose limb strokes were checked.
+    pub strokes: HashSet<(String, String)>,
 }
 
 fn assigned(param: usize, assignments: &[Assignment]) -> Option<KeyPath> {
@@ -277,6 +281,21 @@ fn resolve_mechanism(
             fingerprint
         }
     };
+    let geometry = Geometry::new(m);
+    let stroke_key = (motion.clone(), format!("{geometry:?}"));
+    if !ctx.strokes.contains(&stroke_key) {
+        let times = (0..=sim.steps()).map(|n| n as f64 * sim.dt);
+        if let Some(v) = stroke_violation(&geometry, &trajectory, times) {
+            let (lo, hi) = (round_12(v.allowed.0), round_12(v.allowed.1));
+            return Err(StudyError::at(source, &origin(param_index("trajectory"), assignments), format!(
+                "trajectory \"{}\" leaves the limb stroke: limb {} is {} m long at t = {} s",
+                m.trajectory, v.limb, round_12(v.length), round_12(v.time)
+            )).valid(format!(
+                "a trajectory whose limb lengths stay within max(l_p, l_c) = {lo} m ≤ l ≤ l_c + l_p = {hi} m at every step time"
+            )));
+        }
+        ctx.strokes.insert(stroke_key);
+    }
     Ok((material, trajectory, motion))
 }
 

@@ -124,6 +124,7 @@ impl Study {
             materials: &materials,
             trajectories: &trajectories,
             motions: Default::default(),
+            strokes: Default::default(),
         };
         let mut seen = HashSet::new();
         let mut cases = Vec::new();
