@@ -10,7 +10,9 @@
 //! `docs/MODEL.md` is the model; `README.md` the user's guide.
 
 pub mod cli;
+pub mod fem;
 pub mod mechanism;
+pub mod modes;
 pub mod plan;
 pub mod rng;
 pub mod study;

@@ -1,5 +1,6 @@
 //! Small fixed-size vector and matrix helpers for the rigid kinematics and the 3×3
 //! frames (column vectors as `[f64; 3]`, matrices row-major as `[[f64; 3]; 3]`).
+#![allow(clippy::needless_range_loop)]
 
 pub type V3 = [f64; 3];
 pub type M3 = [[f64; 3]; 3];

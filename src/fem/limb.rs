@@ -1,0 +1,259 @@
+//! One limb frozen at the start of a time unit (MODEL.md §3, §5, §8): its mesh (node
+//! positions along the limb, element lengths and sections), its frame, and for every
+//! element the map `A = Λ R_i` from the system DOFs it touches to its local DOFs.
+
+use super::dofs::{DofLayout, NodeDofs};
+use super::element::{BeamElement, ElementMatrices, Mat12, Section};
+use crate::mechanism::kinematics::LimbMotion;
+use crate::study::presets::Material;
+use crate::vec3::{V3, cross};
+
+/// Most system DOFs one element depends on: 6 + 6 at two interior nodes, or 6 own + 3
+/// rotations + 6 platform at the platform end.
+pub const MAX_ELEMENT_COLS: usize = 18;
+
+/// Which part of the limb an element is made of; it decides its rigid acceleration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    Cylinder,
+    Piston,
+}
+
+/// `δ_local = A q[cols]` for one element.
+#[derive(Debug, Clone)]
+pub struct ElementMap {
+    pub cols: [usize; MAX_ELEMENT_COLS],
+    pub n: usize,
+    pub a: [[f64; MAX_ELEMENT_COLS]; 12],
+}
+
+impl ElementMap {
+    /// The element's local displacement from the system vector.
+    pub fn local(&self, q: &[f64]) -> [f64; 12] {
+        std::array::from_fn(|r| (0..self.n).map(|c| self.a[r][c] * q[self.cols[c]]).sum())
+    }
+
+    /// `out[cols] += Aᵀ f`.
+    pub fn scatter_force(&self, f: &[f64; 12], out: &mut [f64]) {
+        for c in 0..self.n {
+            out[self.cols[c]] += (0..12).map(|r| self.a[r][c] * f[r]).sum::<f64>();
+        }
+    }
+
+    /// `sink[cols, cols] += Aᵀ K A`.
+    pub fn scatter_matrix(&self, k: &Mat12, sink: &mut impl Accumulate) {
+        let n = self.n;
+        let mut ka = [[0.0; MAX_ELEMENT_COLS]; 12];
+        for (i, row) in ka.iter_mut().enumerate() {
+            for c in 0..n {
+                row[c] = (0..12).map(|j| k[i][j] * self.a[j][c]).sum();
+            }
+        }
+        for a in 0..n {
+            for b in 0..n {
+                let v: f64 = (0..12).map(|i| self.a[i][a] * ka[i][b]).sum();
+                if v != 0.0 {
+                    sink.add(self.cols[a], self.cols[b], v);
+                }
+            }
+        }
+    }
+}
+
+/// Something a matrix can be assembled into (dense, triplets, sparse values).
+pub trait Accumulate {
+    fn add(&mut self, row: usize, col: usize, value: f64);
+}
+
+impl Accumulate for faer::Mat<f64> {
+    fn add(&mut self, row: usize, col: usize, value: f64) {
+        self[(row, col)] += value;
+    }
+}
+
+/// One element of a frozen limb.
+#[derive(Debug, Clone)]
+pub struct FrozenElement {
+    pub part: Part,
+    /// Distances of its two nodes from the base joint, m.
+    pub node_positions: [f64; 2],
+    pub matrices: ElementMatrices,
+    pub mass: Mat12,
+    pub map: ElementMap,
+}
+
+/// A limb frozen at a time unit's start.
+#[derive(Debug, Clone)]
+pub struct FrozenLimb {
+    /// Limb frame T_i (x_i, y_i, z_i in {A}).
+    pub frame: [V3; 3],
+    pub elements: Vec<FrozenElement>,
+    /// The hidden piston's lumped mass ρ A_p h_i, kg, at node n_c.
+    pub hidden_mass: f64,
+    /// Its three translational system DOFs.
+    pub hidden_dofs: [usize; 3],
+    /// Its distance from the base joint, l_c, m.
+    pub hidden_position: f64,
+}
+
+/// The global DOFs (u, θ in {A}) of one node as `r · q[cols]`.
+struct NodeMap {
+    cols: [usize; 9],
+    n: usize,
+    r: [[f64; 9]; 6],
+}
+
+fn node_map(layout: &DofLayout, limb: usize, node: usize, frame: &[V3; 3], offset: V3) -> NodeMap {
+    let own = layout.limbs[limb].node_start[node];
+    let mut m = NodeMap {
+        cols: [0; 9],
+        n: 0,
+        r: [[0.0; 9]; 6],
+    };
+    let mut push = |m: &mut NodeMap, col: usize, column: [f64; 6]| {
+        m.cols[m.n] = col;
+        for (row, v) in column.iter().enumerate() {
+            m.r[row][m.n] = *v;
+        }
+        m.n += 1;
+    };
+    let [x, y, z] = *frame;
+    let rotation = |v: V3| [0.0, 0.0, 0.0, v[0], v[1], v[2]];
+    let unit = |k: usize| std::array::from_fn::<f64, 6, _>(|i| if i == k { 1.0 } else { 0.0 });
+    let platform = layout.platform().start;
+    let platform_translation =
+        |m: &mut NodeMap, push: &mut dyn FnMut(&mut NodeMap, usize, [f64; 6])| {
+            // u = u_0 + θ_0 × s = u_0 − [s]× θ_0 (Eq. 15).
+            for k in 0..3 {
+                push(m, platform + k, unit(k));
+            }
+            for k in 0..3 {
+                let e = std::array::from_fn(|i| if i == k { 1.0 } else { 0.0 });
+                let c = cross(e, offset);
+                push(m, platform + 3 + k, [c[0], c[1], c[2], 0.0, 0.0, 0.0]);
+            }
+        };
+    match layout.limbs[limb].nodes[node] {
+        NodeDofs::BaseJoint => {
+            push(&mut m, own, rotation(y));
+            push(&mut m, own + 1, rotation(z));
+        }
+        NodeDofs::Free => {
+            for k in 0..6 {
+                push(&mut m, own + k, unit(k));
+            }
+        }
+        NodeDofs::Spherical => {
+            for k in 0..3 {
+                push(&mut m, own + k, unit(3 + k));
+            }
+            platform_translation(&mut m, &mut push);
+        }
+        NodeDofs::PlatformHooke => {
+            push(&mut m, own, rotation(y));
+            push(&mut m, own + 1, rotation(z));
+            platform_translation(&mut m, &mut push);
+            // Torsion follows the platform: θ += (x·θ_0) x.
+            for k in 0..3 {
+                let col = m.cols[..m.n]
+                    .iter()
+                    .position(|&c| c == platform + 3 + k)
+                    .unwrap_or(0);
+                for i in 0..3 {
+                    m.r[3 + i][col] += x[i] * x[k];
+                }
+            }
+        }
+    }
+    m
+}
+
+/// The element map A = Λ [R_k; R_k+1] of the element between nodes k and k + 1.
+fn element_map(first: &NodeMap, second: &NodeMap, frame: &[V3; 3]) -> ElementMap {
+    let mut map = ElementMap {
+        cols: [0; MAX_ELEMENT_COLS],
+        n: 0,
+        a: [[0.0; MAX_ELEMENT_COLS]; 12],
+    };
+    for (node, nm) in [first, second].into_iter().enumerate() {
+        for c in 0..nm.n {
+            let col = map.n;
+            map.cols[col] = nm.cols[c];
+            map.n += 1;
+            for block in 0..2 {
+                for r in 0..3 {
+                    // Local component r of the block: frame[r] · global block.
+                    map.a[6 * node + 3 * block + r][col] =
+                        (0..3).map(|m| frame[r][m] * nm.r[3 * block + m][c]).sum();
+                }
+            }
+        }
+    }
+    map
+}
+
+/// The limb's section and material for its two parts.
+#[derive(Debug, Clone, Copy)]
+pub struct LimbSections {
+    pub material: Material,
+    pub cylinder: Section,
+    pub piston: Section,
+    pub cylinder_length: f64,
+    pub piston_length: f64,
+}
+
+/// Freezes limb `limb` at the configuration `motion` (MODEL.md §3 mesh, §5 maps).
+pub fn freeze(
+    layout: &DofLayout,
+    limb: usize,
+    motion: &LimbMotion,
+    sections: &LimbSections,
+) -> FrozenLimb {
+    let (n_c, n_p) = (layout.cylinder_elements, layout.piston_elements);
+    let l_c = sections.cylinder_length;
+    let exposed = motion.length - l_c;
+    let position = |k: usize| {
+        if k <= n_c {
+            l_c * k as f64 / n_c as f64
+        } else {
+            l_c + exposed * (k - n_c) as f64 / n_p as f64
+        }
+    };
+    let frame = motion.frame;
+    let maps: Vec<NodeMap> = (0..=n_c + n_p)
+        .map(|k| node_map(layout, limb, k, &frame, motion.joint_offset))
+        .collect();
+    let m = &sections.material;
+    let elements = (0..n_c + n_p)
+        .map(|k| {
+            let (part, section) = if k < n_c {
+                (Part::Cylinder, sections.cylinder)
+            } else {
+                (Part::Piston, sections.piston)
+            };
+            let element = BeamElement {
+                length: position(k + 1) - position(k),
+                youngs_modulus: m.youngs_modulus,
+                shear_modulus: m.shear_modulus,
+                density: m.density,
+                section,
+            };
+            FrozenElement {
+                part,
+                node_positions: [position(k), position(k + 1)],
+                matrices: ElementMatrices::new(element),
+                mass: element.mass(),
+                map: element_map(&maps[k], &maps[k + 1], &frame),
+            }
+        })
+        .collect();
+    let hidden = sections.piston_length - exposed;
+    let start = layout.limbs[limb].node_start[n_c];
+    FrozenLimb {
+        frame,
+        elements,
+        hidden_mass: m.density * sections.piston.area * hidden,
+        hidden_dofs: [start, start + 1, start + 2],
+        hidden_position: l_c,
+    }
+}

@@ -1,0 +1,13 @@
+//! The finite-element model: the beam element, the DOF layout, frozen limbs with their
+//! transfer maps, and the assembled mechanism model.
+//!
+//! Index loops mirror the formulas of MODEL.md, so `needless_range_loop` is allowed here.
+#![allow(clippy::needless_range_loop)]
+
+pub mod damping;
+pub mod dofs;
+pub mod element;
+pub mod limb;
+pub mod modal;
+pub mod model;
+pub mod statics;

@@ -1,0 +1,112 @@
+//! Modal analysis at a frozen configuration: the generalised symmetric eigenproblem
+//! K φ = ω² M φ (K = K_L, or K_T at the static preload), solved as the standard problem
+//! of L⁻¹ K L⁻ᵀ with M = L Lᵀ, and each mode's energy split: the fractions of its strain
+//! energy (in K_L) stored in axial, bending and torsion deformation of the limbs, and the
+//! fraction of its kinetic energy carried by the platform.
+
+use faer::{Mat, Side};
+
+use super::model::{Frozen, MechanismModel};
+
+/// One natural mode.
+#[derive(Debug, Clone)]
+pub struct Mode {
+    /// f = ω/2π, Hz; negative when ω² < 0 (an unstable direction, e.g. buckling).
+    pub frequency_hz: f64,
+    /// Mass-normalised shape (φᵀ M φ = 1).
+    pub shape: Vec<f64>,
+    /// Strain-energy fractions (sum 1).
+    pub axial: f64,
+    pub bending: f64,
+    pub torsion: f64,
+    /// Kinetic-energy fraction of the platform's six DOFs.
+    pub platform: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModalError {
+    #[error("the mass matrix is not positive definite")]
+    MassNotPositiveDefinite,
+    #[error("the eigenvalue solver failed: {0}")]
+    Eigen(String),
+}
+
+/// Dense M and K_L of a frozen configuration.
+pub fn dense_mass_stiffness(model: &MechanismModel, frozen: &Frozen) -> (Mat<f64>, Mat<f64>) {
+    let n = model.n_dof();
+    let mut m = Mat::<f64>::zeros(n, n);
+    let mut k = Mat::<f64>::zeros(n, n);
+    model.mass(frozen, &mut m);
+    model.linear_stiffness(frozen, &mut k);
+    (m, k)
+}
+
+/// The lowest `count` modes of (K, M), with K = K_L or the given stiffness.
+pub fn modes(
+    model: &MechanismModel,
+    frozen: &Frozen,
+    stiffness: Option<&Mat<f64>>,
+    count: usize,
+) -> Result<Vec<Mode>, ModalError> {
+    let (m, k_linear) = dense_mass_stiffness(model, frozen);
+    let k = stiffness.unwrap_or(&k_linear);
+    let n = model.n_dof();
+    let llt = m
+        .llt(Side::Lower)
+        .map_err(|_| ModalError::MassNotPositiveDefinite)?;
+    let l = llt.L();
+    // C = L⁻¹ K L⁻ᵀ.
+    let mut x = k.clone();
+    l.solve_lower_triangular_in_place(x.as_mut());
+    let mut c = x.transpose().to_owned();
+    l.solve_lower_triangular_in_place(c.as_mut());
+    let c = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+    let eigen = c
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| ModalError::Eigen(format!("{e:?}")))?;
+    let values = eigen.S().column_vector();
+    let mut shapes = eigen.U().to_owned();
+    l.transpose()
+        .solve_upper_triangular_in_place(shapes.as_mut());
+    let platform = model.layout.platform();
+    Ok((0..count.min(n))
+        .map(|i| {
+            let lambda = values[i];
+            let shape: Vec<f64> = (0..n).map(|r| shapes[(r, i)]).collect();
+            let [axial, bending, torsion] = strain_energy_split(frozen, &shape);
+            let p = &shape[platform.clone()];
+            let platform_kinetic: f64 = (0..6)
+                .map(|a| {
+                    (0..6)
+                        .map(|b| p[a] * m[(platform.start + a, platform.start + b)] * p[b])
+                        .sum::<f64>()
+                })
+                .sum();
+            Mode {
+                frequency_hz: lambda.signum() * lambda.abs().sqrt() / (2.0 * std::f64::consts::PI),
+                shape,
+                axial,
+                bending,
+                torsion,
+                platform: platform_kinetic,
+            }
+        })
+        .collect())
+}
+
+/// Fractions of ½φᵀK_Lφ in the elements' axial, bending and torsion parts.
+pub fn strain_energy_split(frozen: &Frozen, shape: &[f64]) -> [f64; 3] {
+    let mut parts = [0.0; 3];
+    for e in frozen.elements() {
+        let delta = e.map.local(shape);
+        for (part, k) in parts.iter_mut().zip(e.matrices.element.stiffness_parts()) {
+            *part += 0.5 * super::element::dot(&delta, &super::element::mat_vec(&k, &delta));
+        }
+    }
+    let total: f64 = parts.iter().sum();
+    if total > 0.0 {
+        parts.map(|p| p / total)
+    } else {
+        [0.0; 3]
+    }
+}

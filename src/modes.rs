@@ -1,0 +1,136 @@
+//! `kedsweep modes`: natural frequencies and energy splits of one case at one time, as a
+//! table or one JSON object.
+
+use std::fmt::Write as _;
+
+use crate::fem::modal::{self, Mode};
+use crate::fem::model::MechanismModel;
+use crate::fem::statics;
+use crate::study::{Case, Study};
+
+/// What `modes` computed for one case.
+pub struct ModesReport {
+    pub case_id: String,
+    pub label: String,
+    pub time_s: f64,
+    pub n_dof: usize,
+    pub preloaded: bool,
+    pub modes: Vec<Mode>,
+}
+
+/// Picks a case by index or by case id.
+pub fn select<'a>(study: &'a Study, which: Option<&str>) -> Result<&'a Case, String> {
+    let Some(which) = which else {
+        return study
+            .cases
+            .first()
+            .ok_or_else(|| "the study has no cases".to_string());
+    };
+    if let Some(case) = study.cases.iter().find(|c| c.case_id == which) {
+        return Ok(case);
+    }
+    match which.parse::<usize>() {
+        Ok(i) if i < study.cases.len() => Ok(&study.cases[i]),
+        Ok(i) => Err(format!(
+            "--case {i}: the study has {} cases (indices 0 to {})",
+            study.cases.len(),
+            study.cases.len() - 1
+        )),
+        Err(_) => Err(format!(
+            "--case {which}: no case has this id; give an index 0 to {} or a case_id from `kedsweep plan`",
+            study.cases.len() - 1
+        )),
+    }
+}
+
+/// Modes of `case` at time `t`, with K_L or, `preloaded`, K_T at the static deflection.
+pub fn compute(case: &Case, t: f64, count: usize, preloaded: bool) -> Result<ModesReport, String> {
+    let model = MechanismModel::new(case)
+        .map_err(|e| format!("{e}: modes are computed for the mechanism"))?;
+    let (lo, hi) = model.geometry.stroke();
+    let pose = model.pose(t);
+    if let Some((i, l)) = pose
+        .limbs
+        .iter()
+        .enumerate()
+        .find(|(_, l)| !(l.length >= lo && l.length <= hi))
+    {
+        return Err(format!(
+            "--time {t}: limb {} is {:.6} m long, outside the stroke {lo} m ≤ l ≤ {hi} m",
+            i + 1,
+            l.length
+        ));
+    }
+    let frozen = model.freeze(&pose);
+    let stiffness = if preloaded {
+        let q = statics::static_deflection(&model, &frozen, &pose)
+            .map_err(|e| format!("static preload: {e}"))?;
+        Some(statics::dense_tangent(&model, &frozen, &q))
+    } else {
+        None
+    };
+    let modes =
+        modal::modes(&model, &frozen, stiffness.as_ref(), count).map_err(|e| e.to_string())?;
+    Ok(ModesReport {
+        case_id: case.case_id.clone(),
+        label: case.label.clone(),
+        time_s: t,
+        n_dof: model.n_dof(),
+        preloaded,
+        modes,
+    })
+}
+
+/// `{ "case_id", "label", "time_s", "n_dof", "preloaded", "modes": [{ "index",
+/// "frequency_hz", "axial", "bending", "torsion", "platform" }] }`.
+pub fn to_json(report: &ModesReport) -> serde_json::Value {
+    let modes: Vec<serde_json::Value> = report
+        .modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            serde_json::json!({
+                "index": i + 1,
+                "frequency_hz": m.frequency_hz,
+                "axial": m.axial,
+                "bending": m.bending,
+                "torsion": m.torsion,
+                "platform": m.platform,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "case_id": report.case_id,
+        "label": report.label,
+        "time_s": report.time_s,
+        "n_dof": report.n_dof,
+        "preloaded": report.preloaded,
+        "modes": modes,
+    })
+}
+
+pub fn to_text(report: &ModesReport) -> String {
+    let mut out = format!(
+        "case {} ({}) at t = {} s{}: {} DOF\n",
+        report.label,
+        report.case_id,
+        report.time_s,
+        if report.preloaded { ", preloaded" } else { "" },
+        report.n_dof
+    );
+    out.push_str("mode  frequency_hz   axial  bending  torsion  platform\n");
+    for (i, m) in report.modes.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "{:>4}  {:>12.4}  {:>6.3}  {:>7.3}  {:>7.3}  {:>8.3}",
+            i + 1,
+            m.frequency_hz,
+            m.axial,
+            m.bending,
+            m.torsion,
+            m.platform
+        );
+    }
+    out.push_str("axial/bending/torsion: fractions of the mode's strain energy; platform: fraction of its kinetic energy\n");
+    out
+}
