@@ -37,6 +37,9 @@ fn plan_json_is_one_object_with_every_case_and_its_parameters() {
     assert_eq!(p["simulation.dt"], 1e-4);
     assert_eq!(p["simulation.initial"], "rest");
     assert_eq!(p["mechanism.cylinder_elements"], 3);
+    // At the paper's mass the scaled inertia is the paper's I_B exactly.
+    assert_eq!(p["mechanism.platform_inertia"][0], 0.948);
+    assert_eq!(p["mechanism.platform_inertia"][4], 0.66424);
     assert!(stderr.is_empty(), "{stderr}");
 }
 

@@ -40,7 +40,8 @@ impl ElementMap {
         }
     }
 
-    /// `sink[cols, cols] += Aᵀ K A`.
+    /// `sink[cols, cols] += Aᵀ K A` for a symmetric K: each pair (a, b) is computed once
+    /// and written to both triangles, so the result is exactly symmetric.
     pub fn scatter_matrix(&self, k: &Mat12, sink: &mut impl Accumulate) {
         let n = self.n;
         let mut ka = [[0.0; MAX_ELEMENT_COLS]; 12];
@@ -50,10 +51,13 @@ impl ElementMap {
             }
         }
         for a in 0..n {
-            for b in 0..n {
+            for b in a..n {
                 let v: f64 = (0..12).map(|i| self.a[i][a] * ka[i][b]).sum();
                 if v != 0.0 {
                     sink.add(self.cols[a], self.cols[b], v);
+                    if a != b {
+                        sink.add(self.cols[b], self.cols[a], v);
+                    }
                 }
             }
         }

@@ -1,6 +1,12 @@
 //! Modal analysis at a frozen configuration: the generalised symmetric eigenproblem
-//! K φ = ω² M φ (K = K_L, or K_T at the static preload), solved as the standard problem
-//! of L⁻¹ K L⁻ᵀ with M = L Lᵀ, and each mode's energy split: the fractions of its strain
+//! K φ = ω² M φ (K = K_L, or K_T at the static preload), and each mode's energy split.
+//!
+//! When K is positive definite the problem is solved as M φ = μ K φ, μ = 1/ω², through
+//! the standard problem of L⁻¹ M L⁻ᵀ with K = L Lᵀ: the largest μ — the lowest modes,
+//! the ones wanted — then carry a round-off relative to themselves, however stiff or
+//! light the rest of the structure (near-massless limbs put ω²_max at 1e20 and wipe out
+//! the lowest modes of the M-factored form). Otherwise (a preload past buckling) it falls
+//! back to L⁻¹ K L⁻ᵀ with M = L Lᵀ, which gives the negative ω² too. The split: the fractions of its strain
 //! energy (in K_L) stored in axial, bending and torsion deformation of the limbs, and the
 //! fraction of its kinetic energy carried by the platform.
 
@@ -41,6 +47,30 @@ pub fn dense_mass_stiffness(model: &MechanismModel, frozen: &Frozen) -> (Mat<f64
     (m, k)
 }
 
+/// Eigenpairs (λ ascending, columns of shapes) of `a x = λ b x` with `b = L Lᵀ`:
+/// λ from L⁻¹ a L⁻ᵀ, shapes x = L⁻ᵀ y (so xᵀ b x = 1).
+fn generalised(a: &Mat<f64>, b: &Mat<f64>) -> Option<Result<(Vec<f64>, Mat<f64>), ModalError>> {
+    let n = a.nrows();
+    let llt = b.llt(Side::Lower).ok()?;
+    let l = llt.L();
+    let mut x = a.clone();
+    l.solve_lower_triangular_in_place(x.as_mut());
+    let mut c = x.transpose().to_owned();
+    l.solve_lower_triangular_in_place(c.as_mut());
+    let c = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+    Some(
+        c.self_adjoint_eigen(Side::Lower)
+            .map_err(|e| ModalError::Eigen(format!("{e:?}")))
+            .map(|eigen| {
+                let values = eigen.S().column_vector().iter().copied().collect();
+                let mut shapes = eigen.U().to_owned();
+                l.transpose()
+                    .solve_upper_triangular_in_place(shapes.as_mut());
+                (values, shapes)
+            }),
+    )
+}
+
 /// The lowest `count` modes of (K, M), with K = K_L or the given stiffness.
 pub fn modes(
     model: &MechanismModel,
@@ -51,28 +81,33 @@ pub fn modes(
     let (m, k_linear) = dense_mass_stiffness(model, frozen);
     let k = stiffness.unwrap_or(&k_linear);
     let n = model.n_dof();
-    let llt = m
-        .llt(Side::Lower)
-        .map_err(|_| ModalError::MassNotPositiveDefinite)?;
-    let l = llt.L();
-    // C = L⁻¹ K L⁻ᵀ.
-    let mut x = k.clone();
-    l.solve_lower_triangular_in_place(x.as_mut());
-    let mut c = x.transpose().to_owned();
-    l.solve_lower_triangular_in_place(c.as_mut());
-    let c = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
-    let eigen = c
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| ModalError::Eigen(format!("{e:?}")))?;
-    let values = eigen.S().column_vector();
-    let mut shapes = eigen.U().to_owned();
-    l.transpose()
-        .solve_upper_triangular_in_place(shapes.as_mut());
+    // (ω², mass-normalised shape), ascending in ω².
+    let pairs: Vec<(f64, Vec<f64>)> = match generalised(&m, k) {
+        Some(result) => {
+            // M x = μ K x, xᵀ K x = 1: ω² = 1/μ, and x/√μ is mass-normalised.
+            let (mu, x) = result?;
+            (0..n)
+                .rev()
+                .map(|i| {
+                    (
+                        1.0 / mu[i],
+                        (0..n).map(|r| x[(r, i)] / mu[i].sqrt()).collect(),
+                    )
+                })
+                .collect()
+        }
+        None => {
+            let (lambda, x) = generalised(k, &m).ok_or(ModalError::MassNotPositiveDefinite)??;
+            (0..n)
+                .map(|i| (lambda[i], (0..n).map(|r| x[(r, i)]).collect()))
+                .collect()
+        }
+    };
     let platform = model.layout.platform();
-    Ok((0..count.min(n))
-        .map(|i| {
-            let lambda = values[i];
-            let shape: Vec<f64> = (0..n).map(|r| shapes[(r, i)]).collect();
+    Ok(pairs
+        .into_iter()
+        .take(count)
+        .map(|(lambda, shape)| {
             let [axial, bending, torsion] = strain_energy_split(frozen, &shape);
             let p = &shape[platform.clone()];
             let platform_kinetic: f64 = (0..6)

@@ -87,10 +87,13 @@ impl MechanismModel {
         let limbs =
             std::array::from_fn(|i| limb::freeze(&self.layout, i, &pose.limbs[i], &self.sections));
         let r = &pose.platform.rotation;
-        let inertia = vec3::mat_mul(
+        let rotated = vec3::mat_mul(
             &vec3::mat_mul(r, &self.platform_inertia_body),
             &vec3::transpose(r),
         );
+        // Exactly symmetric, as I_A is (the products round the two triangles apart).
+        let inertia =
+            std::array::from_fn(|i| std::array::from_fn(|j| 0.5 * (rotated[i][j] + rotated[j][i])));
         Frozen {
             time: pose.time,
             limbs,

@@ -1,0 +1,350 @@
+//! The assembled 4-UPS-UPU model (MODEL.md §5, §6, §11): structure, limb masses,
+//! system-level internal force and tangent, force balance of the loads, positive
+//! definiteness along the paper trajectories, and the rigid-platform limit.
+
+use std::path::Path;
+
+use faer::{Mat, Side};
+use kedsweep::fem::limb::Part;
+use kedsweep::fem::modal;
+use kedsweep::fem::model::{Frozen, MechanismModel};
+use kedsweep::fem::statics;
+use kedsweep::rng::SplitMix64;
+use kedsweep::study::{Case, LoadOptions, Study};
+use kedsweep::vec3::{self, V3};
+
+fn case(extra: &str) -> Case {
+    let text = format!("name = \"t\"\n{extra}");
+    let study = Study::from_text(Path::new("t.toml"), text, &LoadOptions::default()).unwrap();
+    study.cases[0].clone()
+}
+
+fn dense(model: &MechanismModel, frozen: &Frozen) -> (Mat<f64>, Mat<f64>) {
+    modal::dense_mass_stiffness(model, frozen)
+}
+
+#[test]
+fn matrices_are_symmetric_block_arrow_with_banded_limb_blocks() {
+    let model = MechanismModel::new(&case("")).unwrap();
+    let frozen = model.freeze(&model.pose(0.3));
+    let (m, k) = dense(&model, &frozen);
+    let layout = &model.layout;
+    let limb_of = |d: usize| (0..5).find(|&i| layout.limb(i).contains(&d));
+    for a in [&m, &k] {
+        for i in 0..180 {
+            for j in 0..180 {
+                assert_eq!(a[(i, j)], a[(j, i)], "symmetric at ({i}, {j})");
+                if a[(i, j)] == 0.0 {
+                    continue;
+                }
+                match (limb_of(i), limb_of(j)) {
+                    (Some(li), Some(lj)) => {
+                        assert_eq!(li, lj, "limbs couple only through the platform: ({i}, {j})");
+                        assert!(
+                            i.abs_diff(j) <= 11,
+                            "half-bandwidth ≤ 11 in limb {li}: ({i}, {j})"
+                        );
+                    }
+                    _ => {} // platform rows and columns
+                }
+            }
+        }
+    }
+    assert!(m.llt(Side::Lower).is_ok(), "M positive definite");
+}
+
+#[test]
+fn each_limb_carries_rho_a_times_cylinder_plus_piston_length() {
+    for diameters in ["", "[mechanism]\npiston_diameter = 0.015\n"] {
+        let c = case(diameters);
+        let model = MechanismModel::new(&c).unwrap();
+        let frozen = model.freeze(&model.pose(0.7));
+        let s = &model.sections;
+        let rho = s.material.density;
+        let expected =
+            rho * (s.cylinder.area * s.cylinder_length + s.piston.area * s.piston_length);
+        for limb in &frozen.limbs {
+            // Mass carried by a unit translation along the limb axis (local u at both nodes).
+            let elements: f64 = limb
+                .elements
+                .iter()
+                .map(|e| e.mass[0][0] + 2.0 * e.mass[0][6] + e.mass[6][6])
+                .sum();
+            let total = elements + limb.hidden_mass;
+            assert!(
+                (total / expected - 1.0).abs() < 1e-14,
+                "{total} vs {expected} kg"
+            );
+        }
+    }
+}
+
+fn total_energy(model: &MechanismModel, frozen: &Frozen, q: &[f64]) -> f64 {
+    frozen
+        .elements()
+        .map(|e| {
+            e.matrices
+                .element
+                .strain_energy(&e.map.local(q), model.nonlinear)
+        })
+        .sum()
+}
+
+#[test]
+fn system_internal_force_and_tangent_match_finite_differences() {
+    for nonlinear in [true, false] {
+        let c = case(&format!("[simulation]\nnonlinear = {nonlinear}\n"));
+        let model = MechanismModel::new(&c).unwrap();
+        let frozen = model.freeze(&model.pose(0.4));
+        let n = model.n_dof();
+        let mut rng = SplitMix64::new(5);
+        let q: Vec<f64> = (0..n)
+            .map(|_| 2e-3 * (2.0 * rng.next_f64() - 1.0))
+            .collect();
+        let mut f = vec![0.0; n];
+        model.internal_force(&frozen, &q, &mut f);
+        let kt = statics::dense_tangent(&model, &frozen, &q);
+        let f_scale = f.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let mut k_scale = 0.0f64;
+        for i in 0..n {
+            for j in 0..n {
+                k_scale = k_scale.max(kt[(i, j)].abs());
+            }
+        }
+        // Central differences with h = 1e−9 m: truncation and round-off ≈ 1e−8 relative.
+        let h = 1e-9;
+        let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+        for i in (0..n).step_by(7).chain([n - 6, n - 4, n - 1]) {
+            let (mut plus, mut minus) = (q.clone(), q.clone());
+            plus[i] += h;
+            minus[i] -= h;
+            let fd = (total_energy(&model, &frozen, &plus) - total_energy(&model, &frozen, &minus))
+                / (2.0 * h);
+            assert!(
+                (f[i] - fd).abs() <= 1e-6 * f_scale,
+                "nonlinear {nonlinear}: f[{i}] {} vs {fd}",
+                f[i]
+            );
+            model.internal_force(&frozen, &plus, &mut fp);
+            model.internal_force(&frozen, &minus, &mut fm);
+            for j in 0..n {
+                let fd = (fp[j] - fm[j]) / (2.0 * h);
+                assert!(
+                    (kt[(j, i)] - fd).abs() <= 1e-6 * k_scale,
+                    "K_T[{j}][{i}] {} vs {fd}",
+                    kt[(j, i)]
+                );
+            }
+        }
+    }
+}
+
+fn integral_of_linear(a0: V3, a1: V3, length: f64) -> V3 {
+    vec3::scale(0.5 * length, vec3::add(a0, a1))
+}
+
+#[test]
+fn base_reactions_balance_the_total_rigid_inertia_and_gravity_load() {
+    for (t, extra) in [
+        (0.0, ""),
+        (0.5, ""),
+        (
+            0.35,
+            "[mechanism]\ntrajectory = \"eq22\"\npiston_diameter = 0.016\n",
+        ),
+    ] {
+        let c = case(extra);
+        let model = MechanismModel::new(&c).unwrap();
+        let pose = model.pose(t);
+        let frozen = model.freeze(&pose);
+        let q = statics::static_deflection(&model, &frozen, &pose).unwrap();
+        let g = model.gravity;
+        let s = &model.sections;
+        let rho = s.material.density;
+        // Independent d'Alembert resultant: Σ m (g − a), integrated from the kinematics.
+        let pm = &pose.platform;
+        let mut expected = vec3::scale(model.platform_mass, vec3::sub(g, pm.acceleration));
+        let mut reactions = [0.0; 3];
+        for (limb, motion) in frozen.limbs.iter().zip(&pose.limbs) {
+            let l_c = s.cylinder_length;
+            let field = |s_: f64, piston: bool| {
+                vec3::sub(
+                    g,
+                    if piston {
+                        motion.piston_acceleration(s_)
+                    } else {
+                        motion.cylinder_acceleration(s_)
+                    },
+                )
+            };
+            let cyl = integral_of_linear(field(0.0, false), field(l_c, false), l_c);
+            let exposed = motion.length - l_c;
+            let pis = integral_of_linear(field(l_c, true), field(motion.length, true), exposed);
+            let hidden_mass = rho * s.piston.area * (s.piston_length - exposed);
+            expected = vec3::add(expected, vec3::scale(rho * s.cylinder.area, cyl));
+            expected = vec3::add(expected, vec3::scale(rho * s.piston.area, pis));
+            expected = vec3::add(expected, vec3::scale(hidden_mass, field(l_c, true)));
+            assert_eq!(limb.hidden_mass, hidden_mass);
+            // The reaction at the base joint: element 0's internal force there minus its load.
+            let e = &limb.elements[0];
+            assert_eq!(e.part, Part::Cylinder);
+            let (f, _) = e.matrices.internal_force(&e.map.local(&q), model.nonlinear);
+            let [x, y, z] = limb.frame;
+            let local = |v: V3| [vec3::dot(x, v), vec3::dot(y, v), vec3::dot(z, v)];
+            let mut w = [0.0; 12];
+            for (node, &sn) in e.node_positions.iter().enumerate() {
+                w[6 * node..6 * node + 3]
+                    .copy_from_slice(&local(vec3::sub(g, motion.cylinder_acceleration(sn))));
+                w[6 * node + 3..6 * node + 6]
+                    .copy_from_slice(&local(vec3::scale(-1.0, motion.angular_acceleration)));
+            }
+            let load = kedsweep::fem::element::mat_vec(&e.mass, &w);
+            for k in 0..3 {
+                let global = |v: &[f64; 12]| x[k] * v[0] + y[k] * v[1] + z[k] * v[2];
+                reactions[k] += global(&f) - global(&load);
+            }
+        }
+        let weight = vec3::norm(expected);
+        let balance = vec3::norm(vec3::add(reactions, expected));
+        // Consistent mass integrates the linear acceleration fields exactly: round-off only.
+        assert!(
+            balance <= 1e-9 * weight,
+            "t = {t}: reactions {reactions:?} vs load {expected:?}"
+        );
+    }
+}
+
+#[test]
+fn linear_stiffness_is_positive_definite_along_the_paper_trajectories() {
+    // Every step time (dt = 1e−4 s, 1 s) of eq21, eq22, eq23 at d = 20 mm; the lowest
+    // frequency every 50 steps. MODEL.md §1: the lowest mode is the platform twist at
+    // about 4.1–4.6 Hz along the paper trajectories; §11: f₁ ≥ 1 Hz.
+    for trajectory in ["eq21", "eq22", "eq23"] {
+        let model = MechanismModel::new(&case(&format!(
+            "[mechanism]\ntrajectory = \"{trajectory}\"\n"
+        )))
+        .unwrap();
+        let (mut f_min, mut f_max) = (f64::INFINITY, 0.0f64);
+        for step in 0..=10_000 {
+            let frozen = model.freeze(&model.pose(step as f64 * 1e-4));
+            let n = model.n_dof();
+            let mut k = Mat::<f64>::zeros(n, n);
+            model.linear_stiffness(&frozen, &mut k);
+            assert!(
+                k.llt(Side::Lower).is_ok(),
+                "{trajectory}: K_L not positive definite at step {step}"
+            );
+            if step % 50 == 0 {
+                let f1 = modal::modes(&model, &frozen, None, 1).unwrap()[0].frequency_hz;
+                f_min = f_min.min(f1);
+                f_max = f_max.max(f1);
+            }
+        }
+        println!("{trajectory}: f1 from {f_min:.3} to {f_max:.3} Hz");
+        assert!(
+            f_min >= 4.0 && f_max <= 4.7,
+            "{trajectory}: f1 {f_min:.3}–{f_max:.3} Hz"
+        );
+    }
+}
+
+#[test]
+fn stiff_massless_limbs_leave_a_rigid_platform_on_axial_springs() {
+    // Limb inertia → 0 (density 1e−6 of steel): the limbs' own modes go to infinity and
+    // the lowest six modes are the platform's rigid-body motion on the five limbs' axial
+    // springs plus the UPU limb's torsion (its two Hooke joints pass torsion; pinned–
+    // pinned limbs carry no transverse load). E alone scales every frequency alike, so
+    // it is the limb-to-platform inertia ratio that isolates this limit.
+    let c = case(
+        "[materials.light]\nyoungs_modulus = 2.1e11\nshear_modulus = 8.0e10\ndensity = 7.801e-3\n[mechanism]\nmaterial = \"light\"\n",
+    );
+    let model = MechanismModel::new(&c).unwrap();
+    let pose = model.pose(0.2);
+    let frozen = model.freeze(&pose);
+    let full: Vec<f64> = modal::modes(&model, &frozen, None, 6)
+        .unwrap()
+        .iter()
+        .map(|m| m.frequency_hz)
+        .collect();
+    // The small model: K0 = Σ k_i g_i g_iᵀ + k_t h hᵀ on the platform's 6 DOFs, with the
+    // line g_i = [e_i; s_i × e_i] and h = [0; e_1].
+    let s = &model.sections;
+    let (e_mod, g_mod) = (s.material.youngs_modulus, s.material.shear_modulus);
+    let mut k0 = Mat::<f64>::zeros(6, 6);
+    for (i, limb) in pose.limbs.iter().enumerate() {
+        let exposed = limb.length - s.cylinder_length;
+        let k_axial = 1.0
+            / (s.cylinder_length / (e_mod * s.cylinder.area) + exposed / (e_mod * s.piston.area));
+        let m = vec3::cross(limb.joint_offset, limb.axis);
+        let line = [limb.axis[0], limb.axis[1], limb.axis[2], m[0], m[1], m[2]];
+        for a in 0..6 {
+            for b in 0..6 {
+                k0[(a, b)] += k_axial * line[a] * line[b];
+            }
+        }
+        if i == 0 {
+            let k_t = 1.0
+                / (s.cylinder_length / (g_mod * s.cylinder.polar_moment)
+                    + exposed / (g_mod * s.piston.polar_moment));
+            for a in 0..3 {
+                for b in 0..3 {
+                    k0[(3 + a, 3 + b)] += k_t * limb.axis[a] * limb.axis[b];
+                }
+            }
+        }
+    }
+    let mut m0 = Mat::<f64>::zeros(6, 6);
+    for a in 0..3 {
+        m0[(a, a)] = model.platform_mass;
+        for b in 0..3 {
+            m0[(3 + a, 3 + b)] = frozen.platform_inertia[a][b];
+        }
+    }
+    let l = m0.llt(Side::Lower).unwrap();
+    let l = l.L();
+    let mut x = k0.clone();
+    l.solve_lower_triangular_in_place(x.as_mut());
+    let mut cm = x.transpose().to_owned();
+    l.solve_lower_triangular_in_place(cm.as_mut());
+    let cm = Mat::from_fn(6, 6, |i, j| 0.5 * (cm[(i, j)] + cm[(j, i)]));
+    let rigid: Vec<f64> = cm
+        .self_adjoint_eigenvalues(Side::Lower)
+        .unwrap()
+        .iter()
+        .map(|l| l.sqrt() / (2.0 * std::f64::consts::PI))
+        .collect();
+    for (a, b) in full.iter().zip(&rigid) {
+        // The remaining limb inertia (1e−6 of steel) shifts them by ~1e−6 relative.
+        assert!(
+            (a / b - 1.0).abs() < 1e-4,
+            "full {full:?} vs rigid platform {rigid:?}"
+        );
+    }
+}
+
+#[test]
+fn modal_damping_uses_the_two_lowest_frequencies_above_f_min() {
+    let c = case("[damping]\nmode = \"modal\"\nratio = 0.03\nf_min_hz = 5.0\n");
+    let model = MechanismModel::new(&c).unwrap();
+    let (a_m, a_k) = kedsweep::fem::damping::coefficients(&c.params.damping, &model).unwrap();
+    let modes = modal::modes(&model, &model.freeze(&model.pose(0.0)), None, 3).unwrap();
+    // f1 ≈ 4.26 Hz is below f_min = 5 Hz: the pair is modes 2 and 3.
+    assert!(modes[0].frequency_hz < 5.0);
+    for m in &modes[1..3] {
+        let w = 2.0 * std::f64::consts::PI * m.frequency_hz;
+        let zeta = a_m / (2.0 * w) + a_k * w / 2.0;
+        assert!(
+            (zeta - 0.03).abs() < 1e-12,
+            "ζ at {} Hz = {zeta}",
+            m.frequency_hz
+        );
+    }
+    let none = case("[damping]\nmode = \"modal\"\nf_min_hz = 1e6\n");
+    let model = MechanismModel::new(&none).unwrap();
+    let err = kedsweep::fem::damping::coefficients(&none.params.damping, &model).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("needs two natural frequencies above 1000000 Hz"),
+        "{err}"
+    );
+}
