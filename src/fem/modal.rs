@@ -47,9 +47,12 @@ pub fn dense_mass_stiffness(model: &MechanismModel, frozen: &Frozen) -> (Mat<f64
     (m, k)
 }
 
+/// Eigenvalues ascending and the eigenvectors as columns.
+type Eigenpairs = (Vec<f64>, Mat<f64>);
+
 /// Eigenpairs (λ ascending, columns of shapes) of `a x = λ b x` with `b = L Lᵀ`:
 /// λ from L⁻¹ a L⁻ᵀ, shapes x = L⁻ᵀ y (so xᵀ b x = 1).
-fn generalised(a: &Mat<f64>, b: &Mat<f64>) -> Option<Result<(Vec<f64>, Mat<f64>), ModalError>> {
+fn generalised(a: &Mat<f64>, b: &Mat<f64>) -> Option<Result<Eigenpairs, ModalError>> {
     let n = a.nrows();
     let llt = b.llt(Side::Lower).ok()?;
     let l = llt.L();
