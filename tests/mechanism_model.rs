@@ -37,15 +37,13 @@ fn matrices_are_symmetric_block_arrow_with_banded_limb_blocks() {
                 if a[(i, j)] == 0.0 {
                     continue;
                 }
-                match (limb_of(i), limb_of(j)) {
-                    (Some(li), Some(lj)) => {
-                        assert_eq!(li, lj, "limbs couple only through the platform: ({i}, {j})");
-                        assert!(
-                            i.abs_diff(j) <= 11,
-                            "half-bandwidth ≤ 11 in limb {li}: ({i}, {j})"
-                        );
-                    }
-                    _ => {} // platform rows and columns
+                // Platform rows and columns may couple to anything.
+                if let (Some(li), Some(lj)) = (limb_of(i), limb_of(j)) {
+                    assert_eq!(li, lj, "limbs couple only through the platform: ({i}, {j})");
+                    assert!(
+                        i.abs_diff(j) <= 11,
+                        "half-bandwidth ≤ 11 in limb {li}: ({i}, {j})"
+                    );
                 }
             }
         }
