@@ -233,3 +233,27 @@ fn malformed_ranges_say_what_a_range_looks_like() {
     let e = error("name = \"x\"\n[[grid]]\nmaterial = { from = 1, to = 2, steps = 2 }\n");
     assert!(e.contains("`material` cannot be a range"), "{e}");
 }
+
+#[test]
+fn platform_inertia_must_be_symmetric_positive_definite() {
+    let e = error(
+        "name = \"x\"\n[mechanism]\nplatform_inertia = [[1.0, 0.5, 0.0], [0.4, 1.0, 0.0], [0.0, 0.0, 1.0]]\n",
+    );
+    assert!(
+        e.starts_with("bad.toml:3:20: mechanism.platform_inertia: platform_inertia"),
+        "{e}"
+    );
+    assert!(
+        e.contains("is not a symmetric positive definite inertia"),
+        "{e}"
+    );
+    let e = error(
+        "name = \"x\"\n[mechanism]\nplatform_inertia = [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]]\n",
+    );
+    assert!(
+        e.contains("is not a symmetric positive definite inertia"),
+        "{e}"
+    );
+    let ok = "name = \"x\"\n[mechanism]\nplatform_inertia = [[1.0, 0.1, 0.0], [0.1, 1.0, 0.0], [0.0, 0.0, 1.0]]\n";
+    assert!(Study::from_text(Path::new("ok.toml"), ok.into(), &LoadOptions::default()).is_ok());
+}

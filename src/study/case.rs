@@ -281,6 +281,22 @@ fn resolve_mechanism(
             fingerprint
         }
     };
+    if let Some(i) = m.platform_inertia {
+        // Symmetric, and positive definite by its leading minors.
+        let symmetric = (i[1] - i[3]).abs() <= 1e-12 * i[0].abs().max(i[4].abs())
+            && (i[2] - i[6]).abs() <= 1e-12 * i[0].abs().max(i[8].abs())
+            && (i[5] - i[7]).abs() <= 1e-12 * i[4].abs().max(i[8].abs());
+        let det = i[0] * (i[4] * i[8] - i[5] * i[7]) - i[1] * (i[3] * i[8] - i[5] * i[6])
+            + i[2] * (i[3] * i[7] - i[4] * i[6]);
+        if !symmetric || i[0] <= 0.0 || i[0] * i[4] - i[1] * i[3] <= 0.0 || det <= 0.0 {
+            return Err(StudyError::at(
+                source,
+                &origin(param_index("mechanism.platform_inertia"), assignments),
+                format!("platform_inertia {:?} is not a symmetric positive definite inertia", i),
+            )
+            .valid("a symmetric positive definite 3×3 inertia in kg·m² about the platform's centre of mass"));
+        }
+    }
     let geometry = Geometry::new(m);
     let stroke_key = (motion.clone(), format!("{geometry:?}"));
     if !ctx.strokes.contains(&stroke_key) {
