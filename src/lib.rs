@@ -10,10 +10,14 @@
 //! `docs/MODEL.md` is the model; `README.md` the user's guide.
 
 pub mod cli;
+pub mod duffing;
 pub mod fem;
 pub mod mechanism;
 pub mod modes;
 pub mod plan;
+pub mod reference;
 pub mod rng;
+pub mod simulate;
+pub mod solve;
 pub mod study;
 pub mod vec3;

@@ -197,6 +197,8 @@ impl BeamElement {
 #[derive(Debug, Clone)]
 pub struct ElementMatrices {
     pub element: BeamElement,
+    /// K_L.
+    pub k_l: Mat12,
     /// K_b = K_L without the axial block.
     pub k_b: Mat12,
     pub g: Mat12,
@@ -204,9 +206,12 @@ pub struct ElementMatrices {
 
 impl ElementMatrices {
     pub fn new(element: BeamElement) -> Self {
+        let [axial, bending, torsion] = element.stiffness_parts();
+        let k_b = add(&bending, &torsion);
         ElementMatrices {
             element,
-            k_b: element.bending_torsion_stiffness(),
+            k_l: add(&k_b, &axial),
+            k_b,
             g: element.geometric(),
         }
     }

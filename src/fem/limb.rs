@@ -5,6 +5,7 @@
 use super::dofs::{DofLayout, NodeDofs};
 use super::element::{BeamElement, ElementMatrices, Mat12, Section};
 use crate::mechanism::kinematics::LimbMotion;
+pub use crate::solve::matrix::Accumulate;
 use crate::study::presets::Material;
 use crate::vec3::{V3, cross};
 
@@ -19,40 +20,79 @@ pub enum Part {
     Piston,
 }
 
-/// `δ_local = A q[cols]` for one element.
+/// Most non-zeros in one column of A: a platform rotation moves the three translations
+/// of the joint node and, at the UPU joint, its three rotations.
+pub const MAX_COLUMN_ENTRIES: usize = 6;
+
+/// `δ_local = A q[cols]` for one element. A is kept dense (`a`) and by columns, non-zeros
+/// only (`entries`), which the kernels use: each column has at most six.
 #[derive(Debug, Clone)]
 pub struct ElementMap {
     pub cols: [usize; MAX_ELEMENT_COLS],
     pub n: usize,
     pub a: [[f64; MAX_ELEMENT_COLS]; 12],
+    /// (local row, value) of the non-zeros of each column; `counts[c]` of them.
+    pub entries: [[(usize, f64); MAX_COLUMN_ENTRIES]; MAX_ELEMENT_COLS],
+    pub counts: [usize; MAX_ELEMENT_COLS],
 }
 
 impl ElementMap {
+    fn column(&self, c: usize) -> &[(usize, f64)] {
+        &self.entries[c][..self.counts[c]]
+    }
+
+    /// Fills `entries` from `a`.
+    fn index_columns(&mut self) {
+        for c in 0..self.n {
+            self.counts[c] = 0;
+            for r in 0..12 {
+                if self.a[r][c] != 0.0 {
+                    assert!(
+                        self.counts[c] < MAX_COLUMN_ENTRIES,
+                        "a column of A with more than six non-zeros"
+                    );
+                    self.entries[c][self.counts[c]] = (r, self.a[r][c]);
+                    self.counts[c] += 1;
+                }
+            }
+        }
+    }
+
     /// The element's local displacement from the system vector.
     pub fn local(&self, q: &[f64]) -> [f64; 12] {
-        std::array::from_fn(|r| (0..self.n).map(|c| self.a[r][c] * q[self.cols[c]]).sum())
+        let mut delta = [0.0; 12];
+        for c in 0..self.n {
+            let x = q[self.cols[c]];
+            for &(r, v) in self.column(c) {
+                delta[r] += v * x;
+            }
+        }
+        delta
     }
 
     /// `out[cols] += Aᵀ f`.
     pub fn scatter_force(&self, f: &[f64; 12], out: &mut [f64]) {
         for c in 0..self.n {
-            out[self.cols[c]] += (0..12).map(|r| self.a[r][c] * f[r]).sum::<f64>();
+            out[self.cols[c]] += self.column(c).iter().map(|&(r, v)| v * f[r]).sum::<f64>();
         }
     }
 
     /// `sink[cols, cols] += Aᵀ K A` for a symmetric K: each pair (a, b) is computed once
     /// and written to both triangles, so the result is exactly symmetric.
-    pub fn scatter_matrix(&self, k: &Mat12, sink: &mut impl Accumulate) {
+    pub fn scatter_matrix<A: Accumulate + ?Sized>(&self, k: &Mat12, sink: &mut A) {
         let n = self.n;
-        let mut ka = [[0.0; MAX_ELEMENT_COLS]; 12];
-        for (i, row) in ka.iter_mut().enumerate() {
-            for c in 0..n {
-                row[c] = (0..12).map(|j| k[i][j] * self.a[j][c]).sum();
+        // KA by the columns of A, then Aᵀ(KA) by the columns of A again.
+        let mut ka = [[0.0; 12]; MAX_ELEMENT_COLS];
+        for (c, column) in ka.iter_mut().enumerate().take(n) {
+            for &(r, v) in self.column(c) {
+                for i in 0..12 {
+                    column[i] += k[i][r] * v;
+                }
             }
         }
         for a in 0..n {
             for b in a..n {
-                let v: f64 = (0..12).map(|i| self.a[i][a] * ka[i][b]).sum();
+                let v: f64 = self.column(a).iter().map(|&(r, w)| w * ka[b][r]).sum();
                 if v != 0.0 {
                     sink.add(self.cols[a], self.cols[b], v);
                     if a != b {
@@ -61,17 +101,6 @@ impl ElementMap {
                 }
             }
         }
-    }
-}
-
-/// Something a matrix can be assembled into (dense, triplets, sparse values).
-pub trait Accumulate {
-    fn add(&mut self, row: usize, col: usize, value: f64);
-}
-
-impl Accumulate for faer::Mat<f64> {
-    fn add(&mut self, row: usize, col: usize, value: f64) {
-        self[(row, col)] += value;
     }
 }
 
@@ -178,6 +207,8 @@ fn element_map(first: &NodeMap, second: &NodeMap, frame: &[V3; 3]) -> ElementMap
         cols: [0; MAX_ELEMENT_COLS],
         n: 0,
         a: [[0.0; MAX_ELEMENT_COLS]; 12],
+        entries: [[(0, 0.0); MAX_COLUMN_ENTRIES]; MAX_ELEMENT_COLS],
+        counts: [0; MAX_ELEMENT_COLS],
     };
     for (node, nm) in [first, second].into_iter().enumerate() {
         for c in 0..nm.n {
@@ -193,6 +224,7 @@ fn element_map(first: &NodeMap, second: &NodeMap, frame: &[V3; 3]) -> ElementMap
             }
         }
     }
+    map.index_columns();
     map
 }
 

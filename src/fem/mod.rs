@@ -11,3 +11,4 @@ pub mod limb;
 pub mod modal;
 pub mod model;
 pub mod statics;
+pub mod system;

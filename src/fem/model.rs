@@ -102,7 +102,7 @@ impl MechanismModel {
     }
 
     /// `sink += M` (limb elements, hidden piston masses, platform).
-    pub fn mass(&self, frozen: &Frozen, sink: &mut impl Accumulate) {
+    pub fn mass<A: Accumulate + ?Sized>(&self, frozen: &Frozen, sink: &mut A) {
         for limb in &frozen.limbs {
             for e in &limb.elements {
                 e.map.scatter_matrix(&e.mass, sink);
@@ -121,15 +121,14 @@ impl MechanismModel {
     }
 
     /// `sink += K_L`.
-    pub fn linear_stiffness(&self, frozen: &Frozen, sink: &mut impl Accumulate) {
+    pub fn linear_stiffness<A: Accumulate + ?Sized>(&self, frozen: &Frozen, sink: &mut A) {
         for e in frozen.elements() {
-            e.map
-                .scatter_matrix(&e.matrices.element.linear_stiffness(), sink);
+            e.map.scatter_matrix(&e.matrices.k_l, sink);
         }
     }
 
     /// `sink += K_T(q)` (K_L when the case is linear).
-    pub fn tangent(&self, frozen: &Frozen, q: &[f64], sink: &mut impl Accumulate) {
+    pub fn tangent<A: Accumulate + ?Sized>(&self, frozen: &Frozen, q: &[f64], sink: &mut A) {
         for e in frozen.elements() {
             let k = e.matrices.tangent(&e.map.local(q), self.nonlinear);
             e.map.scatter_matrix(&k, sink);

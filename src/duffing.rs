@@ -1,0 +1,65 @@
+//! The Duffing reference model (MODEL.md §10), `m x'' + c x' + k1 x + k3 x³ = F cos(Ω t)`,
+//! as a one-DOF [`System`]: it runs through the same Newmark, modified Newton and (later)
+//! tangent and indicator code as the mechanism.
+
+use crate::solve::matrix::{Accumulate, SymMatrix};
+use crate::solve::system::System;
+use crate::study::params::DuffingParams;
+
+#[derive(Debug, Clone)]
+pub struct DuffingSystem {
+    pub params: DuffingParams,
+    /// With `nonlinear = false` the cubic term is dropped.
+    pub nonlinear: bool,
+}
+
+impl System for DuffingSystem {
+    fn n_dof(&self) -> usize {
+        1
+    }
+
+    fn structure(&self) -> Vec<(usize, usize)> {
+        vec![(0, 0)]
+    }
+
+    fn nonlinear(&self) -> bool {
+        self.nonlinear
+    }
+
+    fn begin_unit(&mut self, _t: f64) {}
+
+    fn mass(&self, sink: &mut SymMatrix) {
+        sink.add(0, 0, self.params.mass);
+    }
+
+    fn linear_stiffness(&self, sink: &mut SymMatrix) {
+        sink.add(0, 0, self.params.linear_stiffness);
+    }
+
+    fn rayleigh(&self) -> (f64, f64) {
+        (self.params.damping / self.params.mass, 0.0)
+    }
+
+    fn tangent(&self, q: &[f64], sink: &mut SymMatrix) {
+        let cubic = if self.nonlinear {
+            3.0 * self.params.cubic_stiffness * q[0] * q[0]
+        } else {
+            0.0
+        };
+        sink.add(0, 0, self.params.linear_stiffness + cubic);
+    }
+
+    fn internal_force(&self, q: &[f64], out: &mut [f64]) {
+        let x = q[0];
+        let cubic = if self.nonlinear {
+            self.params.cubic_stiffness * x * x * x
+        } else {
+            0.0
+        };
+        out[0] = self.params.linear_stiffness * x + cubic;
+    }
+
+    fn load(&mut self, t: f64, out: &mut [f64]) {
+        out[0] = self.params.forcing_amplitude * (self.params.forcing_frequency * t).cos();
+    }
+}

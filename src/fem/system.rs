@@ -1,0 +1,98 @@
+//! The 4-UPS-UPU mechanism as a [`System`] for the integrator: the model, the
+//! configuration of the current time unit, and its Rayleigh coefficients.
+
+use super::damping::{self, DampingError};
+use super::model::{Frozen, MechanismModel, ModelError};
+use crate::solve::matrix::SymMatrix;
+use crate::solve::system::System;
+use crate::study::Case;
+
+/// Why a mechanism case cannot be set up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SetupError {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Damping(#[from] DampingError),
+}
+
+pub struct MechanismSystem {
+    pub model: MechanismModel,
+    pub frozen: Frozen,
+    /// a_M (1/s) and a_K (s) of C = a_M M + a_K K_L.
+    pub a_m: f64,
+    pub a_k: f64,
+}
+
+impl MechanismSystem {
+    pub fn new(case: &Case) -> Result<Self, SetupError> {
+        let model = MechanismModel::new(case)?;
+        let (a_m, a_k) = damping::coefficients(&case.params.damping, &model)?;
+        let frozen = model.freeze(&model.pose(0.0));
+        Ok(MechanismSystem {
+            model,
+            frozen,
+            a_m,
+            a_k,
+        })
+    }
+}
+
+impl System for MechanismSystem {
+    fn n_dof(&self) -> usize {
+        self.model.n_dof()
+    }
+
+    fn structure(&self) -> Vec<(usize, usize)> {
+        let mut entries = Vec::new();
+        for limb in &self.frozen.limbs {
+            for e in &limb.elements {
+                for a in 0..e.map.n {
+                    for b in 0..e.map.n {
+                        entries.push((e.map.cols[a], e.map.cols[b]));
+                    }
+                }
+            }
+        }
+        let p = self.model.layout.platform();
+        for i in p.clone() {
+            for j in p.clone() {
+                entries.push((i, j));
+            }
+        }
+        entries
+    }
+
+    fn nonlinear(&self) -> bool {
+        self.model.nonlinear
+    }
+
+    fn begin_unit(&mut self, t: f64) {
+        self.frozen = self.model.freeze(&self.model.pose(t));
+    }
+
+    fn mass(&self, sink: &mut SymMatrix) {
+        self.model.mass(&self.frozen, sink);
+    }
+
+    fn linear_stiffness(&self, sink: &mut SymMatrix) {
+        self.model.linear_stiffness(&self.frozen, sink);
+    }
+
+    fn rayleigh(&self) -> (f64, f64) {
+        (self.a_m, self.a_k)
+    }
+
+    fn tangent(&self, q: &[f64], sink: &mut SymMatrix) {
+        self.model.tangent(&self.frozen, q, sink);
+    }
+
+    fn internal_force(&self, q: &[f64], out: &mut [f64]) {
+        self.model.internal_force(&self.frozen, q, out);
+    }
+
+    fn load(&mut self, t: f64, out: &mut [f64]) {
+        let pose = self.model.pose(t);
+        self.model.load(&self.frozen, &pose, out);
+    }
+}

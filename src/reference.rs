@@ -1,0 +1,80 @@
+//! Reference problems with exact answers, shared by tests and benches: the forced, damped
+//! linear oscillator (closed form) and a Runge–Kutta integrator for references of
+//! nonlinear ODEs such as the Duffing oscillator.
+
+use crate::solve::matrix::{Accumulate, SymMatrix};
+use crate::solve::system::System;
+
+/// `m x'' + c x' + k x = F cos(Ω t)`, x(0) = x0, x'(0) = v0, as a one-DOF system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Oscillator {
+    pub mass: f64,
+    pub damping: f64,
+    pub stiffness: f64,
+    pub force: f64,
+    pub omega: f64,
+}
+
+impl Oscillator {
+    /// The exact response from rest, x(0) = x'(0) = 0, for an underdamped oscillator.
+    pub fn exact(&self, t: f64) -> f64 {
+        let (m, c, k) = (self.mass, self.damping, self.stiffness);
+        let w = self.omega;
+        // Particular: X cos(Ωt − φ).
+        let (re, im) = (k - m * w * w, c * w);
+        let denom = re * re + im * im;
+        let (a, b) = (self.force * re / denom, self.force * im / denom); // x_p = a cos + b sin
+        // Homogeneous: e^{−ζωn t}(C1 cos ωd t + C2 sin ωd t) with x(0) = −a, x'(0) = −bΩ.
+        let wn = (k / m).sqrt();
+        let zeta = c / (2.0 * (k * m).sqrt());
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        let c1 = -a;
+        let c2 = (-b * w + zeta * wn * c1) / wd;
+        let decay = (-zeta * wn * t).exp();
+        a * (w * t).cos() + b * (w * t).sin() + decay * (c1 * (wd * t).cos() + c2 * (wd * t).sin())
+    }
+}
+
+impl System for Oscillator {
+    fn n_dof(&self) -> usize {
+        1
+    }
+    fn structure(&self) -> Vec<(usize, usize)> {
+        vec![(0, 0)]
+    }
+    fn nonlinear(&self) -> bool {
+        false
+    }
+    fn begin_unit(&mut self, _t: f64) {}
+    fn mass(&self, sink: &mut SymMatrix) {
+        sink.add(0, 0, self.mass);
+    }
+    fn linear_stiffness(&self, sink: &mut SymMatrix) {
+        sink.add(0, 0, self.stiffness);
+    }
+    fn rayleigh(&self) -> (f64, f64) {
+        (self.damping / self.mass, 0.0)
+    }
+    fn tangent(&self, _q: &[f64], sink: &mut SymMatrix) {
+        sink.add(0, 0, self.stiffness);
+    }
+    fn internal_force(&self, q: &[f64], out: &mut [f64]) {
+        out[0] = self.stiffness * q[0];
+    }
+    fn load(&mut self, t: f64, out: &mut [f64]) {
+        out[0] = self.force * (self.omega * t).cos();
+    }
+}
+
+/// One classical RK4 step of y' = f(t, y) for a 2-state system.
+pub fn rk4_step(f: impl Fn(f64, [f64; 2]) -> [f64; 2], t: f64, y: [f64; 2], h: f64) -> [f64; 2] {
+    let add = |y: [f64; 2], k: [f64; 2], s: f64| [y[0] + s * k[0], y[1] + s * k[1]];
+    let k1 = f(t, y);
+    let k2 = f(t + h / 2.0, add(y, k1, h / 2.0));
+    let k3 = f(t + h / 2.0, add(y, k2, h / 2.0));
+    let k4 = f(t + h, add(y, k3, h));
+    [
+        y[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+        y[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+    ]
+}

@@ -1,0 +1,111 @@
+//! One case from its parameters to its integrated motion: the same path for a single
+//! run, the tests and the sweep. Builds the case's system (mechanism or Duffing), a
+//! workspace for its structure (the symbolic factorisation from a shared cache), and
+//! integrates it, handing each step to an observer.
+
+use crate::duffing::DuffingSystem;
+use crate::fem::system::MechanismSystem;
+use crate::solve::factor::SymbolicCache;
+use crate::solve::newmark::{self, NewmarkSettings, Observer, Outcome, Workspace};
+use crate::solve::stats::IntegrationStats;
+use crate::solve::system::System;
+use crate::study::params::Initial;
+use crate::study::{Case, ModelKind};
+use std::sync::Arc;
+
+/// The result of integrating one case.
+#[derive(Debug, Clone)]
+pub struct CaseRun {
+    pub outcome: Outcome,
+    pub stats: IntegrationStats,
+    pub n_dof: usize,
+    /// Rayleigh coefficients used (mechanism).
+    pub a_m: f64,
+    pub a_k: f64,
+}
+
+/// Integrates `system` in `workspace` (replaced when it does not fit the structure).
+pub fn integrate_system<S: System, O: Observer>(
+    system: &mut S,
+    settings: &NewmarkSettings,
+    workspace: &mut Option<Workspace>,
+    cache: &SymbolicCache,
+    observer: &mut O,
+) -> (Outcome, IntegrationStats) {
+    let pattern = newmark::pattern_of(system);
+    if !workspace
+        .as_ref()
+        .is_some_and(|w| w.fits(&pattern, settings.solver))
+    {
+        *workspace = Some(Workspace::new(Arc::new(pattern), settings.solver, cache));
+    }
+    let ws = workspace.as_mut().expect("workspace just set");
+    newmark::integrate(system, settings, ws, observer)
+}
+
+/// Integrates one case of a study.
+pub fn run_case<O: Observer>(
+    case: &Case,
+    workspace: &mut Option<Workspace>,
+    cache: &SymbolicCache,
+    observer: &mut O,
+) -> CaseRun {
+    let settings = NewmarkSettings::from_simulation(&case.params.simulation);
+    match case.params.model {
+        ModelKind::Duffing => {
+            let p = &case.params.duffing;
+            let mut system = DuffingSystem {
+                params: p.clone(),
+                nonlinear: case.params.simulation.nonlinear,
+            };
+            let (outcome, stats) = match settings.initial {
+                // "rest" for the Duffing model is its given state (x(0), x'(0)), default 0.
+                Initial::Rest => {
+                    let pattern = Arc::new(newmark::pattern_of(&system));
+                    if !workspace
+                        .as_ref()
+                        .is_some_and(|w| w.fits(&pattern, settings.solver))
+                    {
+                        *workspace = Some(Workspace::new(pattern, settings.solver, cache));
+                    }
+                    let ws = workspace.as_mut().expect("workspace just set");
+                    let (x0, v0) = ([p.initial_displacement], [p.initial_velocity]);
+                    newmark::integrate_from(&mut system, &settings, ws, observer, &x0, &v0)
+                }
+                Initial::Static => {
+                    integrate_system(&mut system, &settings, workspace, cache, observer)
+                }
+            };
+            CaseRun {
+                outcome,
+                stats,
+                n_dof: 1,
+                a_m: p.damping / p.mass,
+                a_k: 0.0,
+            }
+        }
+        ModelKind::Mechanism => match MechanismSystem::new(case) {
+            Err(e) => CaseRun {
+                outcome: Outcome::Failed {
+                    message: e.to_string(),
+                },
+                stats: IntegrationStats::default(),
+                n_dof: 0,
+                a_m: f64::NAN,
+                a_k: f64::NAN,
+            },
+            Ok(mut system) => {
+                let (a_m, a_k, n_dof) = (system.a_m, system.a_k, system.n_dof());
+                let (outcome, stats) =
+                    integrate_system(&mut system, &settings, workspace, cache, observer);
+                CaseRun {
+                    outcome,
+                    stats,
+                    n_dof,
+                    a_m,
+                    a_k,
+                }
+            }
+        },
+    }
+}

@@ -1,0 +1,264 @@
+//! The factorisation of the effective stiffness K*, cached for a whole time unit: sparse
+//! Cholesky on the model's fixed structure (the symbolic analysis shared by every case
+//! and thread with the same structure; the numeric factors rebuilt in place, without
+//! allocating, in a per-worker buffer) or the dense reference. If K* is not positive
+//! definite, LDLᵀ is tried, and then dense LU, each counted.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky,
+};
+use faer::{Conj, Mat, MatMut, Par, Side};
+
+use super::matrix::{Pattern, SymMatrix};
+
+/// Symbolic factorisations by structure, shared read-only across cases and threads.
+#[derive(Debug, Default)]
+pub struct SymbolicCache {
+    entries: Mutex<HashMap<Arc<Pattern>, Arc<SymbolicCholesky<usize>>>>,
+}
+
+impl SymbolicCache {
+    pub fn get(&self, pattern: &Arc<Pattern>) -> Arc<SymbolicCholesky<usize>> {
+        let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        entries
+            .entry(pattern.clone())
+            .or_insert_with(|| {
+                let symbolic = factorize_symbolic_cholesky(
+                    pattern.symbolic(),
+                    Side::Lower,
+                    SymmetricOrdering::Amd,
+                    CholeskySymbolicParams::default(),
+                )
+                .expect("a symbolic Cholesky of a valid structure");
+                Arc::new(symbolic)
+            })
+            .clone()
+    }
+
+    /// How many structures were analysed.
+    pub fn len(&self) -> usize {
+        self.entries.lock().map(|e| e.len()).unwrap_or(0)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// Which factorisation holds the current K*.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FactorKind {
+    Llt,
+    Ldlt,
+    Lu,
+}
+
+/// The factorisation failed in every form.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("the effective stiffness is singular (no LLᵀ, LDLᵀ or LU factorisation)")]
+pub struct SingularError;
+
+enum Numeric {
+    Sparse {
+        symbolic: Arc<SymbolicCholesky<usize>>,
+        values: Vec<f64>,
+        buffer: MemBuffer,
+    },
+    Dense {
+        factor: Option<DenseFactor>,
+    },
+}
+
+enum DenseFactor {
+    Llt(faer::linalg::solvers::Llt<f64>),
+    Ldlt(faer::linalg::solvers::Ldlt<f64>),
+    Lu(faer::linalg::solvers::PartialPivLu<f64>),
+}
+
+/// A factorisation slot reused for every time unit of a case (and across cases).
+pub struct Factorisation {
+    numeric: Numeric,
+    kind: FactorKind,
+    /// A dense LU of the sparse K* when neither sparse factorisation worked.
+    sparse_lu: Option<faer::linalg::solvers::PartialPivLu<f64>>,
+    n: usize,
+}
+
+/// Right-hand sides solved together at most (tangent vectors, twins).
+pub const MAX_RHS: usize = 16;
+
+impl Factorisation {
+    pub fn sparse(symbolic: Arc<SymbolicCholesky<usize>>) -> Self {
+        let n = symbolic.nrows();
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(MAX_RHS, Par::Seq),
+        ]);
+        let values = vec![0.0; symbolic.len_val()];
+        Factorisation {
+            numeric: Numeric::Sparse {
+                symbolic,
+                values,
+                buffer: MemBuffer::new(req),
+            },
+            kind: FactorKind::Llt,
+            sparse_lu: None,
+            n,
+        }
+    }
+
+    pub fn dense(n: usize) -> Self {
+        Factorisation {
+            numeric: Numeric::Dense { factor: None },
+            kind: FactorKind::Llt,
+            sparse_lu: None,
+            n,
+        }
+    }
+
+    /// Factorises `a` (the same kind and structure as this slot).
+    pub fn factorize(&mut self, a: &SymMatrix) -> Result<FactorKind, SingularError> {
+        self.sparse_lu = None;
+        self.kind = match (&mut self.numeric, a) {
+            (
+                Numeric::Sparse {
+                    symbolic,
+                    values,
+                    buffer,
+                },
+                SymMatrix::Sparse(m),
+            ) => {
+                let stack = MemStack::new(buffer);
+                let llt = symbolic.factorize_numeric_llt(
+                    values,
+                    m.as_ref(),
+                    Side::Lower,
+                    Default::default(),
+                    Par::Seq,
+                    stack,
+                    Default::default(),
+                );
+                if llt.is_ok() {
+                    FactorKind::Llt
+                } else {
+                    let stack = MemStack::new(buffer);
+                    let ldlt_ok = symbolic
+                        .factorize_numeric_ldlt(
+                            values,
+                            m.as_ref(),
+                            Side::Lower,
+                            Default::default(),
+                            Par::Seq,
+                            stack,
+                            Default::default(),
+                        )
+                        .is_ok();
+                    if ldlt_ok && values.iter().all(|v| v.is_finite()) {
+                        FactorKind::Ldlt
+                    } else {
+                        let lu = a.to_dense().partial_piv_lu();
+                        if !lu
+                            .U()
+                            .diagonal()
+                            .column_vector()
+                            .iter()
+                            .all(|d| d.is_finite() && *d != 0.0)
+                        {
+                            return Err(SingularError);
+                        }
+                        self.sparse_lu = Some(lu);
+                        FactorKind::Lu
+                    }
+                }
+            }
+            (Numeric::Dense { factor }, SymMatrix::Dense(m)) => {
+                if let Ok(llt) = m.llt(Side::Lower) {
+                    *factor = Some(DenseFactor::Llt(llt));
+                    FactorKind::Llt
+                } else if let Ok(ldlt) = m.ldlt(Side::Lower) {
+                    *factor = Some(DenseFactor::Ldlt(ldlt));
+                    FactorKind::Ldlt
+                } else {
+                    let lu = m.partial_piv_lu();
+                    if !lu
+                        .U()
+                        .diagonal()
+                        .column_vector()
+                        .iter()
+                        .all(|d| d.is_finite() && *d != 0.0)
+                    {
+                        return Err(SingularError);
+                    }
+                    *factor = Some(DenseFactor::Lu(lu));
+                    FactorKind::Lu
+                }
+            }
+            _ => panic!("factorisation slot and matrix of different kinds"),
+        };
+        Ok(self.kind)
+    }
+
+    pub fn kind(&self) -> FactorKind {
+        self.kind
+    }
+
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Solves K* X = B in place for the columns of `rhs` (at most [`MAX_RHS`] at once on
+    /// the sparse path).
+    pub fn solve_mat(&mut self, rhs: MatMut<'_, f64>) {
+        if let Some(lu) = &self.sparse_lu {
+            lu.solve_in_place(rhs);
+            return;
+        }
+        match &mut self.numeric {
+            Numeric::Sparse {
+                symbolic,
+                values,
+                buffer,
+            } => {
+                let stack = MemStack::new(buffer);
+                match self.kind {
+                    FactorKind::Ldlt => LdltRef::new(symbolic, values).solve_in_place_with_conj(
+                        Conj::No,
+                        rhs,
+                        Par::Seq,
+                        stack,
+                    ),
+                    _ => LltRef::new(symbolic, values).solve_in_place_with_conj(
+                        Conj::No,
+                        rhs,
+                        Par::Seq,
+                        stack,
+                    ),
+                }
+            }
+            Numeric::Dense { factor } => match factor {
+                Some(DenseFactor::Llt(f)) => f.solve_in_place(rhs),
+                Some(DenseFactor::Ldlt(f)) => f.solve_in_place(rhs),
+                Some(DenseFactor::Lu(f)) => f.solve_in_place(rhs),
+                None => panic!("solve before factorize"),
+            },
+        }
+    }
+
+    /// Solves K* x = b in place.
+    pub fn solve(&mut self, rhs: &mut [f64]) {
+        let n = rhs.len();
+        self.solve_mat(MatMut::from_column_major_slice_mut(rhs, n, 1));
+    }
+}
+
+/// A dense matrix from a closure, for tests.
+pub fn dense_from(n: usize, f: impl Fn(usize, usize) -> f64) -> Mat<f64> {
+    Mat::from_fn(n, n, f)
+}

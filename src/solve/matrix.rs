@@ -1,0 +1,249 @@
+//! Symmetric system matrices on a fixed structure: dense (the reference) or sparse
+//! compressed columns holding the lower triangle. Values are rebuilt every time unit on
+//! the same structure, so the sparse symbolic factorisation is computed once.
+
+use std::sync::Arc;
+
+use faer::Mat;
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+
+/// Something a symmetric matrix can be assembled into. Assemblers add both (i, j) and
+/// (j, i); lower-triangle storage keeps the one with i ≥ j.
+pub trait Accumulate {
+    fn add(&mut self, row: usize, col: usize, value: f64);
+}
+
+impl Accumulate for Mat<f64> {
+    fn add(&mut self, row: usize, col: usize, value: f64) {
+        self[(row, col)] += value;
+    }
+}
+
+/// The structure (lower triangle, compressed columns) shared by every matrix of a model.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Pattern {
+    pub n: usize,
+    pub col_ptr: Vec<usize>,
+    pub row_idx: Vec<usize>,
+    /// Position of (row, col) in the values, `row·n + col`, for n ≤ [`DIRECT_INDEX_MAX`]
+    /// (assembly adds thousands of entries per time unit; a lookup table beats a search).
+    direct: Option<Vec<u32>>,
+}
+
+/// The largest n with a direct position table (n² entries of 4 bytes: 16 MiB).
+pub const DIRECT_INDEX_MAX: usize = 2048;
+
+impl Pattern {
+    /// From structural entries (i, j) in any order, either triangle; the diagonal is
+    /// always included.
+    pub fn from_entries(n: usize, entries: impl IntoIterator<Item = (usize, usize)>) -> Self {
+        let mut columns: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
+        for (i, j) in entries {
+            let (row, col) = if i >= j { (i, j) } else { (j, i) };
+            columns[col].push(row);
+        }
+        let mut col_ptr = vec![0];
+        let mut row_idx = Vec::new();
+        for mut rows in columns {
+            rows.sort_unstable();
+            rows.dedup();
+            row_idx.extend(rows);
+            col_ptr.push(row_idx.len());
+        }
+        let direct = (n <= DIRECT_INDEX_MAX).then(|| {
+            let mut table = vec![u32::MAX; n * n];
+            for col in 0..n {
+                for k in col_ptr[col]..col_ptr[col + 1] {
+                    table[row_idx[k] * n + col] = k as u32;
+                }
+            }
+            table
+        });
+        Pattern {
+            n,
+            col_ptr,
+            row_idx,
+            direct,
+        }
+    }
+
+    pub fn nnz(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    /// Position of entry (row ≥ col) in the value array.
+    fn position(&self, row: usize, col: usize) -> Option<usize> {
+        if let Some(table) = &self.direct {
+            let k = table[row * self.n + col];
+            return (k != u32::MAX).then_some(k as usize);
+        }
+        let rows = &self.row_idx[self.col_ptr[col]..self.col_ptr[col + 1]];
+        rows.binary_search(&row).ok().map(|k| self.col_ptr[col] + k)
+    }
+
+    pub fn symbolic(&self) -> SymbolicSparseColMatRef<'_, usize> {
+        SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx)
+    }
+}
+
+/// Values on a [`Pattern`].
+#[derive(Debug, Clone)]
+pub struct SparseSymmetric {
+    pub pattern: Arc<Pattern>,
+    pub values: Vec<f64>,
+}
+
+impl SparseSymmetric {
+    pub fn zeros(pattern: Arc<Pattern>) -> Self {
+        let values = vec![0.0; pattern.nnz()];
+        SparseSymmetric { pattern, values }
+    }
+
+    pub fn as_ref(&self) -> SparseColMatRef<'_, usize, f64> {
+        SparseColMatRef::new(self.pattern.symbolic(), &self.values)
+    }
+}
+
+impl Accumulate for SparseSymmetric {
+    fn add(&mut self, row: usize, col: usize, value: f64) {
+        if row < col {
+            return; // the mirror (col, row) carries it
+        }
+        let k = self
+            .pattern
+            .position(row, col)
+            .unwrap_or_else(|| panic!("entry ({row}, {col}) is outside the model's structure"));
+        self.values[k] += value;
+    }
+}
+
+/// A symmetric matrix, dense or sparse.
+#[derive(Debug, Clone)]
+pub enum SymMatrix {
+    Dense(Mat<f64>),
+    Sparse(SparseSymmetric),
+}
+
+impl SymMatrix {
+    pub fn zeros_like_pattern(pattern: &Arc<Pattern>, dense: bool) -> Self {
+        if dense {
+            SymMatrix::Dense(Mat::zeros(pattern.n, pattern.n))
+        } else {
+            SymMatrix::Sparse(SparseSymmetric::zeros(pattern.clone()))
+        }
+    }
+
+    pub fn clear(&mut self) {
+        match self {
+            SymMatrix::Dense(m) => m.fill(0.0),
+            SymMatrix::Sparse(s) => s.values.fill(0.0),
+        }
+    }
+
+    /// `y = A x`.
+    pub fn mul(&self, x: &[f64], y: &mut [f64]) {
+        y.fill(0.0);
+        match self {
+            SymMatrix::Dense(m) => {
+                for j in 0..m.ncols() {
+                    let xj = x[j];
+                    if xj != 0.0 {
+                        for (i, yi) in y.iter_mut().enumerate() {
+                            *yi += m[(i, j)] * xj;
+                        }
+                    }
+                }
+            }
+            SymMatrix::Sparse(s) => {
+                let p = &s.pattern;
+                for j in 0..p.n {
+                    let (xj, mut acc) = (x[j], 0.0);
+                    for k in p.col_ptr[j]..p.col_ptr[j + 1] {
+                        let (i, v) = (p.row_idx[k], s.values[k]);
+                        y[i] += v * xj;
+                        if i != j {
+                            acc += v * x[i];
+                        }
+                    }
+                    y[j] += acc;
+                }
+            }
+        }
+    }
+
+    /// `self = a + α b + β c` for matrices of the same kind and structure.
+    pub fn combine(&mut self, a: &SymMatrix, alpha: f64, b: &SymMatrix, beta: f64, c: &SymMatrix) {
+        match (self, a, b, c) {
+            (
+                SymMatrix::Dense(out),
+                SymMatrix::Dense(a),
+                SymMatrix::Dense(b),
+                SymMatrix::Dense(c),
+            ) => {
+                for j in 0..out.ncols() {
+                    for i in 0..out.nrows() {
+                        out[(i, j)] = a[(i, j)] + alpha * b[(i, j)] + beta * c[(i, j)];
+                    }
+                }
+            }
+            (
+                SymMatrix::Sparse(out),
+                SymMatrix::Sparse(a),
+                SymMatrix::Sparse(b),
+                SymMatrix::Sparse(c),
+            ) => {
+                for k in 0..out.values.len() {
+                    out.values[k] = a.values[k] + alpha * b.values[k] + beta * c.values[k];
+                }
+            }
+            _ => panic!("combine needs matrices of one kind"),
+        }
+    }
+
+    /// `self = α a + β b` for matrices of the same kind and structure.
+    pub fn assign_sum(&mut self, alpha: f64, a: &SymMatrix, beta: f64, b: &SymMatrix) {
+        match (self, a, b) {
+            (SymMatrix::Dense(out), SymMatrix::Dense(a), SymMatrix::Dense(b)) => {
+                for j in 0..out.ncols() {
+                    for i in 0..out.nrows() {
+                        out[(i, j)] = alpha * a[(i, j)] + beta * b[(i, j)];
+                    }
+                }
+            }
+            (SymMatrix::Sparse(out), SymMatrix::Sparse(a), SymMatrix::Sparse(b)) => {
+                for k in 0..out.values.len() {
+                    out.values[k] = alpha * a.values[k] + beta * b.values[k];
+                }
+            }
+            _ => panic!("assign_sum needs matrices of one kind"),
+        }
+    }
+
+    /// As a dense matrix (for the dense fallback factorisations and diagnostics).
+    pub fn to_dense(&self) -> Mat<f64> {
+        match self {
+            SymMatrix::Dense(m) => m.clone(),
+            SymMatrix::Sparse(s) => {
+                let p = &s.pattern;
+                let mut m = Mat::zeros(p.n, p.n);
+                for j in 0..p.n {
+                    for k in p.col_ptr[j]..p.col_ptr[j + 1] {
+                        let i = p.row_idx[k];
+                        m[(i, j)] = s.values[k];
+                        m[(j, i)] = s.values[k];
+                    }
+                }
+                m
+            }
+        }
+    }
+}
+
+impl Accumulate for SymMatrix {
+    fn add(&mut self, row: usize, col: usize, value: f64) {
+        match self {
+            SymMatrix::Dense(m) => m.add(row, col, value),
+            SymMatrix::Sparse(s) => s.add(row, col, value),
+        }
+    }
+}

@@ -1,0 +1,8 @@
+//! Time integration: symmetric matrices on a fixed structure, the cached factorisation
+//! of the effective stiffness, the `System` interface, and Newmark with modified Newton.
+
+pub mod factor;
+pub mod matrix;
+pub mod newmark;
+pub mod stats;
+pub mod system;

@@ -1,0 +1,505 @@
+//! Newmark integration with time units (MODEL.md §8, paper §3 Steps 1–8): the matrices are
+//! frozen and K* = K_T + a0 M + a1 C is factorised once per unit; each step solves the
+//! nonlinear residual by modified Newton on that factorisation from the predictor,
+//! switching to full Newton after 8 solves and giving up after 30. Linear systems take
+//! one solve per step. The workspace is allocated once and reused; a step allocates nothing.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use super::factor::{FactorKind, Factorisation, SymbolicCache};
+use super::matrix::{Pattern, SymMatrix};
+use super::stats::IntegrationStats;
+use super::system::System;
+use crate::study::params::{Initial, SimulationParams, Solver};
+
+/// The integration constants a0…a7 of Step 3, for step dt and γ = λ1, β = λ2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewmarkConstants {
+    pub a: [f64; 8],
+}
+
+impl NewmarkConstants {
+    pub fn new(dt: f64, gamma: f64, beta: f64) -> Self {
+        NewmarkConstants {
+            a: [
+                1.0 / (beta * dt * dt),
+                gamma / (beta * dt),
+                1.0 / (beta * dt),
+                1.0 / (2.0 * beta) - 1.0,
+                gamma / beta - 1.0,
+                dt * (gamma / (2.0 * beta) - 1.0),
+                dt * (1.0 - gamma),
+                gamma * dt,
+            ],
+        }
+    }
+}
+
+/// What the integrator needs from a case's settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewmarkSettings {
+    pub dt: f64,
+    pub steps: u64,
+    pub steps_per_unit: u64,
+    pub gamma: f64,
+    pub beta: f64,
+    pub initial: Initial,
+    pub solver: Solver,
+}
+
+impl NewmarkSettings {
+    pub fn from_simulation(s: &SimulationParams) -> Self {
+        NewmarkSettings {
+            dt: s.dt,
+            steps: s.steps(),
+            steps_per_unit: s.steps_per_unit(),
+            gamma: s.newmark_gamma,
+            beta: s.newmark_beta,
+            initial: s.initial,
+            solver: s.solver,
+        }
+    }
+}
+
+/// The elastic state (q, q̇, q̈) at one time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+}
+
+impl State {
+    pub fn zeros(n: usize) -> Self {
+        State {
+            q: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+        }
+    }
+}
+
+/// Sees the integration as it goes (outputs, indicators).
+pub trait Observer {
+    /// The initial state at t = 0.
+    fn initial(&mut self, _state: &State) {}
+    /// The converged state after step `step` (1-based) at time `t`.
+    fn step(&mut self, step: u64, t: f64, state: &State);
+}
+
+/// An observer that records nothing.
+pub struct NoObserver;
+
+impl Observer for NoObserver {
+    fn step(&mut self, _: u64, _: f64, _: &State) {}
+}
+
+/// How an integration ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    Completed,
+    /// No convergence in 30 solves, or non-finite values: the time and last residual.
+    Diverged {
+        time: f64,
+        residual: f64,
+        reason: String,
+    },
+    /// The case could not start or a factorisation failed.
+    Failed {
+        message: String,
+    },
+}
+
+/// Everything an integration allocates, sized once for one structure and reused.
+pub struct Workspace {
+    pub pattern: Arc<Pattern>,
+    mass: SymMatrix,
+    linear: SymMatrix,
+    damping: SymMatrix,
+    /// D = a0 M + a1 C, so that K* = K_T + D.
+    dynamic: SymMatrix,
+    tangent: SymMatrix,
+    effective: SymMatrix,
+    factor: Factorisation,
+    state: State,
+    next: State,
+    load: Vec<f64>,
+    force: Vec<f64>,
+    residual: Vec<f64>,
+    /// Q* of the current step (Step 5).
+    effective_load: Vec<f64>,
+    work: Vec<f64>,
+    work2: Vec<f64>,
+}
+
+impl Workspace {
+    pub fn new(pattern: Arc<Pattern>, solver: Solver, cache: &SymbolicCache) -> Self {
+        let n = pattern.n;
+        let dense = solver == Solver::Dense;
+        let matrix = || SymMatrix::zeros_like_pattern(&pattern, dense);
+        let factor = if dense {
+            Factorisation::dense(n)
+        } else {
+            Factorisation::sparse(cache.get(&pattern))
+        };
+        Workspace {
+            mass: matrix(),
+            linear: matrix(),
+            damping: matrix(),
+            dynamic: matrix(),
+            tangent: matrix(),
+            effective: matrix(),
+            factor,
+            state: State::zeros(n),
+            next: State::zeros(n),
+            load: vec![0.0; n],
+            force: vec![0.0; n],
+            residual: vec![0.0; n],
+            effective_load: vec![0.0; n],
+            work: vec![0.0; n],
+            work2: vec![0.0; n],
+            pattern,
+        }
+    }
+
+    /// Whether this workspace serves a system with this structure and solver.
+    pub fn fits(&self, pattern: &Pattern, solver: Solver) -> bool {
+        *self.pattern == *pattern
+            && matches!(self.mass, SymMatrix::Dense(_)) == (solver == Solver::Dense)
+    }
+
+    /// The final state of the last integration.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    pub fn factorisation(&mut self) -> &mut Factorisation {
+        &mut self.factor
+    }
+
+    pub fn effective_stiffness(&self) -> &SymMatrix {
+        &self.effective
+    }
+
+    pub fn mass_matrix(&self) -> &SymMatrix {
+        &self.mass
+    }
+
+    pub fn damping_matrix(&self) -> &SymMatrix {
+        &self.damping
+    }
+}
+
+/// The structure of a system, as a shareable pattern.
+pub fn pattern_of(system: &impl System) -> Pattern {
+    Pattern::from_entries(system.n_dof(), system.structure())
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+fn count(stats: &mut IntegrationStats, kind: FactorKind) {
+    match kind {
+        FactorKind::Llt => {}
+        FactorKind::Ldlt => stats.ldlt_fallbacks += 1,
+        FactorKind::Lu => stats.lu_fallbacks += 1,
+    }
+}
+
+/// Newton tolerance on the residual: ‖r‖ ≤ 1e−9 max(‖Q‖, ‖a0 M q‖, 1 N).
+const RESIDUAL_TOLERANCE: f64 = 1e-9;
+/// Newton tolerance on the update: ‖Δq‖ ≤ 1e−12 max(‖q‖, 1e−9 m).
+const UPDATE_TOLERANCE: f64 = 1e-12;
+/// Modified-Newton solves before the full-Newton fallback.
+const MODIFIED_SOLVES: u32 = 8;
+/// Solves after which a step has diverged.
+const MAX_SOLVES: u32 = 30;
+
+/// Integrates `system` from t = 0 over `settings.steps` steps.
+pub fn integrate<S: System, O: Observer>(
+    system: &mut S,
+    settings: &NewmarkSettings,
+    ws: &mut Workspace,
+    observer: &mut O,
+) -> (Outcome, IntegrationStats) {
+    let started = Instant::now();
+    let mut stats = IntegrationStats::default();
+    let outcome = run(system, settings, ws, observer, &mut stats, None);
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    (outcome, stats)
+}
+
+/// Integrates `system` from the given (q, q̇) at t = 0 instead of `settings.initial`
+/// (q̈(0) follows from the equation of motion): free vibration, perturbed twins.
+pub fn integrate_from<S: System, O: Observer>(
+    system: &mut S,
+    settings: &NewmarkSettings,
+    ws: &mut Workspace,
+    observer: &mut O,
+    q0: &[f64],
+    v0: &[f64],
+) -> (Outcome, IntegrationStats) {
+    let started = Instant::now();
+    let mut stats = IntegrationStats::default();
+    let outcome = run(system, settings, ws, observer, &mut stats, Some((q0, v0)));
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    (outcome, stats)
+}
+
+/// Freezes the unit at t and builds M, K_L, C = a_M M + a_K K_L, D = a0 M + a1 C and
+/// K* at the current iterate `ws.next.q`.
+fn assemble_unit<S: System>(system: &mut S, ws: &mut Workspace, t: f64, k: &NewmarkConstants) {
+    system.begin_unit(t);
+    ws.mass.clear();
+    system.mass(&mut ws.mass);
+    ws.linear.clear();
+    system.linear_stiffness(&mut ws.linear);
+    let (a_m, a_k) = system.rayleigh();
+    ws.damping.assign_sum(a_m, &ws.mass, a_k, &ws.linear);
+    ws.dynamic.assign_sum(k.a[0], &ws.mass, k.a[1], &ws.damping);
+    refresh_effective(system, ws);
+}
+
+/// K* = K_T(q) + D at the current iterate `ws.next.q` (K_T = K_L when linear).
+fn refresh_effective<S: System>(system: &S, ws: &mut Workspace) {
+    if system.nonlinear() {
+        ws.tangent.clear();
+        system.tangent(&ws.next.q, &mut ws.tangent);
+        ws.effective.assign_sum(1.0, &ws.tangent, 1.0, &ws.dynamic);
+    } else {
+        ws.effective.assign_sum(1.0, &ws.linear, 1.0, &ws.dynamic);
+    }
+}
+
+fn run<S: System, O: Observer>(
+    system: &mut S,
+    settings: &NewmarkSettings,
+    ws: &mut Workspace,
+    observer: &mut O,
+    stats: &mut IntegrationStats,
+    given: Option<(&[f64], &[f64])>,
+) -> Outcome {
+    let n = system.n_dof();
+    let k = NewmarkConstants::new(settings.dt, settings.gamma, settings.beta);
+    let a = k.a;
+    for s in [&mut ws.state, &mut ws.next] {
+        s.q.fill(0.0);
+        s.v.fill(0.0);
+        s.a.fill(0.0);
+    }
+    // Initial state (MODEL.md §8).
+    assemble_unit(system, ws, 0.0, &k);
+    system.load(0.0, &mut ws.load);
+    if let Some((q0, v0)) = given {
+        ws.state.q.copy_from_slice(q0);
+        ws.state.v.copy_from_slice(v0);
+    } else if settings.initial == Initial::Static {
+        if let Err(outcome) = static_start(system, ws, stats) {
+            return outcome;
+        }
+    }
+    // q̈(0) = M⁻¹ (Q(0) − f_int(q0) − C q̇0).
+    system.internal_force(&ws.state.q, &mut ws.force);
+    ws.damping.mul(&ws.state.v, &mut ws.work);
+    for i in 0..n {
+        ws.state.a[i] = ws.load[i] - ws.force[i] - ws.work[i];
+    }
+    match ws.factor.factorize(&ws.mass) {
+        Ok(kind) => count(stats, kind),
+        Err(e) => {
+            return Outcome::Failed {
+                message: format!("mass matrix: {e}"),
+            };
+        }
+    }
+    stats.factorizations_initial += 1;
+    ws.factor.solve(&mut ws.state.a);
+    observer.initial(&ws.state);
+
+    let nonlinear = system.nonlinear();
+    for step in 0..settings.steps {
+        let t_next = (step + 1) as f64 * settings.dt;
+        if step % settings.steps_per_unit == 0 {
+            ws.next.q.copy_from_slice(&ws.state.q);
+            assemble_unit(system, ws, step as f64 * settings.dt, &k);
+            match ws.factor.factorize(&ws.effective) {
+                Ok(kind) => count(stats, kind),
+                Err(e) => {
+                    return Outcome::Failed {
+                        message: format!("time unit at t = {} s: {e}", step as f64 * settings.dt),
+                    };
+                }
+            }
+            stats.factorizations_unit += 1;
+            stats.time_units += 1;
+        }
+        system.load(t_next, &mut ws.load);
+        // Q* = Q + M(a0 q + a2 q̇ + a3 q̈) + C(a1 q + a4 q̇ + a5 q̈) (Step 5).
+        let (q, v, acc) = (&ws.state.q, &ws.state.v, &ws.state.a);
+        for i in 0..n {
+            ws.work[i] = a[0] * q[i] + a[2] * v[i] + a[3] * acc[i];
+            ws.work2[i] = a[1] * q[i] + a[4] * v[i] + a[5] * acc[i];
+        }
+        ws.mass.mul(&ws.work, &mut ws.residual);
+        ws.damping.mul(&ws.work2, &mut ws.force);
+        for i in 0..n {
+            ws.effective_load[i] = ws.load[i] + ws.residual[i] + ws.force[i];
+        }
+        // The floor of the residual test: ‖Q‖, ‖a0 M q‖ (taken as the inertia part of
+        // Q*, M(a0 q + a2 q̇ + a3 q̈), which is a0 M q to O(dt)) and 1 N.
+        let floor = norm(&ws.load).max(norm(&ws.residual)).max(1.0);
+        let solves = if nonlinear {
+            // Predictor q + dt q̇ + ½dt² q̈.
+            let h = settings.dt;
+            for i in 0..n {
+                ws.next.q[i] = q[i] + h * v[i] + 0.5 * h * h * acc[i];
+            }
+            match newton(system, ws, floor, stats, t_next) {
+                Ok(solves) => solves,
+                Err(outcome) => return outcome,
+            }
+        } else {
+            // K* q' = Q* (Step 6).
+            ws.next.q.copy_from_slice(&ws.effective_load);
+            ws.factor.solve(&mut ws.next.q);
+            if !ws.next.q.iter().all(|x| x.is_finite()) {
+                return Outcome::Diverged {
+                    time: t_next,
+                    residual: f64::NAN,
+                    reason: "non-finite displacement".into(),
+                };
+            }
+            1
+        };
+        update_kinematics(ws, &a);
+        stats.steps += 1;
+        stats.newton_solves += solves as u64;
+        stats.max_solves_per_step = stats.max_solves_per_step.max(solves);
+        std::mem::swap(&mut ws.state, &mut ws.next);
+        observer.step(step + 1, t_next, &ws.state);
+    }
+    Outcome::Completed
+}
+
+/// q̈' = a0 (q' − q) − a2 q̇ − a3 q̈;  q̇' = q̇ + a6 q̈ + a7 q̈' (Step 7).
+fn update_kinematics(ws: &mut Workspace, a: &[f64; 8]) {
+    let (s, x) = (&ws.state, &mut ws.next);
+    for i in 0..s.q.len() {
+        x.a[i] = a[0] * (x.q[i] - s.q[i]) - a[2] * s.v[i] - a[3] * s.a[i];
+        x.v[i] = s.v[i] + a[6] * s.a[i] + a[7] * x.a[i];
+    }
+}
+
+/// Modified Newton from the predictor in `ws.next.q` on the residual
+/// r(q') = Q − M q̈' − C q̇' − f_int(q'), evaluated in the equal Step-5/6 form
+/// r = Q* − D q' − f_int(q') (one product per iteration). The floor of the residual test
+/// is `floor` = max(‖Q‖, ‖a0 M q‖, 1 N), computed once per step.
+fn newton<S: System>(
+    system: &S,
+    ws: &mut Workspace,
+    floor: f64,
+    stats: &mut IntegrationStats,
+    t: f64,
+) -> Result<u32, Outcome> {
+    let n = ws.state.q.len();
+    let mut solves = 0u32;
+    loop {
+        system.internal_force(&ws.next.q, &mut ws.force);
+        ws.dynamic.mul(&ws.next.q, &mut ws.work);
+        for i in 0..n {
+            ws.residual[i] = ws.effective_load[i] - ws.work[i] - ws.force[i];
+        }
+        let r = norm(&ws.residual);
+        if !r.is_finite() {
+            return Err(Outcome::Diverged {
+                time: t,
+                residual: r,
+                reason: "non-finite residual".into(),
+            });
+        }
+        if r <= RESIDUAL_TOLERANCE * floor {
+            return Ok(solves);
+        }
+        if solves >= MAX_SOLVES {
+            return Err(Outcome::Diverged {
+                time: t,
+                residual: r,
+                reason: format!("Newton did not converge in {MAX_SOLVES} solves"),
+            });
+        }
+        if solves >= MODIFIED_SOLVES {
+            if solves == MODIFIED_SOLVES {
+                stats.full_newton_steps += 1;
+            }
+            refresh_effective(system, ws);
+            match ws.factor.factorize(&ws.effective) {
+                Ok(kind) => count(stats, kind),
+                Err(e) => {
+                    return Err(Outcome::Failed {
+                        message: format!("full Newton at t = {t} s: {e}"),
+                    });
+                }
+            }
+            stats.factorizations_newton += 1;
+        }
+        ws.factor.solve(&mut ws.residual);
+        solves += 1;
+        for i in 0..n {
+            ws.next.q[i] += ws.residual[i];
+        }
+        if norm(&ws.residual) <= UPDATE_TOLERANCE * norm(&ws.next.q).max(1e-9) {
+            return Ok(solves);
+        }
+    }
+}
+
+/// q solving f_int(q) = Q(0) by Newton on K_T from q = 0 (into `ws.state.q`).
+fn static_start<S: System>(
+    system: &S,
+    ws: &mut Workspace,
+    stats: &mut IntegrationStats,
+) -> Result<(), Outcome> {
+    let n = ws.state.q.len();
+    let tolerance = 1e-10 * norm(&ws.load).max(1.0);
+    for _ in 0..50 {
+        system.internal_force(&ws.state.q, &mut ws.force);
+        for i in 0..n {
+            ws.residual[i] = ws.load[i] - ws.force[i];
+        }
+        ws.tangent.clear();
+        system.tangent(&ws.state.q, &mut ws.tangent);
+        let kind = ws
+            .factor
+            .factorize(&ws.tangent)
+            .map_err(|e| Outcome::Failed {
+                message: format!("static start: {e}"),
+            })?;
+        stats.factorizations_initial += 1;
+        if kind != FactorKind::Llt {
+            let lowest = ws
+                .tangent
+                .to_dense()
+                .self_adjoint_eigenvalues(faer::Side::Lower)
+                .ok()
+                .and_then(|v| v.first().copied())
+                .unwrap_or(f64::NAN);
+            return Err(Outcome::Failed {
+                message: format!(
+                    "static start: the tangent stiffness is not positive definite (lowest eigenvalue {lowest:.6e})"
+                ),
+            });
+        }
+        if norm(&ws.residual) <= tolerance {
+            return Ok(());
+        }
+        ws.factor.solve(&mut ws.residual);
+        for i in 0..n {
+            ws.state.q[i] += ws.residual[i];
+        }
+    }
+    Err(Outcome::Failed {
+        message: "static start: Newton did not converge in 50 iterations".into(),
+    })
+}

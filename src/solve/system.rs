@@ -1,0 +1,29 @@
+//! What the integrator integrates: any second-order system `M q̈ + C q̇ + f_int(q) = Q(t)`
+//! whose matrices are frozen per time unit. The 4-UPS-UPU mechanism, the Duffing
+//! oscillator and the test systems implement it, and all run through the same Newmark.
+//! Damping is Rayleigh, formed by the integrator from M and K_L on the shared structure.
+
+use super::matrix::SymMatrix;
+
+pub trait System {
+    fn n_dof(&self) -> usize;
+    /// Every structurally non-zero entry (i, j) of M, C and K_T (either triangle).
+    fn structure(&self) -> Vec<(usize, usize)>;
+    /// Whether f_int is nonlinear (modified Newton) or K_L q (one solve per step).
+    fn nonlinear(&self) -> bool;
+    /// Freezes the configuration of the time unit starting at `t`.
+    fn begin_unit(&mut self, t: f64);
+    /// `sink += M` (frozen).
+    fn mass(&self, sink: &mut SymMatrix);
+    /// `sink += K_L` (frozen), the linear stiffness that Rayleigh damping uses.
+    fn linear_stiffness(&self, sink: &mut SymMatrix);
+    /// (a_M, a_K) of the damping `C = a_M M + a_K K_L` (a viscous `c` on a mass `m` is
+    /// a_M = c/m).
+    fn rayleigh(&self) -> (f64, f64);
+    /// `sink += K_T(q)` (frozen configuration; K_L when linear).
+    fn tangent(&self, q: &[f64], sink: &mut SymMatrix);
+    /// `out = f_int(q)`.
+    fn internal_force(&self, q: &[f64], out: &mut [f64]);
+    /// `out = Q(t)` with the frozen matrices and the rigid motion at t.
+    fn load(&mut self, t: f64, out: &mut [f64]);
+}

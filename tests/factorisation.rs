@@ -1,0 +1,172 @@
+//! The sparse factorisation against the dense faer reference, on random SPD block-arrow
+//! matrices and on the real effective stiffness: ‖Ax − b‖ ≤ 1e−12 ‖b‖ n.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use kedsweep::fem::system::MechanismSystem;
+use kedsweep::rng::SplitMix64;
+use kedsweep::solve::factor::{FactorKind, Factorisation, SymbolicCache};
+use kedsweep::solve::matrix::{Accumulate, Pattern, SymMatrix};
+use kedsweep::solve::system::System;
+use kedsweep::study::{LoadOptions, Study};
+
+/// Five banded chains (half-bandwidth 11) coupled through six last DOFs, made SPD by a
+/// dominant diagonal.
+fn block_arrow(rng: &mut SplitMix64, chain: usize) -> (Arc<Pattern>, Vec<(usize, usize, f64)>) {
+    let n = 5 * chain + 6;
+    let mut entries = Vec::new();
+    for limb in 0..5 {
+        let start = limb * chain;
+        for i in 0..chain {
+            for j in i.saturating_sub(11)..=i {
+                let v = if i == j {
+                    0.0
+                } else {
+                    2.0 * rng.next_f64() - 1.0
+                };
+                entries.push((start + i, start + j, v));
+            }
+            if i + 6 >= chain {
+                for p in 0..6 {
+                    entries.push((5 * chain + p, start + i, 2.0 * rng.next_f64() - 1.0));
+                }
+            }
+        }
+    }
+    for p in 0..6 {
+        for q in 0..=p {
+            entries.push((
+                5 * chain + p,
+                5 * chain + q,
+                if p == q { 0.0 } else { rng.next_f64() },
+            ));
+        }
+    }
+    // Diagonal dominance: each diagonal exceeds its row's absolute sum.
+    let mut row_sum = vec![0.0; n];
+    for &(i, j, v) in &entries {
+        row_sum[i] += f64::abs(v);
+        if i != j {
+            row_sum[j] += f64::abs(v);
+        }
+    }
+    for (i, s) in row_sum.iter().enumerate() {
+        entries.push((i, i, s + 1.0 + rng.next_f64()));
+    }
+    let pattern = Arc::new(Pattern::from_entries(
+        n,
+        entries.iter().map(|&(i, j, _)| (i, j)),
+    ));
+    (pattern, entries)
+}
+
+fn fill(pattern: &Arc<Pattern>, entries: &[(usize, usize, f64)], dense: bool) -> SymMatrix {
+    let mut m = SymMatrix::zeros_like_pattern(pattern, dense);
+    for &(i, j, v) in entries {
+        m.add(i, j, v);
+        if i != j {
+            m.add(j, i, v);
+        }
+    }
+    m
+}
+
+fn check_residual(a: &SymMatrix, factor: &mut Factorisation, rng: &mut SplitMix64) {
+    let n = factor.n();
+    let b: Vec<f64> = (0..n).map(|_| 2.0 * rng.next_f64() - 1.0).collect();
+    let mut x = b.clone();
+    factor.solve(&mut x);
+    let mut ax = vec![0.0; n];
+    a.mul(&x, &mut ax);
+    let r: f64 = ax
+        .iter()
+        .zip(&b)
+        .map(|(p, q)| (p - q).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let nb: f64 = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+    assert!(
+        r <= 1e-12 * nb * n as f64,
+        "residual {r:e} for ‖b‖ {nb:e}, n {n}"
+    );
+}
+
+#[test]
+fn sparse_cholesky_solves_random_spd_block_arrow_matrices_like_dense() {
+    let mut rng = SplitMix64::new(3);
+    let cache = SymbolicCache::default();
+    for chain in [20, 35, 70] {
+        let (pattern, entries) = block_arrow(&mut rng, chain);
+        let sparse = fill(&pattern, &entries, false);
+        let dense = fill(&pattern, &entries, true);
+        let mut fs = Factorisation::sparse(cache.get(&pattern));
+        let mut fd = Factorisation::dense(pattern.n);
+        assert_eq!(fs.factorize(&sparse), Ok(FactorKind::Llt));
+        assert_eq!(fd.factorize(&dense), Ok(FactorKind::Llt));
+        check_residual(&sparse, &mut fs, &mut rng);
+        check_residual(&dense, &mut fd, &mut rng);
+        // Both solve the same system to the same answer.
+        let b: Vec<f64> = (0..pattern.n).map(|i| (i as f64).sin()).collect();
+        let (mut xs, mut xd) = (b.clone(), b.clone());
+        fs.solve(&mut xs);
+        fd.solve(&mut xd);
+        let diff = xs
+            .iter()
+            .zip(&xd)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let scale = xd.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        assert!(diff <= 1e-12 * scale, "{diff:e}");
+    }
+    assert_eq!(cache.len(), 3, "one symbolic analysis per structure");
+}
+
+#[test]
+fn sparse_cholesky_solves_the_real_effective_stiffness() {
+    let study = Study::from_text(
+        Path::new("t.toml"),
+        "name = \"t\"\n".into(),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let mut system = MechanismSystem::new(&study.cases[0]).unwrap();
+    let pattern = Arc::new(Pattern::from_entries(system.n_dof(), system.structure()));
+    let cache = SymbolicCache::default();
+    let mut rng = SplitMix64::new(9);
+    let a0 = 1.0 / (0.25 * 1e-4 * 1e-4);
+    for t in [0.0, 0.5, 1.0] {
+        system.begin_unit(t);
+        for dense in [false, true] {
+            let (mut m, mut k) = (
+                SymMatrix::zeros_like_pattern(&pattern, dense),
+                SymMatrix::zeros_like_pattern(&pattern, dense),
+            );
+            system.mass(&mut m);
+            system.tangent(&vec![1e-4; system.n_dof()], &mut k);
+            let mut effective = k.clone();
+            effective.assign_sum(1.0, &k, a0, &m);
+            let mut f = if dense {
+                Factorisation::dense(pattern.n)
+            } else {
+                Factorisation::sparse(cache.get(&pattern))
+            };
+            assert_eq!(f.factorize(&effective), Ok(FactorKind::Llt));
+            check_residual(&effective, &mut f, &mut rng);
+        }
+    }
+}
+
+#[test]
+fn an_indefinite_matrix_falls_back_to_ldlt_and_is_counted_as_such() {
+    let mut rng = SplitMix64::new(4);
+    let (pattern, mut entries) = block_arrow(&mut rng, 20);
+    // Flip the sign of one diagonal: still nonsingular, no longer positive definite.
+    let last = entries.len() - 1;
+    entries[last].2 = -entries[last].2;
+    let a = fill(&pattern, &entries, false);
+    let mut f = Factorisation::sparse(SymbolicCache::default().get(&pattern));
+    let kind = f.factorize(&a).unwrap();
+    assert_ne!(kind, FactorKind::Llt);
+    check_residual(&a, &mut f, &mut rng);
+}
