@@ -221,19 +221,23 @@ impl ElementMatrices {
         self.element.axial_rigidity() * self.element.axial_strain(delta, &self.g, nonlinear)
     }
 
-    /// f_int(δ) = K_b δ + N (s_ax + Gδ) (nonlinear) or K_L δ (linear), and N.
+    /// f_int(δ) = K_b δ + N (s_ax + Gδ) (nonlinear) or K_L δ (linear), and N. K_b and G
+    /// act within the DOF groups of [`GROUPS`], so only those blocks are multiplied.
     pub fn internal_force(&self, delta: &Vec12, nonlinear: bool) -> (Vec12, f64) {
-        let n = self.axial_force(delta, nonlinear);
-        let mut f = mat_vec(&self.k_b, delta);
+        let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
+        let linear_strain = (delta[6] - delta[0]) / self.element.length;
         if nonlinear {
-            let gd = mat_vec(&self.g, delta);
+            let gd = group_mul(&self.g, &GROUPS[2..], delta);
+            let strain = linear_strain + dot(delta, &gd) / (2.0 * self.element.length);
+            let n = self.element.axial_rigidity() * strain;
             for i in 0..12 {
                 f[i] += n * (AXIAL_SELECTOR[i] + gd[i]);
             }
-        } else {
-            for i in 0..12 {
-                f[i] += n * AXIAL_SELECTOR[i];
-            }
+            return (f, n);
+        }
+        let n = self.element.axial_rigidity() * linear_strain;
+        for i in 0..12 {
+            f[i] += n * AXIAL_SELECTOR[i];
         }
         (f, n)
     }
@@ -258,6 +262,48 @@ impl ElementMatrices {
         }
         k
     }
+}
+
+/// The element's DOF groups: axial (u1, u2), torsion (θx1, θx2), bending v–θz and
+/// bending w–θy. K_L, M_e and G have entries only within a group (G only in the two
+/// bending ones).
+pub const GROUPS: [&[usize]; 4] = [&[0, 6], &[3, 9], &[1, 5, 7, 11], &[2, 4, 8, 10]];
+
+/// The group index of each local DOF in [`GROUPS`].
+pub const GROUP_OF: [usize; 12] = [0, 2, 3, 1, 3, 2, 0, 2, 3, 1, 3, 2];
+
+/// Which local DOFs a 12×12 element matrix couples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coupling {
+    /// Only within [`GROUPS`]: K_L, M_e, G, K_b.
+    Groups,
+    /// The nonlinear tangent: the (s_ax + Gδ)(s_ax + Gδ)ᵀ term couples the axial and both
+    /// bending groups; torsion stays alone.
+    Tangent,
+}
+
+const AXIAL_BENDING: [usize; 10] = [0, 1, 2, 4, 5, 6, 7, 8, 10, 11];
+
+impl Coupling {
+    /// The rows i with possibly non-zero m[i][r].
+    pub fn rows(self, r: usize) -> &'static [usize] {
+        match self {
+            Coupling::Groups => GROUPS[GROUP_OF[r]],
+            Coupling::Tangent if GROUP_OF[r] == 1 => GROUPS[1],
+            Coupling::Tangent => &AXIAL_BENDING,
+        }
+    }
+}
+
+/// `m v` for an `m` with entries only within `groups`.
+pub fn group_mul(m: &Mat12, groups: &[&[usize]], v: &Vec12) -> Vec12 {
+    let mut out = [0.0; 12];
+    for group in groups {
+        for &i in *group {
+            out[i] = group.iter().map(|&j| m[i][j] * v[j]).sum();
+        }
+    }
+    out
 }
 
 pub fn mat_vec(m: &Mat12, v: &Vec12) -> Vec12 {

@@ -3,7 +3,7 @@
 //! element the map `A = Λ R_i` from the system DOFs it touches to its local DOFs.
 
 use super::dofs::{DofLayout, NodeDofs};
-use super::element::{BeamElement, ElementMatrices, Mat12, Section};
+use super::element::{BeamElement, Coupling, ElementMatrices, Mat12, Section};
 use crate::mechanism::kinematics::LimbMotion;
 pub use crate::solve::matrix::Accumulate;
 use crate::study::presets::Material;
@@ -79,13 +79,18 @@ impl ElementMap {
 
     /// `sink[cols, cols] += Aᵀ K A` for a symmetric K: each pair (a, b) is computed once
     /// and written to both triangles, so the result is exactly symmetric.
-    pub fn scatter_matrix<A: Accumulate + ?Sized>(&self, k: &Mat12, sink: &mut A) {
+    pub fn scatter_matrix<A: Accumulate + ?Sized>(
+        &self,
+        k: &Mat12,
+        coupling: Coupling,
+        sink: &mut A,
+    ) {
         let n = self.n;
         // KA by the columns of A, then Aᵀ(KA) by the columns of A again.
         let mut ka = [[0.0; 12]; MAX_ELEMENT_COLS];
         for (c, column) in ka.iter_mut().enumerate().take(n) {
             for &(r, v) in self.column(c) {
-                for i in 0..12 {
+                for &i in coupling.rows(r) {
                     column[i] += k[i][r] * v;
                 }
             }

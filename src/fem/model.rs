@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use super::dofs::DofLayout;
-use super::element::Section;
+use super::element::{Coupling, Section};
 use super::limb::{self, Accumulate, FrozenLimb, LimbSections, Part};
 use crate::mechanism::geometry::{Geometry, LIMBS};
 use crate::mechanism::kinematics::{self, Pose};
@@ -105,7 +105,7 @@ impl MechanismModel {
     pub fn mass<A: Accumulate + ?Sized>(&self, frozen: &Frozen, sink: &mut A) {
         for limb in &frozen.limbs {
             for e in &limb.elements {
-                e.map.scatter_matrix(&e.mass, sink);
+                e.map.scatter_matrix(&e.mass, Coupling::Groups, sink);
             }
             for &d in &limb.hidden_dofs {
                 sink.add(d, d, limb.hidden_mass);
@@ -123,7 +123,8 @@ impl MechanismModel {
     /// `sink += K_L`.
     pub fn linear_stiffness<A: Accumulate + ?Sized>(&self, frozen: &Frozen, sink: &mut A) {
         for e in frozen.elements() {
-            e.map.scatter_matrix(&e.matrices.k_l, sink);
+            e.map
+                .scatter_matrix(&e.matrices.k_l, Coupling::Groups, sink);
         }
     }
 
@@ -131,7 +132,12 @@ impl MechanismModel {
     pub fn tangent<A: Accumulate + ?Sized>(&self, frozen: &Frozen, q: &[f64], sink: &mut A) {
         for e in frozen.elements() {
             let k = e.matrices.tangent(&e.map.local(q), self.nonlinear);
-            e.map.scatter_matrix(&k, sink);
+            let coupling = if self.nonlinear {
+                Coupling::Tangent
+            } else {
+                Coupling::Groups
+            };
+            e.map.scatter_matrix(&k, coupling, sink);
         }
     }
 

@@ -171,6 +171,33 @@ impl SymMatrix {
         }
     }
 
+    /// `y1 = self·x` and `y2 = other·z` in one pass over a shared sparse structure.
+    pub fn mul_two(&self, x: &[f64], other: &SymMatrix, z: &[f64], y1: &mut [f64], y2: &mut [f64]) {
+        let (SymMatrix::Sparse(s), SymMatrix::Sparse(o)) = (self, other) else {
+            self.mul(x, y1);
+            other.mul(z, y2);
+            return;
+        };
+        y1.fill(0.0);
+        y2.fill(0.0);
+        let p = &s.pattern;
+        for j in 0..p.n {
+            let (xj, zj) = (x[j], z[j]);
+            let (mut acc1, mut acc2) = (0.0, 0.0);
+            for k in p.col_ptr[j]..p.col_ptr[j + 1] {
+                let (i, a, b) = (p.row_idx[k], s.values[k], o.values[k]);
+                y1[i] += a * xj;
+                y2[i] += b * zj;
+                if i != j {
+                    acc1 += a * x[i];
+                    acc2 += b * z[i];
+                }
+            }
+            y1[j] += acc1;
+            y2[j] += acc2;
+        }
+    }
+
     /// `self = a + α b + β c` for matrices of the same kind and structure.
     pub fn combine(&mut self, a: &SymMatrix, alpha: f64, b: &SymMatrix, beta: f64, c: &SymMatrix) {
         match (self, a, b, c) {

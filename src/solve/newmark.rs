@@ -342,8 +342,13 @@ fn run<S: System, O: Observer>(
             ws.work[i] = a[0] * q[i] + a[2] * v[i] + a[3] * acc[i];
             ws.work2[i] = a[1] * q[i] + a[4] * v[i] + a[5] * acc[i];
         }
-        ws.mass.mul(&ws.work, &mut ws.residual);
-        ws.damping.mul(&ws.work2, &mut ws.force);
+        ws.mass.mul_two(
+            &ws.work,
+            &ws.damping,
+            &ws.work2,
+            &mut ws.residual,
+            &mut ws.force,
+        );
         for i in 0..n {
             ws.effective_load[i] = ws.load[i] + ws.residual[i] + ws.force[i];
         }

@@ -1,0 +1,101 @@
+//! Integration cost (docs/PERFORMANCE.md): µs per Newmark step of the baseline case
+//! (eq21, steel, d = 20 mm, 36.64 kg, dt = 1e−4 s, 1 s simulated), linear and nonlinear,
+//! sparse and dense; the factorisation and solve of K* at 180 DOF; and the cost per step
+//! as the mesh grows (3+3, 6+6, 12+12 elements per limb). One core (`--threads` does not
+//! apply: a case runs on one thread). Quick smoke run: `cargo bench --bench integration
+//! -- factor`.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use divan::Bencher;
+use kedsweep::fem::system::MechanismSystem;
+use kedsweep::simulate;
+use kedsweep::solve::factor::{Factorisation, MAX_RHS, SymbolicCache};
+use kedsweep::solve::matrix::{Pattern, SymMatrix};
+use kedsweep::solve::newmark::NoObserver;
+use kedsweep::solve::system::System;
+use kedsweep::study::{Case, LoadOptions, Study};
+
+fn main() {
+    faer::set_global_parallelism(faer::Par::Seq);
+    divan::main();
+}
+
+fn case(extra: &str) -> Case {
+    let text = format!("name = \"bench\"\n{extra}");
+    Study::from_text(Path::new("bench.toml"), text, &LoadOptions::default())
+        .expect("bench study")
+        .cases[0]
+        .clone()
+}
+
+/// One whole case of 1 s (10,000 steps): divide the time by 10,000 for µs per step.
+#[divan::bench(args = ["nonlinear sparse", "linear sparse", "nonlinear dense", "linear dense"], sample_count = 3, sample_size = 1)]
+fn baseline_one_second(bencher: Bencher, variant: &str) {
+    let nonlinear = variant.starts_with("nonlinear");
+    let solver = if variant.ends_with("dense") {
+        "dense"
+    } else {
+        "sparse"
+    };
+    let c = case(&format!(
+        "[simulation]\nnonlinear = {nonlinear}\nsolver = \"{solver}\"\n"
+    ));
+    let cache = SymbolicCache::default();
+    let mut ws = None;
+    bencher.bench_local(|| simulate::run_case(&c, &mut ws, &cache, &mut NoObserver));
+}
+
+/// 0.02 s (200 steps) at a growing mesh: divide by 200 for µs per step.
+#[divan::bench(args = [3, 6, 12], consts = [false, true], sample_count = 5, sample_size = 1)]
+fn mesh_per_200_steps<const DENSE: bool>(bencher: Bencher, elements: usize) {
+    let solver = if DENSE { "dense" } else { "sparse" };
+    let c = case(&format!(
+        "[simulation]\nduration = 0.02\nsolver = \"{solver}\"\n[mechanism]\ncylinder_elements = {elements}\npiston_elements = {elements}\n"
+    ));
+    let cache = SymbolicCache::default();
+    let mut ws = None;
+    bencher.bench_local(|| simulate::run_case(&c, &mut ws, &cache, &mut NoObserver));
+}
+
+/// K* of the baseline at t = 0.5 s.
+fn effective(dense: bool) -> (Arc<Pattern>, SymMatrix) {
+    let c = case("");
+    let mut system = MechanismSystem::new(&c).expect("baseline");
+    system.begin_unit(0.5);
+    let pattern = Arc::new(Pattern::from_entries(system.n_dof(), system.structure()));
+    let (mut m, mut k) = (
+        SymMatrix::zeros_like_pattern(&pattern, dense),
+        SymMatrix::zeros_like_pattern(&pattern, dense),
+    );
+    system.mass(&mut m);
+    system.tangent(&vec![1e-5; system.n_dof()], &mut k);
+    let mut e = k.clone();
+    e.assign_sum(1.0, &k, 4e8, &m);
+    (pattern, e)
+}
+
+fn slot(pattern: &Arc<Pattern>, dense: bool) -> Factorisation {
+    if dense {
+        Factorisation::dense(pattern.n)
+    } else {
+        Factorisation::sparse(SymbolicCache::default().get(pattern))
+    }
+}
+
+#[divan::bench(consts = [false, true])]
+fn factor<const DENSE: bool>(bencher: Bencher) {
+    let (pattern, e) = effective(DENSE);
+    let mut f = slot(&pattern, DENSE);
+    bencher.bench_local(|| f.factorize(&e).expect("SPD"));
+}
+
+#[divan::bench(args = [1, MAX_RHS], consts = [false, true])]
+fn solve<const DENSE: bool>(bencher: Bencher, rhs: usize) {
+    let (pattern, e) = effective(DENSE);
+    let mut f = slot(&pattern, DENSE);
+    f.factorize(&e).expect("SPD");
+    let mut b = faer::Mat::<f64>::from_fn(pattern.n, rhs, |i, j| ((i + j) as f64).sin());
+    bencher.bench_local(|| f.solve_mat(b.as_mut()));
+}
