@@ -183,7 +183,7 @@ impl MechanismModel {
                     w[6 * node..6 * node + 3].copy_from_slice(&local(sub(g, a)));
                     w[6 * node + 3..6 * node + 6].copy_from_slice(&alpha);
                 }
-                let f = super::element::mat_vec(&e.mass, &w);
+                let f = super::element::group_mul(&e.mass, &super::element::GROUPS, &w);
                 e.map.scatter_force(&f, out);
             }
             let a = motion.piston_acceleration(limb.hidden_position);
