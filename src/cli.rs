@@ -31,6 +31,47 @@ pub enum Command {
         #[arg(long, value_name = "N")]
         max_cases: Option<u64>,
     },
+    /// Run every case (of one shard) in parallel and write Parquet results.
+    Run {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// Output directory (default: results/<study name>).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long, value_name = "N")]
+        threads: Option<usize>,
+        /// Run only the cases with index mod N = I.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Create OUT or continue it: skip the cases already written.
+        #[arg(long, conflicts_with = "overwrite")]
+        resume: bool,
+        /// Replace an existing OUT.
+        #[arg(long)]
+        overwrite: bool,
+        /// No progress bar: a plain line every few seconds.
+        #[arg(long)]
+        quiet: bool,
+        /// Flush results after this many cases (or 10 s), each flush a complete part file
+        /// per table: a crash loses at most one batch.
+        #[arg(long, value_name = "N", default_value_t = 16)]
+        batch_cases: usize,
+        /// Allow up to this many cases (default 1,000,000).
+        #[arg(long, value_name = "N")]
+        max_cases: Option<u64>,
+    },
+    /// How far a run is: cases ok, failed and missing per shard, and what to resubmit.
+    Status {
+        /// The output directory of a run.
+        out: PathBuf,
+        /// Report by this many shards (default: the shard count of the run).
+        #[arg(long, value_name = "N")]
+        shards: Option<usize>,
+        /// Print one JSON object on stdout instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Natural frequencies and energy splits of one case at one time.
     Modes {
         /// The study file (TOML).
@@ -110,6 +151,111 @@ pub fn run(cli: Cli) -> i32 {
             }
             Ok(())
         }),
+        Command::Run {
+            study,
+            out,
+            threads,
+            shard,
+            resume,
+            overwrite,
+            quiet,
+            batch_cases,
+            max_cases,
+        } => {
+            let flags = RunFlags {
+                out,
+                threads,
+                shard,
+                resume,
+                overwrite,
+                quiet,
+                batch_cases,
+            };
+            load(&study, max_cases).and_then(|study| run_sweep(&study, flags))
+        }
+        Command::Status { out, shards, json } => match crate::status::read(&out, shards) {
+            Ok(status) => {
+                if json {
+                    println!("{}", crate::status::to_json(&status));
+                } else {
+                    print!("{}", crate::status::to_text(&status));
+                }
+                Ok(())
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                Err(EXIT_BAD_INPUT)
+            }
+        },
     };
     result.err().unwrap_or(0)
 }
+
+/// The `run` flags.
+struct RunFlags {
+    out: Option<PathBuf>,
+    threads: Option<usize>,
+    shard: Option<String>,
+    resume: bool,
+    overwrite: bool,
+    quiet: bool,
+    batch_cases: usize,
+}
+
+fn run_sweep(study: &Study, flags: RunFlags) -> Result<(), i32> {
+    let RunFlags {
+        out,
+        threads,
+        shard,
+        resume,
+        overwrite,
+        quiet,
+        batch_cases,
+    } = flags;
+    let bad = |e: String| {
+        eprintln!("error: {e}");
+        EXIT_BAD_INPUT
+    };
+    let shard = shard
+        .as_deref()
+        .map(crate::sweep::Shard::parse)
+        .transpose()
+        .map_err(bad)?
+        .unwrap_or(crate::sweep::Shard::ALL);
+    if threads == Some(0) {
+        return Err(bad("--threads 0: give at least 1".into()));
+    }
+    let out = out.unwrap_or_else(|| PathBuf::from("results").join(&study.name));
+    let options = crate::sweep::RunOptions {
+        out: out.clone(),
+        threads,
+        shard,
+        resume,
+        overwrite,
+        quiet,
+        batch_cases: batch_cases.max(1),
+        batch_interval: std::time::Duration::from_secs(10),
+    };
+    let summary = crate::sweep::run(study, &options).map_err(|e| bad(e.to_string()))?;
+    eprintln!(
+        "kedsweep: {} ok, {} diverged, {} failed{} in {:.1} s → {}",
+        summary.ok,
+        summary.diverged,
+        summary.failed,
+        if summary.skipped > 0 {
+            format!(" ({} already done)", summary.skipped)
+        } else {
+            String::new()
+        },
+        summary.wall_time_s,
+        out.display()
+    );
+    if summary.any_failed() {
+        Err(EXIT_SOME_FAILED)
+    } else {
+        Ok(())
+    }
+}
+
+/// Some cases did not end ok (their rows say why).
+pub const EXIT_SOME_FAILED: i32 = 1;

@@ -25,7 +25,7 @@ pub struct CaseRun {
 }
 
 /// Integrates `system` in `workspace` (replaced when it does not fit the structure).
-pub fn integrate_system<S: System, O: Observer>(
+pub fn integrate_system<S: System, O: Observer<S>>(
     system: &mut S,
     settings: &NewmarkSettings,
     workspace: &mut Option<Workspace>,
@@ -44,7 +44,7 @@ pub fn integrate_system<S: System, O: Observer>(
 }
 
 /// Integrates one case of a study.
-pub fn run_case<O: Observer>(
+pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
     case: &Case,
     workspace: &mut Option<Workspace>,
     cache: &SymbolicCache,

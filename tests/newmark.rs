@@ -17,8 +17,8 @@ struct Trace {
     v: Vec<f64>,
 }
 
-impl Observer for Trace {
-    fn step(&mut self, _: u64, t: f64, s: &State) {
+impl<S: ?Sized> Observer<S> for Trace {
+    fn step(&mut self, _: u64, t: f64, s: &State, _: &S) {
         self.t.push(t);
         self.x.push(s.q[0]);
         self.v.push(s.v[0]);

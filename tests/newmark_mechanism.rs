@@ -30,8 +30,8 @@ struct Platform {
     last: Option<State>,
 }
 
-impl Observer for Platform {
-    fn step(&mut self, _: u64, _: f64, s: &State) {
+impl<S: ?Sized> Observer<S> for Platform {
+    fn step(&mut self, _: u64, _: f64, s: &State, _: &S) {
         let n = s.q.len();
         self.u.push([s.q[n - 6], s.q[n - 5], s.q[n - 4]]);
         self.last = Some(s.clone());
@@ -63,8 +63,8 @@ fn free_vibration_at_a_frozen_pose_follows_the_discrete_newmark_recursion_of_eac
         let mut obs = Platform::default();
         let mut states = Vec::new();
         struct All<'a>(&'a mut Vec<State>);
-        impl Observer for All<'_> {
-            fn step(&mut self, _: u64, _: f64, s: &State) {
+        impl<S: ?Sized> Observer<S> for All<'_> {
+            fn step(&mut self, _: u64, _: f64, s: &State, _: &S) {
                 self.0.push(s.clone());
             }
         }

@@ -132,6 +132,9 @@ pub struct FrozenLimb {
     pub hidden_dofs: [usize; 3],
     /// Its distance from the base joint, l_c, m.
     pub hidden_position: f64,
+    /// The limb length l_i and platform joint offset s_i = R p_i at the unit's start.
+    pub length: f64,
+    pub joint_offset: V3,
 }
 
 /// The global DOFs (u, θ in {A}) of one node as `r · q[cols]`.
@@ -296,5 +299,7 @@ pub fn freeze(
         hidden_mass: m.density * sections.piston.area * hidden,
         hidden_dofs: [start, start + 1, start + 2],
         hidden_position: l_c,
+        length: motion.length,
+        joint_offset: motion.joint_offset,
     }
 }

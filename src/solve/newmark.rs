@@ -80,19 +80,20 @@ impl State {
     }
 }
 
-/// Sees the integration as it goes (outputs, indicators).
-pub trait Observer {
+/// Sees the integration as it goes (outputs, indicators), with read access to the system
+/// (its frozen configuration, e.g. for limb forces).
+pub trait Observer<S: ?Sized> {
     /// The initial state at t = 0.
-    fn initial(&mut self, _state: &State) {}
+    fn initial(&mut self, _state: &State, _system: &S) {}
     /// The converged state after step `step` (1-based) at time `t`.
-    fn step(&mut self, step: u64, t: f64, state: &State);
+    fn step(&mut self, step: u64, t: f64, state: &State, system: &S);
 }
 
 /// An observer that records nothing.
 pub struct NoObserver;
 
-impl Observer for NoObserver {
-    fn step(&mut self, _: u64, _: f64, _: &State) {}
+impl<S: ?Sized> Observer<S> for NoObserver {
+    fn step(&mut self, _: u64, _: f64, _: &State, _: &S) {}
 }
 
 /// How an integration ended.
@@ -218,7 +219,7 @@ const MODIFIED_SOLVES: u32 = 8;
 const MAX_SOLVES: u32 = 30;
 
 /// Integrates `system` from t = 0 over `settings.steps` steps.
-pub fn integrate<S: System, O: Observer>(
+pub fn integrate<S: System, O: Observer<S>>(
     system: &mut S,
     settings: &NewmarkSettings,
     ws: &mut Workspace,
@@ -233,7 +234,7 @@ pub fn integrate<S: System, O: Observer>(
 
 /// Integrates `system` from the given (q, q̇) at t = 0 instead of `settings.initial`
 /// (q̈(0) follows from the equation of motion): free vibration, perturbed twins.
-pub fn integrate_from<S: System, O: Observer>(
+pub fn integrate_from<S: System, O: Observer<S>>(
     system: &mut S,
     settings: &NewmarkSettings,
     ws: &mut Workspace,
@@ -273,7 +274,7 @@ fn refresh_effective<S: System>(system: &S, ws: &mut Workspace) {
     }
 }
 
-fn run<S: System, O: Observer>(
+fn run<S: System, O: Observer<S>>(
     system: &mut S,
     settings: &NewmarkSettings,
     ws: &mut Workspace,
@@ -316,7 +317,7 @@ fn run<S: System, O: Observer>(
     }
     stats.factorizations_initial += 1;
     ws.factor.solve(&mut ws.state.a);
-    observer.initial(&ws.state);
+    observer.initial(&ws.state, system);
 
     let nonlinear = system.nonlinear();
     for step in 0..settings.steps {
@@ -383,7 +384,7 @@ fn run<S: System, O: Observer>(
         stats.newton_solves += solves as u64;
         stats.max_solves_per_step = stats.max_solves_per_step.max(solves);
         std::mem::swap(&mut ws.state, &mut ws.next);
-        observer.step(step + 1, t_next, &ws.state);
+        observer.step(step + 1, t_next, &ws.state, system);
     }
     Outcome::Completed
 }

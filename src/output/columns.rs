@@ -1,0 +1,84 @@
+//! Column names of the Parquet tables: every registry parameter as a column named after
+//! its path (section prefix `mechanism.`/`simulation.` dropped, dots as `_`) with its
+//! unit as a suffix (`diameter_m`, `dt_s`, `platform_mass_kg`), and its Arrow type.
+
+use arrow_schema::{DataType, Field};
+use std::sync::Arc;
+
+use crate::study::registry::{Check, Param};
+
+fn unit_suffix(unit: &str) -> &'static str {
+    match unit {
+        "m" => "_m",
+        "s" => "_s",
+        "kg" => "_kg",
+        "Hz" => "_hz",
+        "1/s" => "_per_s",
+        "rad" => "_rad",
+        "rad/s" => "_rad_s",
+        "N" => "_n",
+        "N/m" => "_n_per_m",
+        "N/m³" => "_n_per_m3",
+        "N·s/m" => "_n_s_per_m",
+        "m/s" => "_m_s",
+        "m/s²" => "_m_s2",
+        "kg·m²" => "_kg_m2",
+        _ => "",
+    }
+}
+
+/// The column name of a parameter.
+pub fn column_name(param: &Param) -> String {
+    let path = param
+        .path
+        .strip_prefix("mechanism.")
+        .or_else(|| param.path.strip_prefix("simulation."))
+        .unwrap_or(param.path);
+    let base = path.replace('.', "_");
+    let suffix = unit_suffix(param.unit);
+    if base.ends_with(suffix) {
+        base
+    } else {
+        format!("{base}{suffix}")
+    }
+}
+
+/// A dictionary-encoded string column type (labels, names, statuses).
+pub fn dictionary() -> DataType {
+    DataType::Dictionary(Box::new(DataType::Int32), Box::new(DataType::Utf8))
+}
+
+/// The Arrow type of a parameter's column.
+pub fn column_type(param: &Param) -> DataType {
+    match param.check {
+        Check::Integer { .. } => DataType::Int32,
+        Check::Name | Check::OneOf(_) => dictionary(),
+        Check::Bool => DataType::Boolean,
+        Check::Reals(_) => DataType::List(Arc::new(Field::new("item", DataType::Float64, true))),
+        _ => DataType::Float64,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::registry::{PARAMS, find};
+
+    #[test]
+    fn parameter_columns_are_named_with_their_units_and_unique() {
+        let name = |p: &str| column_name(find(p).unwrap().1);
+        assert_eq!(name("diameter"), "diameter_m");
+        assert_eq!(name("platform_mass"), "platform_mass_kg");
+        assert_eq!(name("simulation.dt"), "dt_s");
+        assert_eq!(name("simulation.time_unit"), "time_unit_s");
+        assert_eq!(name("damping.frequency_a_hz"), "damping_frequency_a_hz");
+        assert_eq!(
+            name("duffing.forcing_frequency"),
+            "duffing_forcing_frequency_rad_s"
+        );
+        let mut all: Vec<String> = PARAMS.iter().map(column_name).collect();
+        all.sort();
+        all.dedup();
+        assert_eq!(all.len(), PARAMS.len());
+    }
+}

@@ -1,0 +1,237 @@
+//! The output directory of a run:
+//!
+//! ```text
+//! OUT/study.toml              the resolved study (every default filled in)
+//! OUT/manifest.json           provenance: study hash, version, git revision, cases, shards
+//! OUT/cases/part-*.parquet    one row per case
+//! OUT/series/part-*.parquet   the platform's elastic state, long format
+//! OUT/limbs/part-*.parquet    per case and limb: force extremes
+//! OUT/.staging/               files being written (renamed into place when complete)
+//! ```
+//!
+//! A new OUT must not exist (or `--overwrite`); `--resume` creates or continues one whose
+//! study hash matches. Every refusal happens before anything on disk changes.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::parquet;
+use super::resolved;
+use crate::study::Study;
+
+pub const TABLES: [&str; 3] = ["cases", "series", "limbs"];
+
+/// What `manifest.json` records.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub study_name: String,
+    pub study_hash: String,
+    pub kedsweep_version: String,
+    pub git_revision: Option<String>,
+    pub schema_version: String,
+    pub case_count: usize,
+    /// The shard count of the run that created the directory (status reports by it).
+    pub shard_count: usize,
+    pub created_unix_s: u64,
+}
+
+/// A prepared output directory.
+#[derive(Debug, Clone)]
+pub struct OutDir {
+    pub root: PathBuf,
+    pub manifest: Manifest,
+    /// `case_id → status` of the cases already written.
+    pub done: HashMap<String, String>,
+}
+
+/// Why a run cannot use its output directory.
+#[derive(Debug, thiserror::Error)]
+pub enum LayoutError {
+    #[error("{0} already exists; pass --resume to continue it or --overwrite to replace it")]
+    Exists(PathBuf),
+    #[error(
+        "{path} holds a different study (hash {found}, this study {expected}); resume it with its own study file, or choose another --out"
+    )]
+    Mismatch {
+        path: PathBuf,
+        found: String,
+        expected: String,
+    },
+    #[error("{path} is not a kedsweep output directory ({why}); choose another --out")]
+    Foreign { path: PathBuf, why: String },
+    #[error("cannot write to {path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> LayoutError + '_ {
+    move |source| LayoutError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+impl OutDir {
+    pub fn table(&self, table: &str) -> PathBuf {
+        self.root.join(table)
+    }
+
+    pub fn staging(&self) -> PathBuf {
+        self.root.join(".staging")
+    }
+
+    pub fn manifest_path(root: &Path) -> PathBuf {
+        root.join("manifest.json")
+    }
+
+    /// Reads an existing output directory.
+    pub fn open(root: &Path) -> Result<OutDir, LayoutError> {
+        let path = OutDir::manifest_path(root);
+        let text = std::fs::read_to_string(&path).map_err(|e| LayoutError::Foreign {
+            path: root.to_path_buf(),
+            why: format!("no readable manifest.json: {e}"),
+        })?;
+        let manifest: Manifest = serde_json::from_str(&text).map_err(|e| LayoutError::Foreign {
+            path: root.to_path_buf(),
+            why: format!("manifest.json: {e}"),
+        })?;
+        let done = parquet::read_case_statuses(&root.join("cases")).map_err(io(root))?;
+        Ok(OutDir {
+            root: root.to_path_buf(),
+            manifest,
+            done,
+        })
+    }
+
+    /// Prepares `root` for a run of `study`.
+    pub fn prepare(
+        root: &Path,
+        study: &Study,
+        shard_count: usize,
+        resume: bool,
+        overwrite: bool,
+    ) -> Result<OutDir, LayoutError> {
+        let hash = study_hash(study);
+        if root.exists() {
+            if resume && OutDir::manifest_path(root).exists() {
+                let out = OutDir::open(root)?;
+                if out.manifest.study_hash != hash {
+                    return Err(LayoutError::Mismatch {
+                        path: root.to_path_buf(),
+                        found: out.manifest.study_hash,
+                        expected: hash,
+                    });
+                }
+                out.clean_orphans()?;
+                return Ok(out);
+            }
+            let empty = std::fs::read_dir(root)
+                .map(|mut d| d.next().is_none())
+                .unwrap_or(false);
+            if !(empty || overwrite || resume) {
+                return Err(LayoutError::Exists(root.to_path_buf()));
+            }
+            if overwrite && !empty {
+                // Only a kedsweep directory is replaced, never an arbitrary one.
+                OutDir::open(root)?;
+                std::fs::remove_dir_all(root).map_err(io(root))?;
+            } else if resume && !empty {
+                return Err(LayoutError::Foreign {
+                    path: root.to_path_buf(),
+                    why: "it has files but no manifest.json".into(),
+                });
+            }
+        }
+        create(root, study, hash, shard_count)
+    }
+
+    /// Removes staged files and series/limbs parts of batches whose cases part never
+    /// landed (the cases part is each batch's commit mark).
+    fn clean_orphans(&self) -> Result<(), LayoutError> {
+        let staging = self.staging();
+        if staging.is_dir() {
+            for entry in std::fs::read_dir(&staging).map_err(io(&staging))? {
+                let path = entry.map_err(io(&staging))?.path();
+                std::fs::remove_file(&path).map_err(io(&path))?;
+            }
+        }
+        let committed: std::collections::HashSet<_> = parquet::parts(&self.table("cases"))
+            .map_err(io(&self.root))?
+            .into_iter()
+            .filter_map(|p| p.file_name().map(|n| n.to_owned()))
+            .collect();
+        for table in ["series", "limbs"] {
+            for part in parquet::parts(&self.table(table)).map_err(io(&self.root))? {
+                if !part.file_name().is_some_and(|n| committed.contains(n)) {
+                    std::fs::remove_file(&part).map_err(io(&part))?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn create(
+    root: &Path,
+    study: &Study,
+    hash: String,
+    shard_count: usize,
+) -> Result<OutDir, LayoutError> {
+    std::fs::create_dir_all(root).map_err(io(root))?;
+    for dir in TABLES
+        .iter()
+        .map(|t| root.join(t))
+        .chain([root.join(".staging")])
+    {
+        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+    }
+    let manifest = Manifest {
+        study_name: study.name.clone(),
+        study_hash: hash,
+        kedsweep_version: env!("CARGO_PKG_VERSION").to_string(),
+        git_revision: option_env!("KEDSWEEP_GIT_REVISION").map(str::to_string),
+        schema_version: super::tables::SCHEMA_VERSION.to_string(),
+        case_count: study.cases.len(),
+        shard_count,
+        created_unix_s: std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_secs())
+            .unwrap_or(0),
+    };
+    let staging = root.join(".staging");
+    let write = |name: &str, text: &str| -> Result<(), LayoutError> {
+        let staged = staging.join(name);
+        std::fs::write(&staged, text).map_err(io(&staged))?;
+        std::fs::File::open(&staged)
+            .and_then(|f| f.sync_all())
+            .map_err(io(&staged))?;
+        std::fs::rename(&staged, root.join(name)).map_err(io(root))
+    };
+    write("study.toml", &resolved::to_toml(study))?;
+    write(
+        "manifest.json",
+        &serde_json::to_string_pretty(&manifest).unwrap_or_default(),
+    )?;
+    Ok(OutDir {
+        root: root.to_path_buf(),
+        manifest,
+        done: HashMap::new(),
+    })
+}
+
+/// The study hash: the study's name, every case (index and id) and the settings that
+/// shape its outputs. Two studies with the same hash produce the same tables.
+pub fn study_hash(study: &Study) -> String {
+    let mut text = format!(
+        "kedsweep-study-v1\n{}\n{:?}\n{:?}\n",
+        study.name, study.indicators, study.output
+    );
+    for c in &study.cases {
+        text.push_str(&format!("{} {}\n", c.index, c.case_id));
+    }
+    blake3::hash(text.as_bytes()).to_hex()[..16].to_string()
+}

@@ -1,0 +1,8 @@
+//! Results on disk: the output directory and manifest, the resolved study, the Arrow
+//! tables and their Parquet part files.
+
+pub mod columns;
+pub mod layout;
+pub mod parquet;
+pub mod resolved;
+pub mod tables;

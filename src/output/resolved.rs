@@ -1,0 +1,141 @@
+//! `OUT/study.toml`: the study with every default written out — the base parameters of
+//! every section, every material and trajectory, the indicator and output settings — and
+//! its `[[grid]]`, `[[case]]` and `[sample]` tables as written, so it expands to the same
+//! cases with the same ids. A header says which file it was resolved from.
+
+use toml::{Table, Value as Toml};
+
+use crate::study::Study;
+use crate::study::case::applicable;
+use crate::study::settings::{Direction, SectionSpec};
+use crate::study::value::Value;
+
+fn to_toml_value(path: &str, v: Value) -> Toml {
+    match v {
+        Value::Real(x) => Toml::Float(x),
+        Value::Integer(i) => Toml::Integer(i),
+        Value::Text(s) => Toml::String(s),
+        Value::Bool(b) => Toml::Boolean(b),
+        Value::Reals(r) if path == "mechanism.platform_inertia" => Toml::Array(
+            r.chunks(3)
+                .map(|row| Toml::Array(row.iter().map(|x| Toml::Float(*x)).collect()))
+                .collect(),
+        ),
+        Value::Reals(r) => Toml::Array(r.into_iter().map(Toml::Float).collect()),
+    }
+}
+
+fn section<'a>(root: &'a mut Table, name: &str) -> &'a mut Table {
+    root.entry(name.to_string())
+        .or_insert_with(|| Toml::Table(Table::new()))
+        .as_table_mut()
+        .expect("a section table")
+}
+
+pub fn to_toml(study: &Study) -> String {
+    let mut root = Table::new();
+    root.insert("name".into(), Toml::String(study.name.clone()));
+    root.insert(
+        "description".into(),
+        Toml::String(study.description.clone()),
+    );
+    root.insert("model".into(), Toml::String(study.model.name().into()));
+    let base = &study.base;
+    for param in applicable(base) {
+        // Derived defaults stay derived: written, they would stop following their source.
+        let derived = match param.path {
+            "piston_diameter" => base.mechanism.piston_diameter.is_none(),
+            "mechanism.platform_inertia" => base.mechanism.platform_inertia.is_none(),
+            _ => false,
+        };
+        if derived {
+            continue;
+        }
+        let (sec, key) = param.toml_path.split_once('.').expect("section.key");
+        section(&mut root, sec).insert(
+            key.into(),
+            to_toml_value(param.toml_path, (param.get)(base)),
+        );
+    }
+    if study.model == crate::study::ModelKind::Mechanism {
+        let materials = section(&mut root, "materials");
+        for (name, m) in &study.materials {
+            let mut t = Table::new();
+            t.insert("youngs_modulus".into(), Toml::Float(m.youngs_modulus));
+            t.insert("shear_modulus".into(), Toml::Float(m.shear_modulus));
+            t.insert("density".into(), Toml::Float(m.density));
+            materials.insert(name.clone(), Toml::Table(t));
+        }
+        let trajectories = section(&mut root, "trajectories");
+        for (name, t) in &study.trajectories {
+            let mut table = Table::new();
+            for (key, e) in ["x", "y", "z", "alpha", "beta"].iter().zip(t.components()) {
+                table.insert(key.to_string(), Toml::String(e.text().to_string()));
+            }
+            trajectories.insert(name.clone(), Toml::Table(table));
+        }
+    }
+    let ind = &study.indicators;
+    let l = &ind.lyapunov;
+    let indicators = section(&mut root, "indicators");
+    let mut lyapunov = Table::new();
+    lyapunov.insert("enabled".into(), Toml::Boolean(l.enabled));
+    lyapunov.insert("vectors".into(), Toml::Integer(l.vectors as i64));
+    lyapunov.insert("renorm_steps".into(), Toml::Integer(l.renorm_steps as i64));
+    lyapunov.insert("transient".into(), Toml::Float(l.transient));
+    lyapunov.insert("twin".into(), Toml::Boolean(l.twin));
+    lyapunov.insert("d0".into(), Toml::Float(l.d0));
+    lyapunov.insert("series".into(), Toml::Boolean(l.series));
+    indicators.insert("lyapunov".into(), Toml::Table(lyapunov));
+    let sections = ind.sections.iter().map(|s| {
+        let mut t = Table::new();
+        match s {
+            SectionSpec::VelocityZero { coordinate } => {
+                t.insert("kind".into(), Toml::String("velocity-zero".into()));
+                t.insert("coordinate".into(), Toml::String(coordinate.clone()));
+            }
+            SectionSpec::Hyperplane {
+                coordinate,
+                level,
+                direction,
+            } => {
+                t.insert("kind".into(), Toml::String("hyperplane".into()));
+                t.insert("coordinate".into(), Toml::String(coordinate.clone()));
+                t.insert("level".into(), Toml::Float(*level));
+                let d = match direction {
+                    Direction::Up => "up",
+                    Direction::Down => "down",
+                    Direction::Both => "both",
+                };
+                t.insert("direction".into(), Toml::String(d.into()));
+            }
+            SectionSpec::Stroboscopic { period } => {
+                t.insert("kind".into(), Toml::String("stroboscopic".into()));
+                if let Some(p) = period {
+                    t.insert("period".into(), Toml::Float(*p));
+                }
+            }
+        }
+        Toml::Table(t)
+    });
+    indicators.insert("sections".into(), Toml::Array(sections.collect()));
+    let mut zero_one = Table::new();
+    zero_one.insert("c_count".into(), Toml::Integer(ind.zero_one_c_count as i64));
+    indicators.insert("zero_one".into(), Toml::Table(zero_one));
+    let output = section(&mut root, "output");
+    output.insert("every".into(), Toml::Integer(study.output.every as i64));
+    output.insert("series".into(), Toml::Boolean(study.output.series));
+    if let Ok(source) = study.source_text.parse::<Table>() {
+        for key in ["grid", "case", "sample"] {
+            if let Some(v) = source.get(key) {
+                root.insert(key.into(), v.clone());
+            }
+        }
+    }
+    let body = toml::to_string_pretty(&root).unwrap_or_default();
+    format!(
+        "# Resolved by kedsweep {} from {}: every default written out; the grid, cases and\n# sample as in the original. `kedsweep status` and `--resume` read this file.\n{body}",
+        env!("CARGO_PKG_VERSION"),
+        study.path.display()
+    )
+}

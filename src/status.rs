@@ -1,0 +1,132 @@
+//! `kedsweep status OUT`: how far a run is, per shard — cases ok, failed (diverged or
+//! failed) and missing — and the shard list to resubmit (`--array=` of a Slurm job array).
+
+use std::path::Path;
+
+use crate::output::layout::{LayoutError, OutDir};
+use crate::study::{LoadOptions, Study};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShardStatus {
+    pub shard: usize,
+    pub cases: usize,
+    pub ok: usize,
+    pub failed: usize,
+    pub missing: usize,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunStatus {
+    pub study: String,
+    pub shard_count: usize,
+    pub shards: Vec<ShardStatus>,
+}
+
+impl RunStatus {
+    /// Shards with missing cases, as a Slurm `--array=` list.
+    pub fn resubmit(&self) -> String {
+        let list: Vec<String> = self
+            .shards
+            .iter()
+            .filter(|s| s.missing > 0)
+            .map(|s| s.shard.to_string())
+            .collect();
+        list.join(",")
+    }
+
+    pub fn total(&self, f: impl Fn(&ShardStatus) -> usize) -> usize {
+        self.shards.iter().map(f).sum()
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum StatusError {
+    #[error(transparent)]
+    Layout(#[from] LayoutError),
+    #[error("{0}")]
+    Study(String),
+}
+
+/// Reads OUT: its resolved study (for the cases), its manifest (for the shard count,
+/// unless `shards` overrides it) and its cases parts.
+pub fn read(out: &Path, shards: Option<usize>) -> Result<RunStatus, StatusError> {
+    let dir = OutDir::open(out)?;
+    let study = Study::load(
+        &out.join("study.toml"),
+        &LoadOptions {
+            max_cases: u64::MAX,
+        },
+    )
+    .map_err(|e| {
+        StatusError::Study(format!(
+            "{}: the resolved study does not load: {e}",
+            out.display()
+        ))
+    })?;
+    let n = shards.unwrap_or(dir.manifest.shard_count).max(1);
+    let mut list: Vec<ShardStatus> = (0..n)
+        .map(|shard| ShardStatus {
+            shard,
+            cases: 0,
+            ok: 0,
+            failed: 0,
+            missing: 0,
+        })
+        .collect();
+    for case in &study.cases {
+        let s = &mut list[case.index % n];
+        s.cases += 1;
+        match dir.done.get(&case.case_id).map(String::as_str) {
+            Some("ok") => s.ok += 1,
+            Some(_) => s.failed += 1,
+            None => s.missing += 1,
+        }
+    }
+    Ok(RunStatus {
+        study: study.name,
+        shard_count: n,
+        shards: list,
+    })
+}
+
+pub fn to_json(s: &RunStatus) -> serde_json::Value {
+    let shards: Vec<serde_json::Value> = s
+        .shards
+        .iter()
+        .map(|x| serde_json::json!({ "shard": x.shard, "cases": x.cases, "ok": x.ok, "failed": x.failed, "missing": x.missing }))
+        .collect();
+    serde_json::json!({
+        "study": s.study,
+        "shard_count": s.shard_count,
+        "cases": s.total(|x| x.cases),
+        "ok": s.total(|x| x.ok),
+        "failed": s.total(|x| x.failed),
+        "missing": s.total(|x| x.missing),
+        "complete": s.total(|x| x.missing) == 0,
+        "resubmit": s.resubmit(),
+        "shards": shards,
+    })
+}
+
+pub fn to_text(s: &RunStatus) -> String {
+    let mut out = format!(
+        "study \"{}\": {} cases, {} ok, {} failed, {} missing ({} shards)\nshard  cases  ok  failed  missing\n",
+        s.study,
+        s.total(|x| x.cases),
+        s.total(|x| x.ok),
+        s.total(|x| x.failed),
+        s.total(|x| x.missing),
+        s.shard_count
+    );
+    for x in &s.shards {
+        out.push_str(&format!(
+            "{:>5}  {:>5}  {:>2}  {:>6}  {:>7}\n",
+            x.shard, x.cases, x.ok, x.failed, x.missing
+        ));
+    }
+    match s.resubmit().as_str() {
+        "" => out.push_str("complete: every case has a row\n"),
+        list => out.push_str(&format!("resubmit: --array={list}\n")),
+    }
+    out
+}

@@ -1,0 +1,305 @@
+//! The sweep: every case of a study (or of one shard) across cores with rayon, one
+//! reused workspace per worker, results streamed through a bounded channel to the writer,
+//! which flushes them in batches as complete part files. A failing case is a row; a crash
+//! loses at most the batch in flight; `--resume` skips the cases already written.
+
+pub mod progress;
+pub mod record;
+pub mod result;
+
+use std::path::PathBuf;
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+
+use crate::fem::modal;
+use crate::fem::model::MechanismModel;
+use crate::output::layout::{LayoutError, OutDir};
+use crate::output::{parquet, tables};
+use crate::simulate;
+use crate::solve::factor::SymbolicCache;
+use crate::solve::newmark::Workspace;
+use crate::study::{Case, ModelKind, Study};
+use progress::Progress;
+use record::Recorder;
+use result::{CaseResult, Status};
+
+/// `--shard I/N`: the cases with `index mod N = I`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    pub fn parse(text: &str) -> Result<Shard, String> {
+        let bad = || format!("--shard {text}: expected I/N with 0 ≤ I < N, e.g. 0/4");
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            i.trim().parse::<usize>().map_err(|_| bad())?,
+            n.trim().parse::<usize>().map_err(|_| bad())?,
+        );
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    pub fn contains(&self, case_index: usize) -> bool {
+        case_index % self.count == self.index
+    }
+}
+
+/// How to run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub out: PathBuf,
+    pub threads: Option<usize>,
+    pub shard: Shard,
+    pub resume: bool,
+    pub overwrite: bool,
+    pub quiet: bool,
+    /// Flush after this many cases …
+    pub batch_cases: usize,
+    /// … or this long after the last flush.
+    pub batch_interval: Duration,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, Default)]
+pub struct Summary {
+    pub ok: usize,
+    pub diverged: usize,
+    pub failed: usize,
+    /// Cases of this shard found already written.
+    pub skipped: usize,
+    /// Of those, how many had not ended ok.
+    pub skipped_not_ok: usize,
+    pub wall_time_s: f64,
+}
+
+impl Summary {
+    pub fn any_failed(&self) -> bool {
+        self.diverged + self.failed + self.skipped_not_ok > 0
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Layout(#[from] LayoutError),
+    #[error("cannot write results to {path}: {source}")]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot start {threads} worker threads: {message}")]
+    Threads { threads: usize, message: String },
+}
+
+/// Integrates one case and gathers what the tables need; a panic becomes a failed row.
+pub fn run_one(
+    case: &Case,
+    study: &Study,
+    workspace: &mut Option<Workspace>,
+    cache: &SymbolicCache,
+) -> CaseResult {
+    let started = Instant::now();
+    let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        faer::set_global_parallelism(faer::Par::Seq);
+        let frequencies_hz = (case.params.model == ModelKind::Mechanism)
+            .then(|| MechanismModel::new(case).ok())
+            .flatten()
+            .and_then(|model| {
+                let frozen = model.freeze(&model.pose(0.0));
+                let modes = modal::modes(&model, &frozen, None, 6).ok()?;
+                (modes.len() == 6).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
+            });
+        let mut recorder = Recorder::new(study.output.every);
+        let run = simulate::run_case(case, workspace, cache, &mut recorder);
+        (run, frequencies_hz, recorder)
+    }));
+    match attempt {
+        Ok((run, frequencies_hz, record)) => {
+            let (status, message) = CaseResult::status_of(&run.outcome);
+            CaseResult {
+                index: case.index,
+                status,
+                message,
+                run,
+                frequencies_hz,
+                record,
+                wall_time_s: started.elapsed().as_secs_f64(),
+            }
+        }
+        Err(panic) => {
+            *workspace = None; // it may be half-updated
+            let what = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
+            let run = simulate::CaseRun {
+                outcome: crate::solve::newmark::Outcome::Failed {
+                    message: String::new(),
+                },
+                stats: Default::default(),
+                n_dof: 0,
+                a_m: f64::NAN,
+                a_k: f64::NAN,
+            };
+            CaseResult {
+                index: case.index,
+                status: Status::Failed,
+                message: format!("internal error: {}", what.unwrap_or_else(|| "panic".into())),
+                run,
+                frequencies_hz: None,
+                record: Recorder::new(study.output.every),
+                wall_time_s: started.elapsed().as_secs_f64(),
+            }
+        }
+    }
+}
+
+/// A name unique to this process and batch: shard, run start, process, sequence.
+fn part_name(shard: Shard, run: &str, seq: usize) -> String {
+    format!(
+        "part-s{:04}of{:04}-{run}-{seq:06}.parquet",
+        shard.index, shard.count
+    )
+}
+
+/// Writes one batch: series and limbs first, the cases part last (the batch's commit).
+fn flush(
+    out: &OutDir,
+    study: &Study,
+    hash: &str,
+    shard: Shard,
+    run: &str,
+    seq: usize,
+    batch: &mut Vec<CaseResult>,
+) -> Result<(), RunError> {
+    if batch.is_empty() {
+        return Ok(());
+    }
+    batch.sort_by_key(|r| r.index);
+    let rows: Vec<(&Case, &CaseResult)> =
+        batch.iter().map(|r| (&study.cases[r.index], r)).collect();
+    let name = part_name(shard, run, seq);
+    let staging = out.staging();
+    let write = |table: &str, b: arrow_array::RecordBatch| {
+        let dir = out.table(table);
+        parquet::write_part(&b, &staging, &dir, &name).map_err(|source| RunError::Write {
+            path: dir.join(&name),
+            source,
+        })
+    };
+    if study.output.series {
+        write(
+            "series",
+            tables::series_batch(&rows, tables::metadata("series", hash, &study.name)),
+        )?;
+    }
+    write(
+        "limbs",
+        tables::limbs_batch(&rows, tables::metadata("limbs", hash, &study.name)),
+    )?;
+    write(
+        "cases",
+        tables::cases_batch(&rows, tables::metadata("cases", hash, &study.name)),
+    )?;
+    batch.clear();
+    Ok(())
+}
+
+/// Runs the study (or its shard) into `options.out`.
+pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
+    let out = OutDir::prepare(
+        &options.out,
+        study,
+        options.shard.count,
+        options.resume,
+        options.overwrite,
+    )?;
+    let hash = out.manifest.study_hash.clone();
+    let mine: Vec<&Case> = study
+        .cases
+        .iter()
+        .filter(|c| options.shard.contains(c.index))
+        .collect();
+    let mut summary = Summary::default();
+    let todo: Vec<&Case> = mine
+        .iter()
+        .filter(|c| match out.done.get(&c.case_id) {
+            Some(status) => {
+                summary.skipped += 1;
+                summary.skipped_not_ok += (status != "ok") as usize;
+                false
+            }
+            None => true,
+        })
+        .copied()
+        .collect();
+    let threads = options.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| RunError::Threads {
+            threads,
+            message: e.to_string(),
+        })?;
+    let run_id = format!(
+        "{:x}{:05x}",
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_millis())
+            .unwrap_or(0),
+        std::process::id() & 0xfffff
+    );
+    let cache = SymbolicCache::default();
+    let mut progress = Progress::new(todo.len() as u64, options.quiet);
+    let (tx, rx) = mpsc::sync_channel::<CaseResult>(2 * threads);
+    let mut batch = Vec::new();
+    let mut seq = 0;
+    let mut last_flush = Instant::now();
+    let written = std::thread::scope(|scope| -> Result<(), RunError> {
+        scope.spawn(|| {
+            pool.install(|| {
+                todo.par_iter().for_each_init(
+                    || None::<Workspace>,
+                    |workspace, case| {
+                        let result = run_one(case, study, workspace, &cache);
+                        let _ = tx.send(result);
+                    },
+                );
+            });
+            drop(tx);
+        });
+        for result in rx {
+            match result.status {
+                Status::Ok => summary.ok += 1,
+                Status::Diverged => summary.diverged += 1,
+                Status::Failed => summary.failed += 1,
+            }
+            progress.case(result.status != Status::Ok);
+            batch.push(result);
+            if batch.len() >= options.batch_cases || last_flush.elapsed() >= options.batch_interval
+            {
+                flush(&out, study, &hash, options.shard, &run_id, seq, &mut batch)?;
+                seq += 1;
+                last_flush = Instant::now();
+            }
+        }
+        flush(&out, study, &hash, options.shard, &run_id, seq, &mut batch)
+    });
+    progress.finish();
+    written?;
+    summary.wall_time_s = progress.elapsed().as_secs_f64();
+    Ok(summary)
+}

@@ -1,0 +1,203 @@
+//! What the sweep keeps of one case while it runs: the platform series every
+//! `output.every` steps (as an ndarray at the boundary), the extremes and RMS of the
+//! platform displacement, the validity measures of MODEL.md §4 and each limb's force
+//! extremes with their times. Memory is one case's series.
+
+use ndarray::Array2;
+
+use crate::duffing::DuffingSystem;
+use crate::fem::system::MechanismSystem;
+use crate::solve::newmark::{Observer, State};
+use crate::vec3::{self, cross};
+
+/// Series columns: t, then x, y, z, rx, ry, rz, vx, vy, vz, wx, wy, wz.
+pub const SERIES_COLUMNS: usize = 13;
+
+/// One limb's force extremes over the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimbExtremes {
+    /// Largest axial tension, N (0 if never in tension) and when.
+    pub max_tension_n: f64,
+    pub max_tension_time_s: f64,
+    /// Largest axial compression as a positive force, N, and when.
+    pub max_compression_n: f64,
+    pub max_compression_time_s: f64,
+    /// Smallest P_cr/(−N) while in compression (+∞ if never compressed), and when.
+    pub min_buckling_margin: f64,
+    pub min_buckling_margin_time_s: f64,
+}
+
+impl Default for LimbExtremes {
+    fn default() -> Self {
+        LimbExtremes {
+            max_tension_n: 0.0,
+            max_tension_time_s: 0.0,
+            max_compression_n: 0.0,
+            max_compression_time_s: 0.0,
+            min_buckling_margin: f64::INFINITY,
+            min_buckling_margin_time_s: 0.0,
+        }
+    }
+}
+
+/// The observer of one case.
+#[derive(Debug, Clone)]
+pub struct Recorder {
+    every: u64,
+    rows: Vec<f64>,
+    /// Largest |x|, |y|, |z| of the platform displacement, m.
+    pub max_abs: [f64; 3],
+    sum_squares: [f64; 3],
+    samples: u64,
+    /// Largest platform-joint displacement relative to the shortest limb.
+    pub max_joint_displacement_ratio: f64,
+    /// Largest platform rotation |θ_0|, rad.
+    pub max_rotation_rad: f64,
+    pub limbs: Vec<LimbExtremes>,
+    /// The last time reached, s.
+    pub end_time_s: f64,
+}
+
+impl Recorder {
+    pub fn new(every: usize) -> Self {
+        Recorder {
+            every: every.max(1) as u64,
+            rows: Vec::new(),
+            max_abs: [0.0; 3],
+            sum_squares: [0.0; 3],
+            samples: 0,
+            max_joint_displacement_ratio: 0.0,
+            max_rotation_rad: 0.0,
+            limbs: Vec::new(),
+            end_time_s: 0.0,
+        }
+    }
+
+    /// The series so far, one row per sample.
+    pub fn series(&self) -> Array2<f64> {
+        let rows = self.rows.len() / SERIES_COLUMNS;
+        Array2::from_shape_vec((rows, SERIES_COLUMNS), self.rows.clone())
+            .expect("rows of SERIES_COLUMNS")
+    }
+
+    /// RMS of x, y, z over every step, m.
+    pub fn rms(&self) -> [f64; 3] {
+        let n = self.samples.max(1) as f64;
+        self.sum_squares.map(|s| (s / n).sqrt())
+    }
+
+    fn platform(
+        &mut self,
+        step: u64,
+        t: f64,
+        u: [f64; 3],
+        theta: [f64; 3],
+        v: [f64; 3],
+        w: [f64; 3],
+    ) {
+        self.end_time_s = t;
+        for (k, &x) in u.iter().enumerate() {
+            self.max_abs[k] = self.max_abs[k].max(x.abs());
+            self.sum_squares[k] += x * x;
+        }
+        self.samples += 1;
+        self.max_rotation_rad = self.max_rotation_rad.max(vec3::norm(theta));
+        if step % self.every == 0 {
+            self.rows.push(t);
+            for block in [u, theta, v, w] {
+                self.rows.extend_from_slice(&block);
+            }
+        }
+    }
+}
+
+fn platform_state(s: &State) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
+    let n = s.q.len();
+    let three = |v: &[f64], at: usize| [v[at], v[at + 1], v[at + 2]];
+    (
+        three(&s.q, n - 6),
+        three(&s.q, n - 3),
+        three(&s.v, n - 6),
+        three(&s.v, n - 3),
+    )
+}
+
+impl Recorder {
+    fn mechanism(&mut self, step: u64, t: f64, s: &State, system: &MechanismSystem) {
+        let (u, theta, v, w) = platform_state(s);
+        self.platform(step, t, u, theta, v, w);
+        let frozen = &system.frozen;
+        let shortest = frozen
+            .limbs
+            .iter()
+            .map(|l| l.length)
+            .fold(f64::INFINITY, f64::min);
+        let joint = frozen
+            .limbs
+            .iter()
+            .map(|l| vec3::norm(vec3::add(u, cross(theta, l.joint_offset))))
+            .fold(0.0, f64::max);
+        self.max_joint_displacement_ratio = self.max_joint_displacement_ratio.max(joint / shortest);
+        if self.limbs.is_empty() {
+            self.limbs = vec![LimbExtremes::default(); frozen.limbs.len()];
+        }
+        let nonlinear = system.model.nonlinear;
+        let sections = &system.model.sections;
+        let ei = sections.material.youngs_modulus
+            * sections
+                .cylinder
+                .second_moment
+                .min(sections.piston.second_moment);
+        for (limb, extremes) in frozen.limbs.iter().zip(&mut self.limbs) {
+            // Euler load of the whole limb, pinned–pinned, with the weaker section.
+            let p_cr = std::f64::consts::PI.powi(2) * ei / (limb.length * limb.length);
+            for e in &limb.elements {
+                let n = e.matrices.axial_force(&e.map.local(&s.q), nonlinear);
+                if n > extremes.max_tension_n {
+                    (extremes.max_tension_n, extremes.max_tension_time_s) = (n, t);
+                }
+                if -n > extremes.max_compression_n {
+                    (extremes.max_compression_n, extremes.max_compression_time_s) = (-n, t);
+                }
+                if n < 0.0 && p_cr / -n < extremes.min_buckling_margin {
+                    (
+                        extremes.min_buckling_margin,
+                        extremes.min_buckling_margin_time_s,
+                    ) = (p_cr / -n, t);
+                }
+            }
+        }
+    }
+}
+
+impl Observer<MechanismSystem> for Recorder {
+    fn initial(&mut self, s: &State, system: &MechanismSystem) {
+        self.mechanism(0, 0.0, s, system);
+    }
+    fn step(&mut self, step: u64, t: f64, s: &State, system: &MechanismSystem) {
+        self.mechanism(step, t, s, system);
+    }
+}
+
+impl Observer<DuffingSystem> for Recorder {
+    fn initial(&mut self, s: &State, _: &DuffingSystem) {
+        self.platform(
+            0,
+            0.0,
+            [s.q[0], 0.0, 0.0],
+            [0.0; 3],
+            [s.v[0], 0.0, 0.0],
+            [0.0; 3],
+        );
+    }
+    fn step(&mut self, step: u64, t: f64, s: &State, _: &DuffingSystem) {
+        self.platform(
+            step,
+            t,
+            [s.q[0], 0.0, 0.0],
+            [0.0; 3],
+            [s.v[0], 0.0, 0.0],
+            [0.0; 3],
+        );
+    }
+}
