@@ -42,9 +42,9 @@ fn baseline_one_second(bencher: Bencher, variant: &str) {
     let c = case(&format!(
         "[simulation]\nnonlinear = {nonlinear}\nsolver = \"{solver}\"\n"
     ));
-    let cache = SymbolicCache::default();
+    let shared = simulate::Shared::default();
     let mut ws = None;
-    bencher.bench_local(|| simulate::run_case(&c, &mut ws, &cache, &mut NoObserver));
+    bencher.bench_local(|| simulate::run_case(&c, &mut ws, &shared, &mut NoObserver));
 }
 
 /// 0.02 s (200 steps) at a growing mesh: divide by 200 for µs per step.
@@ -54,9 +54,9 @@ fn mesh_per_200_steps<const DENSE: bool>(bencher: Bencher, elements: usize) {
     let c = case(&format!(
         "[simulation]\nduration = 0.02\nsolver = \"{solver}\"\n[mechanism]\ncylinder_elements = {elements}\npiston_elements = {elements}\n"
     ));
-    let cache = SymbolicCache::default();
+    let shared = simulate::Shared::default();
     let mut ws = None;
-    bencher.bench_local(|| simulate::run_case(&c, &mut ws, &cache, &mut NoObserver));
+    bencher.bench_local(|| simulate::run_case(&c, &mut ws, &shared, &mut NoObserver));
 }
 
 /// K* of the baseline at t = 0.5 s.

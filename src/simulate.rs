@@ -5,6 +5,7 @@
 
 use crate::duffing::DuffingSystem;
 use crate::fem::system::MechanismSystem;
+use crate::mechanism::trajectory::KinematicsCache;
 use crate::solve::factor::SymbolicCache;
 use crate::solve::newmark::{self, NewmarkSettings, Observer, Outcome, Workspace};
 use crate::solve::stats::IntegrationStats;
@@ -43,11 +44,19 @@ pub fn integrate_system<S: System, O: Observer<S>>(
     newmark::integrate(system, settings, ws, observer)
 }
 
+/// What the cases of a sweep share read-only: symbolic factorisations by structure and
+/// trajectory jet tables by (trajectory, dt, steps).
+#[derive(Debug, Default)]
+pub struct Shared {
+    pub symbolic: SymbolicCache,
+    pub kinematics: KinematicsCache,
+}
+
 /// Integrates one case of a study.
 pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
     case: &Case,
     workspace: &mut Option<Workspace>,
-    cache: &SymbolicCache,
+    shared: &Shared,
     observer: &mut O,
 ) -> CaseRun {
     let settings = NewmarkSettings::from_simulation(&case.params.simulation);
@@ -66,15 +75,20 @@ pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
                         .as_ref()
                         .is_some_and(|w| w.fits(&pattern, settings.solver))
                     {
-                        *workspace = Some(Workspace::new(pattern, settings.solver, cache));
+                        *workspace =
+                            Some(Workspace::new(pattern, settings.solver, &shared.symbolic));
                     }
                     let ws = workspace.as_mut().expect("workspace just set");
                     let (x0, v0) = ([p.initial_displacement], [p.initial_velocity]);
                     newmark::integrate_from(&mut system, &settings, ws, observer, &x0, &v0)
                 }
-                Initial::Static => {
-                    integrate_system(&mut system, &settings, workspace, cache, observer)
-                }
+                Initial::Static => integrate_system(
+                    &mut system,
+                    &settings,
+                    workspace,
+                    &shared.symbolic,
+                    observer,
+                ),
             };
             CaseRun {
                 outcome,
@@ -96,8 +110,18 @@ pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
             },
             Ok(mut system) => {
                 let (a_m, a_k, n_dof) = (system.a_m, system.a_k, system.n_dof());
-                let (outcome, stats) =
-                    integrate_system(&mut system, &settings, workspace, cache, observer);
+                let table =
+                    shared
+                        .kinematics
+                        .get(&system.model.trajectory, settings.dt, settings.steps);
+                system.model.jets = Some(table);
+                let (outcome, stats) = integrate_system(
+                    &mut system,
+                    &settings,
+                    workspace,
+                    &shared.symbolic,
+                    observer,
+                );
                 CaseRun {
                     outcome,
                     stats,

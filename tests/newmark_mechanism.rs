@@ -40,7 +40,7 @@ impl<S: ?Sized> Observer<S> for Platform {
 
 fn run(c: &Case) -> (simulate::CaseRun, Platform) {
     let mut obs = Platform::default();
-    let run = simulate::run_case(c, &mut None, &SymbolicCache::default(), &mut obs);
+    let run = simulate::run_case(c, &mut None, &simulate::Shared::default(), &mut obs);
     (run, obs)
 }
 
@@ -209,16 +209,46 @@ fn sparse_and_dense_paths_agree_and_repeated_runs_are_bit_identical() {
     // The same case twice, and after another case in a reused workspace: same bits.
     let (_, again) = run(&sparse);
     assert_eq!(a.last, again.last);
-    let cache = SymbolicCache::default();
+    let shared = simulate::Shared::default();
     let mut ws = None;
     let other = case("[simulation]\nduration = 0.05\n[mechanism]\ndiameter = 0.03\n");
-    simulate::run_case(&other, &mut ws, &cache, &mut Platform::default());
+    simulate::run_case(&other, &mut ws, &shared, &mut Platform::default());
     let mut reused = Platform::default();
-    simulate::run_case(&sparse, &mut ws, &cache, &mut reused);
+    simulate::run_case(&sparse, &mut ws, &shared, &mut reused);
     assert_eq!(a.last, reused.last);
     assert_eq!(
-        cache.len(),
+        shared.symbolic.len(),
         1,
         "one symbolic analysis for one mesh topology"
+    );
+}
+
+#[test]
+fn shared_kinematics_tables_change_no_bit_and_are_shared_by_trajectory() {
+    let c = case("[simulation]\nduration = 0.03\n");
+    // Without a table: the system evaluates the trajectory's expressions at every step.
+    let mut system = MechanismSystem::new(&c).unwrap();
+    assert!(system.model.jets.is_none());
+    let settings = NewmarkSettings::from_simulation(&c.params.simulation);
+    let mut direct = Platform::default();
+    simulate::integrate_system(
+        &mut system,
+        &settings,
+        &mut None,
+        &SymbolicCache::default(),
+        &mut direct,
+    );
+    // With one (run_case always shares them).
+    let shared = simulate::Shared::default();
+    let mut tabled = Platform::default();
+    simulate::run_case(&c, &mut None, &shared, &mut tabled);
+    assert_eq!(direct.u, tabled.u);
+    assert_eq!(direct.last, tabled.last);
+    let other = case("[simulation]\nduration = 0.03\n[mechanism]\ndiameter = 0.03\n");
+    simulate::run_case(&other, &mut None, &shared, &mut Platform::default());
+    assert_eq!(
+        shared.kinematics.len(),
+        1,
+        "the same trajectory and steps: one table"
     );
 }

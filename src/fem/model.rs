@@ -10,7 +10,7 @@ use super::element::{Coupling, Section};
 use super::limb::{self, Accumulate, FrozenLimb, LimbSections, Part};
 use crate::mechanism::geometry::{Geometry, LIMBS};
 use crate::mechanism::kinematics::{self, Pose};
-use crate::mechanism::trajectory::Trajectory;
+use crate::mechanism::trajectory::{JetTable, Trajectory};
 use crate::study::Case;
 use crate::vec3::{self, M3, V3, cross, mat_vec, sub};
 
@@ -28,6 +28,8 @@ pub struct MechanismModel {
     /// g in {A}, m/s².
     pub gravity: V3,
     pub trajectory: Arc<Trajectory>,
+    /// The trajectory's jets at every step time, when shared by a sweep.
+    pub jets: Option<Arc<JetTable>>,
 }
 
 /// Why a case has no mechanism model.
@@ -70,6 +72,7 @@ impl MechanismModel {
             nonlinear: case.params.simulation.nonlinear,
             gravity: [g[0], g[1], g[2]],
             trajectory,
+            jets: None,
         })
     }
 
@@ -79,7 +82,10 @@ impl MechanismModel {
 
     /// The rigid motion at time t.
     pub fn pose(&self, t: f64) -> Pose {
-        kinematics::pose(&self.geometry, t, &self.trajectory.jets(t))
+        match self.jets.as_ref().and_then(|table| table.at(t)) {
+            Some(jets) => kinematics::pose(&self.geometry, t, jets),
+            None => kinematics::pose(&self.geometry, t, &self.trajectory.jets(t)),
+        }
     }
 
     /// The configuration frozen at `pose` (a time unit's start).

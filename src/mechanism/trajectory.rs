@@ -65,3 +65,57 @@ impl Trajectory {
         Ok(hasher.finalize().to_hex()[..32].to_string())
     }
 }
+
+/// The jets of a trajectory at every step time `t_n = n·dt`, computed once and shared
+/// read-only by every case that runs the same trajectory with the same steps.
+#[derive(Debug)]
+pub struct JetTable {
+    pub dt: f64,
+    pub jets: Vec<PoseJets>,
+}
+
+impl JetTable {
+    pub fn new(trajectory: &Trajectory, dt: f64, steps: u64) -> Self {
+        JetTable {
+            dt,
+            jets: (0..=steps)
+                .map(|n| trajectory.jets(n as f64 * dt))
+                .collect(),
+        }
+    }
+
+    /// The jets at t if t is a step time of the table.
+    pub fn at(&self, t: f64) -> Option<&PoseJets> {
+        let n = (t / self.dt).round();
+        (n >= 0.0 && n as f64 * self.dt == t)
+            .then(|| self.jets.get(n as usize))
+            .flatten()
+    }
+}
+
+/// Jet tables by (trajectory, dt bits, steps), shared across the cases and workers of a
+/// sweep.
+#[derive(Debug, Default)]
+pub struct KinematicsCache {
+    tables:
+        std::sync::Mutex<std::collections::HashMap<(String, u64, u64), std::sync::Arc<JetTable>>>,
+}
+
+impl KinematicsCache {
+    pub fn get(&self, trajectory: &Trajectory, dt: f64, steps: u64) -> std::sync::Arc<JetTable> {
+        let key = (trajectory.name.clone(), dt.to_bits(), steps);
+        let mut tables = self.tables.lock().unwrap_or_else(|e| e.into_inner());
+        tables
+            .entry(key)
+            .or_insert_with(|| std::sync::Arc::new(JetTable::new(trajectory, dt, steps)))
+            .clone()
+    }
+
+    pub fn len(&self) -> usize {
+        self.tables.lock().map(|t| t.len()).unwrap_or(0)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}

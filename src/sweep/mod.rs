@@ -18,7 +18,6 @@ use crate::fem::model::MechanismModel;
 use crate::output::layout::{LayoutError, OutDir};
 use crate::output::{parquet, tables};
 use crate::simulate;
-use crate::solve::factor::SymbolicCache;
 use crate::solve::newmark::Workspace;
 use crate::study::{Case, ModelKind, Study};
 use progress::Progress;
@@ -105,7 +104,7 @@ pub fn run_one(
     case: &Case,
     study: &Study,
     workspace: &mut Option<Workspace>,
-    cache: &SymbolicCache,
+    shared: &simulate::Shared,
 ) -> CaseResult {
     let started = Instant::now();
     let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -119,7 +118,7 @@ pub fn run_one(
                 (modes.len() == 6).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
             });
         let mut recorder = Recorder::new(study.output.every);
-        let run = simulate::run_case(case, workspace, cache, &mut recorder);
+        let run = simulate::run_case(case, workspace, shared, &mut recorder);
         (run, frequencies_hz, recorder)
     }));
     match attempt {
@@ -262,7 +261,7 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
             .unwrap_or(0),
         std::process::id() & 0xfffff
     );
-    let cache = SymbolicCache::default();
+    let shared = simulate::Shared::default();
     let mut progress = Progress::new(todo.len() as u64, options.quiet);
     let (tx, rx) = mpsc::sync_channel::<CaseResult>(2 * threads);
     let mut batch = Vec::new();
@@ -274,7 +273,7 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
                 todo.par_iter().for_each_init(
                     || None::<Workspace>,
                     |workspace, case| {
-                        let result = run_one(case, study, workspace, &cache);
+                        let result = run_one(case, study, workspace, &shared);
                         let _ = tx.send(result);
                     },
                 );
