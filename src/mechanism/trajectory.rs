@@ -87,7 +87,7 @@ impl JetTable {
     /// The jets at t if t is a step time of the table.
     pub fn at(&self, t: f64) -> Option<&PoseJets> {
         let n = (t / self.dt).round();
-        (n >= 0.0 && n as f64 * self.dt == t)
+        (n >= 0.0 && n * self.dt == t)
             .then(|| self.jets.get(n as usize))
             .flatten()
     }
