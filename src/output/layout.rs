@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 use super::parquet;
 use super::resolved;
 use crate::study::Study;
+use crate::sweep::Shard;
 
 pub const TABLES: [&str; 3] = ["cases", "series", "limbs"];
 
@@ -107,56 +108,69 @@ impl OutDir {
         })
     }
 
-    /// Prepares `root` for a run of `study`.
+    /// Prepares `root` for a run of `study` by `shard`. Several shards may prepare the
+    /// same directory at once (a Slurm job array): creation is idempotent, and each
+    /// process cleans only its own shard's leftovers.
     pub fn prepare(
         root: &Path,
         study: &Study,
-        shard_count: usize,
+        shard: Shard,
         resume: bool,
         overwrite: bool,
     ) -> Result<OutDir, LayoutError> {
         let hash = study_hash(study);
-        if root.exists() {
-            if resume && OutDir::manifest_path(root).exists() {
-                let out = OutDir::open(root)?;
-                if out.manifest.study_hash != hash {
-                    return Err(LayoutError::Mismatch {
-                        path: root.to_path_buf(),
-                        found: out.manifest.study_hash,
-                        expected: hash,
-                    });
-                }
-                out.clean_orphans()?;
-                return Ok(out);
-            }
-            let empty = std::fs::read_dir(root)
+        let manifest = OutDir::manifest_path(root);
+        let empty = || {
+            std::fs::read_dir(root)
                 .map(|mut d| d.next().is_none())
-                .unwrap_or(false);
-            if !(empty || overwrite || resume) {
+                .unwrap_or(true)
+        };
+        if root.exists() && !resume && !empty() {
+            if !overwrite {
                 return Err(LayoutError::Exists(root.to_path_buf()));
             }
-            if overwrite && !empty {
-                // Only a kedsweep directory is replaced, never an arbitrary one.
-                OutDir::open(root)?;
-                std::fs::remove_dir_all(root).map_err(io(root))?;
-            } else if resume && !empty {
-                return Err(LayoutError::Foreign {
-                    path: root.to_path_buf(),
-                    why: "it has files but no manifest.json".into(),
-                });
-            }
+            // Only a kedsweep directory is replaced, never an arbitrary one.
+            OutDir::open(root)?;
+            std::fs::remove_dir_all(root).map_err(io(root))?;
         }
-        create(root, study, hash, shard_count)
+        if resume && root.exists() && !manifest.exists() && !only_kedsweep_entries(root) {
+            return Err(LayoutError::Foreign {
+                path: root.to_path_buf(),
+                why: "it has files but no manifest.json".into(),
+            });
+        }
+        if !manifest.exists() {
+            create(root, study, &hash, shard.count)?;
+        }
+        let out = OutDir::open(root)?;
+        if out.manifest.study_hash != hash {
+            return Err(LayoutError::Mismatch {
+                path: root.to_path_buf(),
+                found: out.manifest.study_hash,
+                expected: hash,
+            });
+        }
+        out.clean_orphans(shard)?;
+        Ok(out)
     }
 
-    /// Removes staged files and series/limbs parts of batches whose cases part never
-    /// landed (the cases part is each batch's commit mark).
-    fn clean_orphans(&self) -> Result<(), LayoutError> {
+    /// Removes this shard's staged files and its series/limbs parts of batches whose
+    /// cases part never landed (the cases part is each batch's commit mark). Other
+    /// shards' files are theirs: they may be running.
+    fn clean_orphans(&self, shard: Shard) -> Result<(), LayoutError> {
+        let own = shard_prefix(shard);
+        let mine = |p: &Path| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with(&own))
+        };
         let staging = self.staging();
         if staging.is_dir() {
             for entry in std::fs::read_dir(&staging).map_err(io(&staging))? {
                 let path = entry.map_err(io(&staging))?.path();
-                std::fs::remove_file(&path).map_err(io(&path))?;
+                if mine(&path) {
+                    std::fs::remove_file(&path).map_err(io(&path))?;
+                }
             }
         }
         let committed: std::collections::HashSet<_> = parquet::parts(&self.table("cases"))
@@ -166,7 +180,7 @@ impl OutDir {
             .collect();
         for table in ["series", "limbs"] {
             for part in parquet::parts(&self.table(table)).map_err(io(&self.root))? {
-                if !part.file_name().is_some_and(|n| committed.contains(n)) {
+                if mine(&part) && !part.file_name().is_some_and(|n| committed.contains(n)) {
                     std::fs::remove_file(&part).map_err(io(&part))?;
                 }
             }
@@ -175,12 +189,25 @@ impl OutDir {
     }
 }
 
-fn create(
-    root: &Path,
-    study: &Study,
-    hash: String,
-    shard_count: usize,
-) -> Result<OutDir, LayoutError> {
+/// The name prefix of a shard's part files.
+pub fn shard_prefix(shard: Shard) -> String {
+    format!("part-s{:04}of{:04}-", shard.index, shard.count)
+}
+
+/// Whether `root` holds nothing but what kedsweep creates (a sibling shard may be
+/// creating it right now).
+fn only_kedsweep_entries(root: &Path) -> bool {
+    std::fs::read_dir(root)
+        .map(|d| {
+            d.filter_map(|e| e.ok()).all(|e| {
+                let name = e.file_name().to_string_lossy().to_string();
+                TABLES.contains(&name.as_str()) || name == ".staging" || name == "study.toml"
+            })
+        })
+        .unwrap_or(false)
+}
+
+fn create(root: &Path, study: &Study, hash: &str, shard_count: usize) -> Result<(), LayoutError> {
     std::fs::create_dir_all(root).map_err(io(root))?;
     for dir in TABLES
         .iter()
@@ -191,7 +218,7 @@ fn create(
     }
     let manifest = Manifest {
         study_name: study.name.clone(),
-        study_hash: hash,
+        study_hash: hash.to_string(),
         kedsweep_version: env!("CARGO_PKG_VERSION").to_string(),
         git_revision: option_env!("KEDSWEEP_GIT_REVISION").map(str::to_string),
         schema_version: super::tables::SCHEMA_VERSION.to_string(),
@@ -204,7 +231,8 @@ fn create(
     };
     let staging = root.join(".staging");
     let write = |name: &str, text: &str| -> Result<(), LayoutError> {
-        let staged = staging.join(name);
+        // A name of this process: sibling shards may be creating the directory too.
+        let staged = staging.join(format!("{name}.{}.tmp", std::process::id()));
         std::fs::write(&staged, text).map_err(io(&staged))?;
         std::fs::File::open(&staged)
             .and_then(|f| f.sync_all())
@@ -215,12 +243,7 @@ fn create(
     write(
         "manifest.json",
         &serde_json::to_string_pretty(&manifest).unwrap_or_default(),
-    )?;
-    Ok(OutDir {
-        root: root.to_path_buf(),
-        manifest,
-        done: HashMap::new(),
-    })
+    )
 }
 
 /// The study hash: the study's name, every case (index and id) and the settings that

@@ -165,8 +165,8 @@ pub fn run_one(
 /// A name unique to this process and batch: shard, run start, process, sequence.
 fn part_name(shard: Shard, run: &str, seq: usize) -> String {
     format!(
-        "part-s{:04}of{:04}-{run}-{seq:06}.parquet",
-        shard.index, shard.count
+        "{}{run}-{seq:06}.parquet",
+        crate::output::layout::shard_prefix(shard)
     )
 }
 
@@ -218,7 +218,7 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
     let out = OutDir::prepare(
         &options.out,
         study,
-        options.shard.count,
+        options.shard,
         options.resume,
         options.overwrite,
     )?;
