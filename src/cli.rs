@@ -35,28 +35,8 @@ pub enum Command {
     Run {
         /// The study file (TOML).
         study: PathBuf,
-        /// Output directory (default: results/<study name>).
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Worker threads (default: all cores).
-        #[arg(long, value_name = "N")]
-        threads: Option<usize>,
-        /// Run only the cases with index mod N = I.
-        #[arg(long, value_name = "I/N")]
-        shard: Option<String>,
-        /// Create OUT or continue it: skip the cases already written.
-        #[arg(long, conflicts_with = "overwrite")]
-        resume: bool,
-        /// Replace an existing OUT.
-        #[arg(long)]
-        overwrite: bool,
-        /// No progress bar: a plain line every few seconds.
-        #[arg(long)]
-        quiet: bool,
-        /// Flush results after this many cases (or 10 s), each flush a complete part file
-        /// per table: a crash loses at most one batch.
-        #[arg(long, value_name = "N", default_value_t = 16)]
-        batch_cases: usize,
+        #[command(flatten)]
+        flags: RunFlags,
         /// Allow up to this many cases (default 1,000,000).
         #[arg(long, value_name = "N")]
         max_cases: Option<u64>,
@@ -153,26 +133,9 @@ pub fn run(cli: Cli) -> i32 {
         }),
         Command::Run {
             study,
-            out,
-            threads,
-            shard,
-            resume,
-            overwrite,
-            quiet,
-            batch_cases,
+            flags,
             max_cases,
-        } => {
-            let flags = RunFlags {
-                out,
-                threads,
-                shard,
-                resume,
-                overwrite,
-                quiet,
-                batch_cases,
-            };
-            load(&study, max_cases).and_then(|study| run_sweep(&study, flags))
-        }
+        } => load(&study, max_cases).and_then(|study| run_sweep(&study, flags)),
         Command::Status { out, shards, json } => match crate::status::read(&out, shards) {
             Ok(status) => {
                 if json {
@@ -191,14 +154,30 @@ pub fn run(cli: Cli) -> i32 {
     result.err().unwrap_or(0)
 }
 
-/// The `run` flags.
-struct RunFlags {
+/// The flags of `kedsweep run`.
+#[derive(Debug, clap::Args)]
+pub struct RunFlags {
+    /// Output directory (default: results/<study name>).
+    #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
     threads: Option<usize>,
+    /// Run only the cases with index mod N = I.
+    #[arg(long, value_name = "I/N")]
     shard: Option<String>,
+    /// Create OUT or continue it: skip the cases already written.
+    #[arg(long, conflicts_with = "overwrite")]
     resume: bool,
+    /// Replace an existing OUT.
+    #[arg(long)]
     overwrite: bool,
+    /// No progress bar: a plain line every few seconds.
+    #[arg(long)]
     quiet: bool,
+    /// Flush results after this many cases (or 10 s), each flush a complete part file
+    /// per table: a crash loses at most one batch.
+    #[arg(long, value_name = "N", default_value_t = 16)]
     batch_cases: usize,
 }
 

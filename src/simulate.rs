@@ -25,6 +25,23 @@ pub struct CaseRun {
     pub a_k: f64,
 }
 
+/// The workspace for `system`'s structure: `workspace` itself when it fits, else a new one.
+fn workspace_for<'w, S: System>(
+    system: &S,
+    settings: &NewmarkSettings,
+    workspace: &'w mut Option<Workspace>,
+    cache: &SymbolicCache,
+) -> &'w mut Workspace {
+    let pattern = newmark::pattern_of(system);
+    if !workspace
+        .as_ref()
+        .is_some_and(|w| w.fits(&pattern, settings.solver))
+    {
+        *workspace = Some(Workspace::new(Arc::new(pattern), settings.solver, cache));
+    }
+    workspace.as_mut().expect("workspace just set")
+}
+
 /// Integrates `system` in `workspace` (replaced when it does not fit the structure).
 pub fn integrate_system<S: System, O: Observer<S>>(
     system: &mut S,
@@ -33,15 +50,21 @@ pub fn integrate_system<S: System, O: Observer<S>>(
     cache: &SymbolicCache,
     observer: &mut O,
 ) -> (Outcome, IntegrationStats) {
-    let pattern = newmark::pattern_of(system);
-    if !workspace
-        .as_ref()
-        .is_some_and(|w| w.fits(&pattern, settings.solver))
-    {
-        *workspace = Some(Workspace::new(Arc::new(pattern), settings.solver, cache));
-    }
-    let ws = workspace.as_mut().expect("workspace just set");
+    let ws = workspace_for(system, settings, workspace, cache);
     newmark::integrate(system, settings, ws, observer)
+}
+
+impl CaseRun {
+    /// A case that could not be integrated at all.
+    pub fn failed(message: String) -> Self {
+        CaseRun {
+            outcome: Outcome::Failed { message },
+            stats: IntegrationStats::default(),
+            n_dof: 0,
+            a_m: f64::NAN,
+            a_k: f64::NAN,
+        }
+    }
 }
 
 /// What the cases of a sweep share read-only: symbolic factorisations by structure and
@@ -70,15 +93,7 @@ pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
             let (outcome, stats) = match settings.initial {
                 // "rest" for the Duffing model is its given state (x(0), x'(0)), default 0.
                 Initial::Rest => {
-                    let pattern = Arc::new(newmark::pattern_of(&system));
-                    if !workspace
-                        .as_ref()
-                        .is_some_and(|w| w.fits(&pattern, settings.solver))
-                    {
-                        *workspace =
-                            Some(Workspace::new(pattern, settings.solver, &shared.symbolic));
-                    }
-                    let ws = workspace.as_mut().expect("workspace just set");
+                    let ws = workspace_for(&system, &settings, workspace, &shared.symbolic);
                     let (x0, v0) = ([p.initial_displacement], [p.initial_velocity]);
                     newmark::integrate_from(&mut system, &settings, ws, observer, &x0, &v0)
                 }
@@ -99,15 +114,7 @@ pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
             }
         }
         ModelKind::Mechanism => match MechanismSystem::new(case) {
-            Err(e) => CaseRun {
-                outcome: Outcome::Failed {
-                    message: e.to_string(),
-                },
-                stats: IntegrationStats::default(),
-                n_dof: 0,
-                a_m: f64::NAN,
-                a_k: f64::NAN,
-            },
+            Err(e) => CaseRun::failed(e.to_string()),
             Ok(mut system) => {
                 let (a_m, a_k, n_dof) = (system.a_m, system.a_k, system.n_dof());
                 let table =

@@ -1,19 +1,8 @@
 //! `kedsweep modes` through the binary: JSON shape, the numbers MODEL.md gives for the
 //! baseline, case selection, and bad input.
 
-use std::process::Command;
-
-fn kedsweep(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_kedsweep"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+mod common;
+use common::kedsweep;
 
 #[test]
 fn modes_json_gives_the_baseline_twist_mode_of_model_md() {

@@ -1,18 +1,7 @@
 //! `kedsweep plan` through the binary: output, JSON shape, exit codes.
 
-use std::process::Command;
-
-fn kedsweep(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_kedsweep"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+mod common;
+use common::kedsweep;
 
 #[test]
 fn plan_json_is_one_object_with_every_case_and_its_parameters() {

@@ -163,17 +163,7 @@ impl Factorisation {
                     if ldlt_ok && values.iter().all(|v| v.is_finite()) {
                         FactorKind::Ldlt
                     } else {
-                        let lu = a.to_dense().partial_piv_lu();
-                        if !lu
-                            .U()
-                            .diagonal()
-                            .column_vector()
-                            .iter()
-                            .all(|d| d.is_finite() && *d != 0.0)
-                        {
-                            return Err(SingularError);
-                        }
-                        self.sparse_lu = Some(lu);
+                        self.sparse_lu = Some(dense_lu(&a.to_dense())?);
                         FactorKind::Lu
                     }
                 }
@@ -186,17 +176,7 @@ impl Factorisation {
                     *factor = Some(DenseFactor::Ldlt(ldlt));
                     FactorKind::Ldlt
                 } else {
-                    let lu = m.partial_piv_lu();
-                    if !lu
-                        .U()
-                        .diagonal()
-                        .column_vector()
-                        .iter()
-                        .all(|d| d.is_finite() && *d != 0.0)
-                    {
-                        return Err(SingularError);
-                    }
-                    *factor = Some(DenseFactor::Lu(lu));
+                    *factor = Some(DenseFactor::Lu(dense_lu(m)?));
                     FactorKind::Lu
                 }
             }
@@ -258,7 +238,19 @@ impl Factorisation {
     }
 }
 
-/// A dense matrix from a closure, for tests.
-pub fn dense_from(n: usize, f: impl Fn(usize, usize) -> f64) -> Mat<f64> {
-    Mat::from_fn(n, n, f)
+/// The last fallback: dense LU with partial pivoting, refused when U has a zero or
+/// non-finite pivot.
+fn dense_lu(m: &Mat<f64>) -> Result<faer::linalg::solvers::PartialPivLu<f64>, SingularError> {
+    let lu = m.partial_piv_lu();
+    let pivots_ok = lu
+        .U()
+        .diagonal()
+        .column_vector()
+        .iter()
+        .all(|d| d.is_finite() && *d != 0.0);
+    if pivots_ok {
+        Ok(lu)
+    } else {
+        Err(SingularError)
+    }
 }

@@ -140,15 +140,7 @@ pub fn run_one(
                 .downcast_ref::<String>()
                 .cloned()
                 .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
-            let run = simulate::CaseRun {
-                outcome: crate::solve::newmark::Outcome::Failed {
-                    message: String::new(),
-                },
-                stats: Default::default(),
-                n_dof: 0,
-                a_m: f64::NAN,
-                a_k: f64::NAN,
-            };
+            let run = simulate::CaseRun::failed(String::new());
             CaseResult {
                 index: case.index,
                 status: Status::Failed,
