@@ -2,6 +2,7 @@
 //! frequency and Poincaré sections so far. The tangent and twin Lyapunov exponents,
 //! Rosenstein's estimate and the labels join them with the indicators issue.
 
+pub mod rosenstein;
 pub mod sections;
 pub mod spectrum;
 pub mod zero_one;

@@ -47,6 +47,32 @@ pub fn dominant_frequency(x: ArrayView1<f64>, dt: f64) -> Option<f64> {
     Some((k as f64 + delta) / (n as f64 * dt))
 }
 
+/// The power-weighted mean frequency Σ f P(f) / Σ P(f) in Hz (mean removed, Hann window):
+/// Rosenstein et al.'s "mean period" is its inverse.
+pub fn mean_frequency(x: ArrayView1<f64>, dt: f64) -> Option<f64> {
+    let n = x.len();
+    if n < 8 || !dt.is_finite() || dt <= 0.0 || x.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let mut buffer: Vec<Complex<f64>> = x
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let w = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / (n - 1) as f64).cos();
+            Complex::new((v - mean) * w, 0.0)
+        })
+        .collect();
+    FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    let (mut weighted, mut total) = (0.0, 0.0);
+    for (k, c) in buffer[1..n / 2 + 1].iter().enumerate() {
+        let power = c.norm_sqr();
+        weighted += (k + 1) as f64 * power;
+        total += power;
+    }
+    (total > 0.0).then(|| weighted / total / (n as f64 * dt))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,205 @@
+//! The largest Lyapunov exponent from a scalar series (Rosenstein, Collins & De Luca
+//! 1993): delay embedding, each point's nearest neighbour outside a Theiler window of one
+//! mean period, the mean log-divergence of the pairs against time, and the slope of its
+//! linear part. The fit region is chosen from the curve itself: from where it has risen
+//! 10 % to where it has risen 70 % of the way from its start to its saturation, and is
+//! reported (a finite-time slope of a curve that has not saturated is not an exponent).
+
+use ndarray::ArrayView1;
+
+use super::spectrum::mean_frequency;
+
+/// What the estimate found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rosenstein {
+    /// λ₁, 1/s.
+    pub lle_per_s: f64,
+    /// The fitted part of the divergence curve, s after the pair's start.
+    pub fit_start_s: f64,
+    pub fit_end_s: f64,
+    pub embedding_dimension: usize,
+    /// Delay, samples.
+    pub delay: usize,
+    /// The mean log-divergence curve, one value per sample of separation.
+    pub divergence: Vec<f64>,
+}
+
+/// Rosenstein's λ₁ of `x` sampled every `dt` s, embedded in `dimension` dimensions with
+/// the delay where the autocorrelation falls below 1 − 1/e, and a Theiler window of one
+/// mean period (the inverse of the power spectrum's mean frequency), as Rosenstein et al.
+/// `None` when the series is too short (fewer than 10 mean periods or 500 samples) or flat.
+pub fn rosenstein(x: ArrayView1<f64>, dt: f64, dimension: usize) -> Option<Rosenstein> {
+    let n = x.len();
+    let frequency = mean_frequency(x, dt)?;
+    let period = ((1.0 / frequency) / dt).round().max(4.0) as usize;
+    if n < 500.max(10 * period) {
+        return None;
+    }
+    let delay = autocorrelation_delay(x, period);
+    let points = n - (dimension - 1) * delay;
+    // At most 6000 reference points (O(points²) neighbour search), evenly spread.
+    let stride = points.div_ceil(6000);
+    let coord = |i: usize, k: usize| x[i + k * delay];
+    let distance2 = |a: usize, b: usize| {
+        (0..dimension)
+            .map(|k| (coord(a, k) - coord(b, k)).powi(2))
+            .sum::<f64>()
+    };
+    let horizon = (4 * period).min(points / 4);
+    let mut sums = vec![0.0; horizon];
+    let mut counts = vec![0usize; horizon];
+    for a in (0..points).step_by(stride) {
+        let mut best = (usize::MAX, f64::INFINITY);
+        for b in (0..points).step_by(stride) {
+            if a.abs_diff(b) <= period {
+                continue;
+            }
+            let d = distance2(a, b);
+            if d > 0.0 && d < best.1 {
+                best = (b, d);
+            }
+        }
+        if best.0 == usize::MAX {
+            continue;
+        }
+        for (i, (sum, count)) in sums.iter_mut().zip(&mut counts).enumerate() {
+            if a + i >= points || best.0 + i >= points {
+                break;
+            }
+            let d = distance2(a + i, best.0 + i);
+            if d > 0.0 {
+                *sum += 0.5 * d.ln();
+                *count += 1;
+            }
+        }
+    }
+    let divergence: Vec<f64> = sums
+        .iter()
+        .zip(&counts)
+        .map(|(s, &c)| if c > 0 { s / c as f64 } else { f64::NAN })
+        .collect();
+    let (start, end) = fit_region(&divergence)?;
+    let (ts, ys): (Vec<f64>, Vec<f64>) = (start..=end)
+        .map(|i| (i as f64 * dt, divergence[i]))
+        .unzip();
+    Some(Rosenstein {
+        lle_per_s: slope(&ts, &ys),
+        fit_start_s: start as f64 * dt,
+        fit_end_s: end as f64 * dt,
+        embedding_dimension: dimension,
+        delay,
+        divergence,
+    })
+}
+
+/// The first lag at which the autocorrelation falls below 1 − 1/e (at most one period).
+fn autocorrelation_delay(x: ArrayView1<f64>, period: usize) -> usize {
+    let n = x.len();
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let variance: f64 = x.iter().map(|v| (v - mean).powi(2)).sum();
+    let threshold = 1.0 - (-1.0f64).exp();
+    (1..=period)
+        .find(|&lag| {
+            let c: f64 = (0..n - lag)
+                .map(|i| (x[i] - mean) * (x[i + lag] - mean))
+                .sum();
+            c / variance < threshold
+        })
+        .unwrap_or(period)
+        .max(1)
+}
+
+/// From the first index where the curve has risen 10 % of its total rise to the first
+/// where it has risen 70 %; the whole curve if it hardly rises (regular data).
+fn fit_region(y: &[f64]) -> Option<(usize, usize)> {
+    let finite: Vec<usize> = (0..y.len()).filter(|&i| y[i].is_finite()).collect();
+    let (&first, &last) = (finite.first()?, finite.last()?);
+    let y0 = y[first];
+    let top = finite
+        .iter()
+        .map(|&i| y[i])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let rise = top - y0;
+    if rise < 0.5 {
+        return (last > first + 1).then_some((first, last));
+    }
+    let at = |fraction: f64| {
+        finite
+            .iter()
+            .copied()
+            .find(|&i| y[i] - y0 >= fraction * rise)
+    };
+    let (start, end) = (at(0.1)?, at(0.7)?);
+    (end > start + 1).then_some((start, end))
+}
+
+fn slope(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let num: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let den: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
+    num / den
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ndarray::Array1;
+
+    /// Lorenz (σ = 10, ρ = 28, β = 8/3) x(t) sampled at dt = 0.01 after a transient,
+    /// integrated by RK4 at a tenth of the sample step.
+    fn lorenz_x(samples: usize) -> Array1<f64> {
+        let f = |s: [f64; 3]| {
+            [
+                10.0 * (s[1] - s[0]),
+                s[0] * (28.0 - s[2]) - s[1],
+                s[0] * s[1] - 8.0 / 3.0 * s[2],
+            ]
+        };
+        let step = |s: [f64; 3], h: f64| {
+            let add = |a: [f64; 3], b: [f64; 3], c: f64| {
+                [a[0] + c * b[0], a[1] + c * b[1], a[2] + c * b[2]]
+            };
+            let k1 = f(s);
+            let k2 = f(add(s, k1, h / 2.0));
+            let k3 = f(add(s, k2, h / 2.0));
+            let k4 = f(add(s, k3, h));
+            std::array::from_fn(|i| s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+        };
+        let mut s = [1.0, 1.0, 1.0];
+        for _ in 0..10_000 {
+            s = step(s, 0.001);
+        }
+        Array1::from_iter((0..samples).map(|_| {
+            for _ in 0..10 {
+                s = step(s, 0.001);
+            }
+            s[0]
+        }))
+    }
+
+    #[test]
+    fn lorenz_x_gives_the_published_exponent_within_fifteen_percent() {
+        // Published λ₁ of the Lorenz system: 0.906 (Sprott); the issue allows 15 %, the
+        // method's known bias at this length. Seen: 1.028 (+13.5 %), fit 0.32–2.56 s. The
+        // curve has no clean linear part at 6000 samples: its local slope rises to ~1.5
+        // just after the start (pairs aligning with the unstable direction), falls to
+        // ~0.78 and then saturates; the 10–70 % rule averages that, and is not tuned here.
+        let r = rosenstein(lorenz_x(6000).view(), 0.01, 5).unwrap();
+        println!(
+            "λ = {:.3} 1/s, fit {:.2}–{:.2} s, delay {}",
+            r.lle_per_s, r.fit_start_s, r.fit_end_s, r.delay
+        );
+        assert!((r.lle_per_s / 0.906 - 1.0).abs() < 0.15, "{}", r.lle_per_s);
+    }
+
+    #[test]
+    fn a_periodic_signal_gives_about_zero() {
+        let x = Array1::from_iter((0..6000).map(|i| {
+            let t = i as f64 * 0.01;
+            (2.0 * t).sin() + 0.5 * (6.0 * t).cos()
+        }));
+        let r = rosenstein(x.view(), 0.01, 5).unwrap();
+        assert!(r.lle_per_s.abs() < 0.05, "{}", r.lle_per_s);
+    }
+}
