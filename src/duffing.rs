@@ -59,6 +59,33 @@ impl System for DuffingSystem {
         out[0] = self.params.linear_stiffness * x + cubic;
     }
 
+    fn tangent_mul(&self, q: &[f64], x: &[f64], out: &mut [f64]) {
+        let cubic = if self.nonlinear {
+            3.0 * self.params.cubic_stiffness * q[0] * q[0]
+        } else {
+            0.0
+        };
+        out[0] = (self.params.linear_stiffness + cubic) * x[0];
+    }
+
+    /// κ δx² + m δv² with κ = |k1|, or |k3| when k1 = 0 (MODEL.md §9).
+    fn lyapunov_norm2(
+        &self,
+        dq: &[f64],
+        dv: &[f64],
+        _: &SymMatrix,
+        _: &SymMatrix,
+        _: &mut [f64],
+    ) -> f64 {
+        let p = &self.params;
+        let kappa = if p.linear_stiffness != 0.0 {
+            p.linear_stiffness.abs()
+        } else {
+            p.cubic_stiffness.abs()
+        };
+        kappa * dq[0] * dq[0] + p.mass * dv[0] * dv[0]
+    }
+
     fn load(&mut self, t: f64, out: &mut [f64]) {
         out[0] = self.params.forcing_amplitude * (self.params.forcing_frequency * t).cos();
     }

@@ -64,6 +64,9 @@ impl System for Oscillator {
     fn load(&mut self, t: f64, out: &mut [f64]) {
         out[0] = self.force * (self.omega * t).cos();
     }
+    fn tangent_mul(&self, _q: &[f64], x: &[f64], out: &mut [f64]) {
+        out[0] = self.stiffness * x[0];
+    }
 }
 
 /// One classical RK4 step of y' = f(t, y) for a 2-state system.

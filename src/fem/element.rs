@@ -242,6 +242,29 @@ impl ElementMatrices {
         (f, n)
     }
 
+    /// K_T(δ) y = K_b y + (EA/L) b (bᵀy) + N G y, b = s_ax + Gδ, without forming K_T.
+    pub fn tangent_mul(&self, delta: &Vec12, y: &Vec12, nonlinear: bool) -> Vec12 {
+        let mut out = group_mul(&self.k_b, &GROUPS[1..], y);
+        let ea_l = self.element.axial_rigidity() / self.element.length;
+        if nonlinear {
+            let gd = group_mul(&self.g, &GROUPS[2..], delta);
+            let gy = group_mul(&self.g, &GROUPS[2..], y);
+            let strain = (delta[6] - delta[0]) / self.element.length
+                + dot(delta, &gd) / (2.0 * self.element.length);
+            let n = self.element.axial_rigidity() * strain;
+            let b: Vec12 = std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]);
+            let by = dot(&b, y);
+            for i in 0..12 {
+                out[i] += ea_l * b[i] * by + n * gy[i];
+            }
+        } else {
+            let by = y[6] - y[0];
+            out[0] -= ea_l * by;
+            out[6] += ea_l * by;
+        }
+        out
+    }
+
     /// K_T(δ) = K_b + (EA/L)(s_ax + Gδ)(s_ax + Gδ)ᵀ + N G (nonlinear) or K_L (linear).
     pub fn tangent(&self, delta: &Vec12, nonlinear: bool) -> Mat12 {
         let ea_l = self.element.axial_rigidity() / self.element.length;

@@ -156,6 +156,17 @@ impl MechanismModel {
         }
     }
 
+    /// `out = K_T(q) x`, element by element, without assembling K_T.
+    pub fn tangent_mul(&self, frozen: &Frozen, q: &[f64], x: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        for e in frozen.elements() {
+            let y = e
+                .matrices
+                .tangent_mul(&e.map.local(q), &e.map.local(x), self.nonlinear);
+            e.map.scatter_force(&y, out);
+        }
+    }
+
     /// Axial force N of every element, limb by limb, N (tension positive).
     pub fn axial_forces(&self, frozen: &Frozen, q: &[f64]) -> Vec<Vec<f64>> {
         frozen

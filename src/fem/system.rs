@@ -91,6 +91,10 @@ impl System for MechanismSystem {
         self.model.internal_force(&self.frozen, q, out);
     }
 
+    fn tangent_mul(&self, q: &[f64], x: &[f64], out: &mut [f64]) {
+        self.model.tangent_mul(&self.frozen, q, x, out);
+    }
+
     fn load(&mut self, t: f64, out: &mut [f64]) {
         let pose = self.model.pose(t);
         self.model.load(&self.frozen, &pose, out);

@@ -6,3 +6,4 @@ pub mod matrix;
 pub mod newmark;
 pub mod stats;
 pub mod system;
+pub mod tangent;

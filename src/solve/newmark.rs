@@ -115,23 +115,23 @@ pub enum Outcome {
 /// Everything an integration allocates, sized once for one structure and reused.
 pub struct Workspace {
     pub pattern: Arc<Pattern>,
-    mass: SymMatrix,
-    linear: SymMatrix,
-    damping: SymMatrix,
+    pub(super) mass: SymMatrix,
+    pub(super) linear: SymMatrix,
+    pub(super) damping: SymMatrix,
     /// D = a0 M + a1 C, so that K* = K_T + D.
-    dynamic: SymMatrix,
-    tangent: SymMatrix,
-    effective: SymMatrix,
-    factor: Factorisation,
-    state: State,
-    next: State,
-    load: Vec<f64>,
-    force: Vec<f64>,
-    residual: Vec<f64>,
+    pub(super) dynamic: SymMatrix,
+    pub(super) tangent: SymMatrix,
+    pub(super) effective: SymMatrix,
+    pub(super) factor: Factorisation,
+    pub(super) state: State,
+    pub(super) next: State,
+    pub(super) load: Vec<f64>,
+    pub(super) force: Vec<f64>,
+    pub(super) residual: Vec<f64>,
     /// Q* of the current step (Step 5).
-    effective_load: Vec<f64>,
-    work: Vec<f64>,
-    work2: Vec<f64>,
+    pub(super) effective_load: Vec<f64>,
+    pub(super) work: Vec<f64>,
+    pub(super) work2: Vec<f64>,
 }
 
 impl Workspace {
@@ -227,7 +227,31 @@ pub fn integrate<S: System, O: Observer<S>>(
 ) -> (Outcome, IntegrationStats) {
     let started = Instant::now();
     let mut stats = IntegrationStats::default();
-    let outcome = run(system, settings, ws, observer, &mut stats, None);
+    let outcome = run(system, settings, ws, observer, &mut stats, None, None);
+    stats.wall_time_s = started.elapsed().as_secs_f64();
+    (outcome, stats)
+}
+
+/// Integrates `system` and propagates `tangents` through the linearised step (MODEL.md §9).
+pub fn integrate_with_tangents<S: System, O: Observer<S>>(
+    system: &mut S,
+    settings: &NewmarkSettings,
+    ws: &mut Workspace,
+    observer: &mut O,
+    given: Option<(&[f64], &[f64])>,
+    tangents: &mut super::tangent::Tangents,
+) -> (Outcome, IntegrationStats) {
+    let started = Instant::now();
+    let mut stats = IntegrationStats::default();
+    let outcome = run(
+        system,
+        settings,
+        ws,
+        observer,
+        &mut stats,
+        given,
+        Some(tangents),
+    );
     stats.wall_time_s = started.elapsed().as_secs_f64();
     (outcome, stats)
 }
@@ -244,7 +268,15 @@ pub fn integrate_from<S: System, O: Observer<S>>(
 ) -> (Outcome, IntegrationStats) {
     let started = Instant::now();
     let mut stats = IntegrationStats::default();
-    let outcome = run(system, settings, ws, observer, &mut stats, Some((q0, v0)));
+    let outcome = run(
+        system,
+        settings,
+        ws,
+        observer,
+        &mut stats,
+        Some((q0, v0)),
+        None,
+    );
     stats.wall_time_s = started.elapsed().as_secs_f64();
     (outcome, stats)
 }
@@ -281,6 +313,7 @@ fn run<S: System, O: Observer<S>>(
     observer: &mut O,
     stats: &mut IntegrationStats,
     given: Option<(&[f64], &[f64])>,
+    mut tangents: Option<&mut super::tangent::Tangents>,
 ) -> Outcome {
     let n = system.n_dof();
     let k = NewmarkConstants::new(settings.dt, settings.gamma, settings.beta);
@@ -317,6 +350,9 @@ fn run<S: System, O: Observer<S>>(
     }
     stats.factorizations_initial += 1;
     ws.factor.solve(&mut ws.state.a);
+    if let Some(t) = tangents.as_deref_mut() {
+        t.start(system, ws); // while the factorisation holds M
+    }
     observer.initial(&ws.state, system);
 
     let nonlinear = system.nonlinear();
@@ -380,6 +416,9 @@ fn run<S: System, O: Observer<S>>(
             1
         };
         update_kinematics(ws, &a);
+        if let Some(t) = tangents.as_deref_mut() {
+            t.step(system, ws, &k, step + 1, t_next);
+        }
         stats.steps += 1;
         stats.newton_solves += solves as u64;
         stats.max_solves_per_step = stats.max_solves_per_step.max(solves);

@@ -1,0 +1,186 @@
+//! The largest Lyapunov exponent by the tangent method (MODEL.md §9): a tangent vector
+//! (δq, δv, δa) propagated through the linearisation of each converged Newmark step,
+//!
+//! ```text
+//! K*_exact δq' = M(a0 δq + a2 δv + a3 δa) + C(a1 δq + a4 δv + a5 δa)
+//! δa' = a0(δq' − δq) − a2 δv − a3 δa,   δv' = δv + a6 δa + a7 δa'
+//! ```
+//!
+//! with K*_exact = K_T(q_{t+dt}) + a0 M + a1 C solved by iterative refinement on the
+//! time unit's cached factorisation (K_T applied matrix-free) to 1e−12 relative; renormalised
+//! every `renorm_steps` steps in the current unit's energy norm; the logarithms summed only
+//! after `transient`.
+
+use super::newmark::{NewmarkConstants, Workspace};
+use super::system::System;
+use crate::rng::SplitMix64;
+
+/// Tangent-method settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TangentSettings {
+    pub renorm_steps: u64,
+    /// Time before the logarithms count, s.
+    pub transient: f64,
+    pub seed: u64,
+}
+
+/// The tangent vector, its accumulated growth and the running estimate.
+#[derive(Debug, Clone)]
+pub struct Tangents {
+    settings: TangentSettings,
+    dq: Vec<f64>,
+    dv: Vec<f64>,
+    da: Vec<f64>,
+    rhs: Vec<f64>,
+    x: Vec<f64>,
+    r: Vec<f64>,
+    work: Vec<f64>,
+    work2: Vec<f64>,
+    counting: bool,
+    log_sum: f64,
+    counted_time: f64,
+    /// ln of the growth over each counted renormalisation interval.
+    pub growth_logs: Vec<f64>,
+    /// (t, running λ₁) at each counted renormalisation.
+    pub running: Vec<(f64, f64)>,
+    /// The most refinement iterations one solve needed.
+    pub max_refinements: u32,
+}
+
+const REFINEMENT_TOLERANCE: f64 = 1e-12;
+const MAX_REFINEMENTS: u32 = 50;
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+impl Tangents {
+    pub fn new(n: usize, settings: TangentSettings) -> Self {
+        let mut rng = SplitMix64::new(settings.seed);
+        let mut random = || {
+            (0..n)
+                .map(|_| 2.0 * rng.next_f64() - 1.0)
+                .collect::<Vec<f64>>()
+        };
+        let (dq, dv) = (random(), random());
+        Tangents {
+            settings,
+            dq,
+            dv,
+            da: vec![0.0; n],
+            rhs: vec![0.0; n],
+            x: vec![0.0; n],
+            r: vec![0.0; n],
+            work: vec![0.0; n],
+            work2: vec![0.0; n],
+            counting: false,
+            log_sum: 0.0,
+            counted_time: 0.0,
+            growth_logs: Vec::new(),
+            running: Vec::new(),
+            max_refinements: 0,
+        }
+    }
+
+    /// λ₁ in 1/s over the counted window, if any.
+    pub fn estimate(&self) -> Option<f64> {
+        (self.counted_time > 0.0).then(|| self.log_sum / self.counted_time)
+    }
+
+    /// The counted window, s.
+    pub fn window(&self) -> f64 {
+        self.counted_time
+    }
+
+    fn normalise<S: System>(&mut self, system: &S, ws: &Workspace) -> f64 {
+        let n = system
+            .lyapunov_norm2(&self.dq, &self.dv, &ws.linear, &ws.mass, &mut self.work)
+            .sqrt();
+        for v in [&mut self.dq, &mut self.dv, &mut self.da] {
+            for x in v.iter_mut() {
+                *x /= n;
+            }
+        }
+        n
+    }
+
+    /// At t = 0, with the factorisation holding M: a unit vector with δa consistent,
+    /// M δa = −(C δv + K_T δq).
+    pub(super) fn start<S: System>(&mut self, system: &S, ws: &mut Workspace) {
+        system.tangent_mul(&ws.state.q, &self.dq, &mut self.work);
+        ws.damping.mul(&self.dv, &mut self.work2);
+        for i in 0..self.da.len() {
+            self.da[i] = -(self.work[i] + self.work2[i]);
+        }
+        ws.factor.solve(&mut self.da);
+        self.normalise(system, ws);
+    }
+
+    /// After step `step` converged to `ws.next` at time t.
+    pub(super) fn step<S: System>(
+        &mut self,
+        system: &S,
+        ws: &mut Workspace,
+        k: &NewmarkConstants,
+        step: u64,
+        t: f64,
+    ) {
+        let a = &k.a;
+        let n = self.dq.len();
+        for i in 0..n {
+            self.work[i] = a[0] * self.dq[i] + a[2] * self.dv[i] + a[3] * self.da[i];
+            self.work2[i] = a[1] * self.dq[i] + a[4] * self.dv[i] + a[5] * self.da[i];
+        }
+        ws.mass.mul_two(
+            &self.work,
+            &ws.damping,
+            &self.work2,
+            &mut self.rhs,
+            &mut self.r,
+        );
+        for i in 0..n {
+            self.rhs[i] += self.r[i];
+        }
+        // Iterative refinement of (K_T(q') + D) x = rhs on the unit's factorisation.
+        self.x.copy_from_slice(&self.rhs);
+        ws.factor.solve(&mut self.x);
+        let target = REFINEMENT_TOLERANCE * norm(&self.rhs);
+        let mut refinements = 0;
+        while refinements < MAX_REFINEMENTS {
+            system.tangent_mul(&ws.next.q, &self.x, &mut self.work);
+            ws.dynamic.mul(&self.x, &mut self.work2);
+            for i in 0..n {
+                self.r[i] = self.rhs[i] - self.work[i] - self.work2[i];
+            }
+            if norm(&self.r) <= target {
+                break;
+            }
+            ws.factor.solve(&mut self.r);
+            for i in 0..n {
+                self.x[i] += self.r[i];
+            }
+            refinements += 1;
+        }
+        self.max_refinements = self.max_refinements.max(refinements);
+        for i in 0..n {
+            let da_new = a[0] * (self.x[i] - self.dq[i]) - a[2] * self.dv[i] - a[3] * self.da[i];
+            self.dv[i] += a[6] * self.da[i] + a[7] * da_new;
+            self.da[i] = da_new;
+            self.dq[i] = self.x[i];
+        }
+        if step % self.settings.renorm_steps == 0 {
+            let growth = self.normalise(system, ws);
+            if t >= self.settings.transient {
+                if self.counting {
+                    let interval = self.settings.renorm_steps as f64 * (t / step as f64);
+                    self.log_sum += growth.ln();
+                    self.counted_time += interval;
+                    self.growth_logs.push(growth.ln());
+                    self.running.push((t, self.log_sum / self.counted_time));
+                } else {
+                    self.counting = true; // the window starts at this renormalisation
+                }
+            }
+        }
+    }
+}
