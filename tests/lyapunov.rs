@@ -74,3 +74,82 @@ fn chaotic_duffing_gives_the_published_exponent_within_two_percent() {
     );
     assert!((lambda / 0.158 - 1.0).abs() < 0.02, "λ1 = {lambda}");
 }
+
+#[test]
+fn linear_frozen_mechanism_decays_at_the_discrete_newmark_rate_of_its_slowest_mode() {
+    use kedsweep::fem::modal;
+    use kedsweep::fem::system::MechanismSystem;
+    use kedsweep::solve::system::System;
+    use kedsweep::study::{LoadOptions, Study};
+    // The baseline pose (eq21 at t = 0) held still, gravity off, linear, dt = 1e−3.
+    let text = "name = \"frozen\"\n[trajectories.still]\nx = 1.2\ny = -0.15\nz = 0\nalpha = \"-pi/36\"\nbeta = \"-pi/36\"\n\
+                [mechanism]\ntrajectory = \"still\"\n[simulation]\nnonlinear = false\ngravity = [0, 0, 0]\n\
+                initial = \"rest\"\ndt = 1e-3\ntime_unit = 1e-3\nduration = 1.0\n";
+    let study = Study::from_text(
+        std::path::Path::new("frozen.toml"),
+        text.into(),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let case = &study.cases[0];
+    let mut system = MechanismSystem::new(case).unwrap();
+    let h = 1e-3;
+    // Each mode's rate (1/2h) ln|ρ|², ρ the eigenvalues of its Newmark amplification.
+    let frozen = system.model.freeze(&system.model.pose(0.0));
+    let modes = modal::modes(&system.model, &frozen, None, 12).unwrap();
+    let mut rates: Vec<f64> = modes
+        .iter()
+        .map(|m| {
+            let w = 2.0 * std::f64::consts::PI * m.frequency_hz;
+            let c = system.a_m + system.a_k * w * w;
+            let (num, den) = (
+                1.0 - c * h / 2.0 + w * w * h * h / 4.0,
+                1.0 + c * h / 2.0 + w * w * h * h / 4.0,
+            );
+            (num / den).ln() / (2.0 * h)
+        })
+        .collect();
+    rates.sort_by(|a, b| b.total_cmp(a));
+    let (expected, gap) = (rates[0], rates[0] - rates[1]);
+    println!(
+        "expected λ1 {expected:.4} 1/s (twist at {:.3} Hz), gap {gap:.4} 1/s",
+        modes[0].frequency_hz
+    );
+    assert!(
+        (expected + 0.624).abs() < 0.005,
+        "MODEL.md §11 gives −0.624: {expected}"
+    );
+    let transient = 10.0 / gap;
+    let window = 20.0 / gap;
+    let mut sim = case.params.simulation.clone();
+    sim.duration = transient + window;
+    let settings = NewmarkSettings::from_simulation(&sim);
+    let mut ws = Workspace::new(
+        Arc::new(newmark::pattern_of(&system)),
+        Solver::Sparse,
+        &SymbolicCache::default(),
+    );
+    let mut tangents = Tangents::new(
+        system.n_dof(),
+        TangentSettings {
+            renorm_steps: 10,
+            transient,
+            seed: 3,
+        },
+    );
+    let (outcome, _) = newmark::integrate_with_tangents(
+        &mut system,
+        &settings,
+        &mut ws,
+        &mut NoObserver,
+        None,
+        &mut tangents,
+    );
+    assert_eq!(outcome, Outcome::Completed);
+    let lambda = tangents.estimate().unwrap();
+    println!("tangent λ1 {lambda:.4} 1/s over {:.0} s", tangents.window());
+    assert!(
+        (lambda / expected - 1.0).abs() < 0.01,
+        "λ1 {lambda} vs {expected}"
+    );
+}
