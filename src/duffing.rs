@@ -68,11 +68,11 @@ impl System for DuffingSystem {
         out[0] = (self.params.linear_stiffness + cubic) * x[0];
     }
 
-    /// κ δx² + m δv² with κ = |k1|, or |k3| when k1 = 0 (MODEL.md §9).
-    fn lyapunov_norm2(
+    /// κ uq wq + m uv wv with κ = |k1|, or |k3| when k1 = 0 (MODEL.md §9).
+    fn lyapunov_inner(
         &self,
-        dq: &[f64],
-        dv: &[f64],
+        u: (&[f64], &[f64]),
+        w: (&[f64], &[f64]),
         _: &SymMatrix,
         _: &SymMatrix,
         _: &mut [f64],
@@ -83,7 +83,7 @@ impl System for DuffingSystem {
         } else {
             p.cubic_stiffness.abs()
         };
-        kappa * dq[0] * dq[0] + p.mass * dv[0] * dv[0]
+        kappa * u.0[0] * w.0[0] + p.mass * u.1[0] * w.1[0]
     }
 
     fn load(&mut self, t: f64, out: &mut [f64]) {

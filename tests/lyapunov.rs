@@ -1,4 +1,5 @@
 //! The tangent-method λ₁ through the real Newmark integrator (MODEL.md §9, §11).
+#![allow(clippy::needless_range_loop)] // index loops over 2×2 matrices read as the formulas
 
 use std::sync::Arc;
 
@@ -45,6 +46,7 @@ fn chaotic_duffing_gives_the_published_exponent_within_two_percent() {
     );
     let transient = 100.0 * 2.0 * std::f64::consts::PI;
     let mut tangents = Tangents::new(
+        1,
         1,
         TangentSettings {
             renorm_steps: 10,
@@ -131,6 +133,7 @@ fn linear_frozen_mechanism_decays_at_the_discrete_newmark_rate_of_its_slowest_mo
     );
     let mut tangents = Tangents::new(
         system.n_dof(),
+        1,
         TangentSettings {
             renorm_steps: 10,
             transient,
@@ -151,5 +154,154 @@ fn linear_frozen_mechanism_decays_at_the_discrete_newmark_rate_of_its_slowest_mo
     assert!(
         (lambda / expected - 1.0).abs() < 0.01,
         "λ1 {lambda} vs {expected}"
+    );
+}
+
+/// Two masses on two springs (ground–m1–m2), Rayleigh damped, no load.
+struct TwoMasses {
+    m: [f64; 2],
+    k: [f64; 2],
+    rayleigh: (f64, f64),
+}
+
+impl TwoMasses {
+    fn stiffness(&self) -> [[f64; 2]; 2] {
+        [[self.k[0] + self.k[1], -self.k[1]], [-self.k[1], self.k[1]]]
+    }
+}
+
+impl kedsweep::solve::system::System for TwoMasses {
+    fn n_dof(&self) -> usize {
+        2
+    }
+    fn structure(&self) -> Vec<(usize, usize)> {
+        vec![(0, 0), (1, 0), (1, 1)]
+    }
+    fn nonlinear(&self) -> bool {
+        false
+    }
+    fn begin_unit(&mut self, _: f64) {}
+    fn mass(&self, sink: &mut kedsweep::solve::matrix::SymMatrix) {
+        use kedsweep::solve::matrix::Accumulate;
+        sink.add(0, 0, self.m[0]);
+        sink.add(1, 1, self.m[1]);
+    }
+    fn linear_stiffness(&self, sink: &mut kedsweep::solve::matrix::SymMatrix) {
+        use kedsweep::solve::matrix::Accumulate;
+        let k = self.stiffness();
+        for i in 0..2 {
+            for j in 0..2 {
+                sink.add(i, j, k[i][j]);
+            }
+        }
+    }
+    fn rayleigh(&self) -> (f64, f64) {
+        self.rayleigh
+    }
+    fn tangent(&self, _: &[f64], sink: &mut kedsweep::solve::matrix::SymMatrix) {
+        self.linear_stiffness(sink);
+    }
+    fn internal_force(&self, q: &[f64], out: &mut [f64]) {
+        self.tangent_mul(q, q, out);
+    }
+    fn load(&mut self, _: f64, out: &mut [f64]) {
+        out.fill(0.0);
+    }
+    fn tangent_mul(&self, _: &[f64], x: &[f64], out: &mut [f64]) {
+        let k = self.stiffness();
+        for i in 0..2 {
+            out[i] = k[i][0] * x[0] + k[i][1] * x[1];
+        }
+    }
+}
+
+#[test]
+fn all_exponents_of_a_small_system_sum_to_the_log_determinant_of_the_step_map() {
+    let mut system = TwoMasses {
+        m: [1.0, 0.5],
+        k: [40.0, 25.0],
+        rayleigh: (0.3, 0.004),
+    };
+    let h = 0.01;
+    // The vectors settle into the modes' planes at the gap between the pairs (≈ 0.14
+    // 1/s per exponent here): a transient of 150 s leaves e^−21 of the other plane.
+    let settings = NewmarkSettings {
+        dt: h,
+        steps: 20_000,
+        steps_per_unit: 1,
+        gamma: 0.5,
+        beta: 0.25,
+        initial: Initial::Rest,
+        solver: Solver::Sparse,
+    };
+    let mut ws = Workspace::new(
+        Arc::new(newmark::pattern_of(&system)),
+        Solver::Sparse,
+        &SymbolicCache::default(),
+    );
+    let mut tangents = Tangents::new(
+        2,
+        4,
+        TangentSettings {
+            renorm_steps: 10,
+            transient: 150.0,
+            seed: 5,
+        },
+    );
+    let (outcome, _) = newmark::integrate_with_tangents(
+        &mut system,
+        &settings,
+        &mut ws,
+        &mut NoObserver,
+        None,
+        &mut tangents,
+    );
+    assert_eq!(outcome, Outcome::Completed);
+    let exponents = tangents.exponents().unwrap();
+    // The modes: ω² from det(K − ω² M) = 0; each contributes (1/h) ln|ρ|² with
+    // |ρ|² = (1 − ch/2 + ω²h²/4)/(1 + ch/2 + ω²h²/4), c = a_M + a_K ω², to the sum
+    // of its two exponents; the map's determinant on (q, q̇) is their product.
+    let k = system.stiffness();
+    let (a, b, c) = (
+        system.m[0] * system.m[1],
+        -(k[0][0] * system.m[1] + k[1][1] * system.m[0]),
+        k[0][0] * k[1][1] - k[0][1] * k[1][0],
+    );
+    let roots = [
+        (-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a),
+        (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a),
+    ];
+    let mode_sums: Vec<f64> = roots
+        .iter()
+        .map(|&w2| {
+            let damping = system.rayleigh.0 + system.rayleigh.1 * w2;
+            ((1.0 - damping * h / 2.0 + w2 * h * h / 4.0)
+                / (1.0 + damping * h / 2.0 + w2 * h * h / 4.0))
+                .ln()
+                / h
+        })
+        .collect();
+    let expected: f64 = mode_sums.iter().sum();
+    let sum: f64 = exponents.iter().sum();
+    println!("exponents {exponents:?}, sum {sum:.10} vs {expected:.10}; mode pairs {mode_sums:?}");
+    // The volume growth of the whole space: exact in every interval, round-off only.
+    assert!(
+        (sum / expected - 1.0).abs() < 1e-6,
+        "sum {sum} vs {expected}"
+    );
+    // QR keeps the slowest mode's plane first: the first two exponents sum to its
+    // (1/h) ln|ρ|², the last two to the other's. (Within a pair the two exponents
+    // converge only like 1/T, as the vectors turn in the mode's plane.)
+    let (slow, fast) = (
+        mode_sums[0].max(mode_sums[1]),
+        mode_sums[0].min(mode_sums[1]),
+    );
+    assert!(
+        ((exponents[0] + exponents[1]) / slow - 1.0).abs() < 1e-6,
+        "slow pair {slow}"
+    );
+    assert!(
+        ((exponents[2] + exponents[3]) / fast - 1.0).abs() < 1e-6,
+        "fast pair {fast}"
     );
 }

@@ -28,20 +28,21 @@ pub trait System {
     fn load(&mut self, t: f64, out: &mut [f64]);
     /// `out = K_T(q) x` without assembling K_T (tangent vectors, MODEL.md §9).
     fn tangent_mul(&self, q: &[f64], x: &[f64], out: &mut [f64]);
-    /// The squared norm of a tangent vector (δq, δv) for the Lyapunov renormalisation:
-    /// by default the energy norm δqᵀ K_L δq + δvᵀ M δv with the unit's matrices.
-    fn lyapunov_norm2(
+    /// The inner product of two tangent vectors (uq, uv), (wq, wv) for the Lyapunov
+    /// renormalisation: by default the energy product uqᵀ K_L wq + uvᵀ M wv with the
+    /// unit's matrices.
+    fn lyapunov_inner(
         &self,
-        dq: &[f64],
-        dv: &[f64],
+        u: (&[f64], &[f64]),
+        w: (&[f64], &[f64]),
         linear: &SymMatrix,
         mass: &SymMatrix,
         work: &mut [f64],
     ) -> f64 {
-        linear.mul(dq, work);
-        let k: f64 = dq.iter().zip(work.iter()).map(|(a, b)| a * b).sum();
-        mass.mul(dv, work);
-        let m: f64 = dv.iter().zip(work.iter()).map(|(a, b)| a * b).sum();
+        linear.mul(w.0, work);
+        let k: f64 = u.0.iter().zip(work.iter()).map(|(a, b)| a * b).sum();
+        mass.mul(w.1, work);
+        let m: f64 = u.1.iter().zip(work.iter()).map(|(a, b)| a * b).sum();
         k + m
     }
 }

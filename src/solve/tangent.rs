@@ -24,22 +24,23 @@ pub struct TangentSettings {
     pub seed: u64,
 }
 
-/// The tangent vector, its accumulated growth and the running estimate.
+/// The tangent vectors, their accumulated growth and the running estimate.
 #[derive(Debug, Clone)]
 pub struct Tangents {
     settings: TangentSettings,
-    dq: Vec<f64>,
-    dv: Vec<f64>,
-    da: Vec<f64>,
+    /// Per vector: δq, δv, δa.
+    dq: Vec<Vec<f64>>,
+    dv: Vec<Vec<f64>>,
+    da: Vec<Vec<f64>>,
     rhs: Vec<f64>,
     x: Vec<f64>,
     r: Vec<f64>,
     work: Vec<f64>,
     work2: Vec<f64>,
     counting: bool,
-    log_sum: f64,
+    log_sums: Vec<f64>,
     counted_time: f64,
-    /// ln of the growth over each counted renormalisation interval.
+    /// ln of the first vector's growth over each counted renormalisation interval.
     pub growth_logs: Vec<f64>,
     /// (t, running λ₁) at each counted renormalisation.
     pub running: Vec<(f64, f64)>,
@@ -55,26 +56,33 @@ fn norm(v: &[f64]) -> f64 {
 }
 
 impl Tangents {
-    pub fn new(n: usize, settings: TangentSettings) -> Self {
+    /// `vectors` seeded random tangent vectors (k = 1: λ₁ only; k > 1: the first k
+    /// exponents by QR in the energy norm).
+    pub fn new(n: usize, vectors: usize, settings: TangentSettings) -> Self {
         let mut rng = SplitMix64::new(settings.seed);
         let mut random = || {
             (0..n)
                 .map(|_| 2.0 * rng.next_f64() - 1.0)
                 .collect::<Vec<f64>>()
         };
-        let (dq, dv) = (random(), random());
+        let k = vectors.max(1);
+        let (mut dq, mut dv) = (Vec::new(), Vec::new());
+        for _ in 0..k {
+            dq.push(random());
+            dv.push(random());
+        }
         Tangents {
             settings,
             dq,
             dv,
-            da: vec![0.0; n],
+            da: vec![vec![0.0; n]; k],
             rhs: vec![0.0; n],
             x: vec![0.0; n],
             r: vec![0.0; n],
             work: vec![0.0; n],
             work2: vec![0.0; n],
             counting: false,
-            log_sum: 0.0,
+            log_sums: vec![0.0; k],
             counted_time: 0.0,
             growth_logs: Vec::new(),
             running: Vec::new(),
@@ -84,7 +92,17 @@ impl Tangents {
 
     /// λ₁ in 1/s over the counted window, if any.
     pub fn estimate(&self) -> Option<f64> {
-        (self.counted_time > 0.0).then(|| self.log_sum / self.counted_time)
+        self.exponents().map(|e| e[0])
+    }
+
+    /// The first k exponents in 1/s, descending as QR orders them.
+    pub fn exponents(&self) -> Option<Vec<f64>> {
+        (self.counted_time > 0.0).then(|| {
+            self.log_sums
+                .iter()
+                .map(|s| s / self.counted_time)
+                .collect()
+        })
     }
 
     /// The counted window, s.
@@ -92,28 +110,56 @@ impl Tangents {
         self.counted_time
     }
 
-    fn normalise<S: System>(&mut self, system: &S, ws: &Workspace) -> f64 {
-        let n = system
-            .lyapunov_norm2(&self.dq, &self.dv, &ws.linear, &ws.mass, &mut self.work)
-            .sqrt();
-        for v in [&mut self.dq, &mut self.dv, &mut self.da] {
-            for x in v.iter_mut() {
-                *x /= n;
+    /// Modified Gram–Schmidt in the energy product; returns ln r_ii per vector.
+    fn orthonormalise<S: System>(&mut self, system: &S, ws: &Workspace) -> Vec<f64> {
+        let k = self.dq.len();
+        let mut logs = Vec::with_capacity(k);
+        for i in 0..k {
+            for j in 0..i {
+                let p = system.lyapunov_inner(
+                    (&self.dq[i], &self.dv[i]),
+                    (&self.dq[j], &self.dv[j]),
+                    &ws.linear,
+                    &ws.mass,
+                    &mut self.work,
+                );
+                for m in 0..self.dq[i].len() {
+                    self.dq[i][m] -= p * self.dq[j][m];
+                    self.dv[i][m] -= p * self.dv[j][m];
+                    self.da[i][m] -= p * self.da[j][m];
+                }
             }
+            let r = system
+                .lyapunov_inner(
+                    (&self.dq[i], &self.dv[i]),
+                    (&self.dq[i], &self.dv[i]),
+                    &ws.linear,
+                    &ws.mass,
+                    &mut self.work,
+                )
+                .sqrt();
+            for v in [&mut self.dq[i], &mut self.dv[i], &mut self.da[i]] {
+                for x in v.iter_mut() {
+                    *x /= r;
+                }
+            }
+            logs.push(r.ln());
         }
-        n
+        logs
     }
 
-    /// At t = 0, with the factorisation holding M: a unit vector with δa consistent,
-    /// M δa = −(C δv + K_T δq).
+    /// At t = 0, with the factorisation holding M: vectors with δa consistent,
+    /// M δa = −(C δv + K_T δq), orthonormalised.
     pub(super) fn start<S: System>(&mut self, system: &S, ws: &mut Workspace) {
-        system.tangent_mul(&ws.state.q, &self.dq, &mut self.work);
-        ws.damping.mul(&self.dv, &mut self.work2);
-        for i in 0..self.da.len() {
-            self.da[i] = -(self.work[i] + self.work2[i]);
+        for v in 0..self.dq.len() {
+            system.tangent_mul(&ws.state.q, &self.dq[v], &mut self.work);
+            ws.damping.mul(&self.dv[v], &mut self.work2);
+            for i in 0..self.work.len() {
+                self.da[v][i] = -(self.work[i] + self.work2[i]);
+            }
+            ws.factor.solve(&mut self.da[v]);
         }
-        ws.factor.solve(&mut self.da);
-        self.normalise(system, ws);
+        self.orthonormalise(system, ws);
     }
 
     /// After step `step` converged to `ws.next` at time t.
@@ -125,11 +171,40 @@ impl Tangents {
         step: u64,
         t: f64,
     ) {
+        for v in 0..self.dq.len() {
+            self.propagate(system, ws, k, v);
+        }
+        if step % self.settings.renorm_steps == 0 {
+            let logs = self.orthonormalise(system, ws);
+            if t >= self.settings.transient {
+                if self.counting {
+                    self.counted_time += self.settings.renorm_steps as f64 * (t / step as f64);
+                    for (sum, l) in self.log_sums.iter_mut().zip(&logs) {
+                        *sum += l;
+                    }
+                    self.growth_logs.push(logs[0]);
+                    self.running.push((t, self.log_sums[0] / self.counted_time));
+                } else {
+                    self.counting = true; // the window starts at this renormalisation
+                }
+            }
+        }
+    }
+
+    /// One vector through the linearised step.
+    fn propagate<S: System>(
+        &mut self,
+        system: &S,
+        ws: &mut Workspace,
+        k: &NewmarkConstants,
+        v: usize,
+    ) {
         let a = &k.a;
-        let n = self.dq.len();
+        let n = self.rhs.len();
+        let (dq, dv, da) = (&mut self.dq[v], &mut self.dv[v], &mut self.da[v]);
         for i in 0..n {
-            self.work[i] = a[0] * self.dq[i] + a[2] * self.dv[i] + a[3] * self.da[i];
-            self.work2[i] = a[1] * self.dq[i] + a[4] * self.dv[i] + a[5] * self.da[i];
+            self.work[i] = a[0] * dq[i] + a[2] * dv[i] + a[3] * da[i];
+            self.work2[i] = a[1] * dq[i] + a[4] * dv[i] + a[5] * da[i];
         }
         ws.mass.mul_two(
             &self.work,
@@ -163,24 +238,10 @@ impl Tangents {
         }
         self.max_refinements = self.max_refinements.max(refinements);
         for i in 0..n {
-            let da_new = a[0] * (self.x[i] - self.dq[i]) - a[2] * self.dv[i] - a[3] * self.da[i];
-            self.dv[i] += a[6] * self.da[i] + a[7] * da_new;
-            self.da[i] = da_new;
-            self.dq[i] = self.x[i];
-        }
-        if step % self.settings.renorm_steps == 0 {
-            let growth = self.normalise(system, ws);
-            if t >= self.settings.transient {
-                if self.counting {
-                    let interval = self.settings.renorm_steps as f64 * (t / step as f64);
-                    self.log_sum += growth.ln();
-                    self.counted_time += interval;
-                    self.growth_logs.push(growth.ln());
-                    self.running.push((t, self.log_sum / self.counted_time));
-                } else {
-                    self.counting = true; // the window starts at this renormalisation
-                }
-            }
+            let da_new = a[0] * (self.x[i] - dq[i]) - a[2] * dv[i] - a[3] * da[i];
+            dv[i] += a[6] * da[i] + a[7] * da_new;
+            da[i] = da_new;
+            dq[i] = self.x[i];
         }
     }
 }
