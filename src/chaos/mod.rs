@@ -1,8 +1,10 @@
-//! Chaos indicators (MODEL.md §9) on plain time series: the 0–1 test, the dominant
-//! frequency and Poincaré sections so far. The tangent and twin Lyapunov exponents,
-//! Rosenstein's estimate and the labels join them with the indicators issue.
+//! Chaos indicators (MODEL.md §9) on time series: the 0–1 test, the dominant frequency,
+//! Poincaré sections, Rosenstein's λ₁, the labels, and all of them on one series
+//! (`series`). The tangent-method exponents live with the integrator (`solve::tangent`).
 
+pub mod label;
 pub mod rosenstein;
 pub mod sections;
+pub mod series;
 pub mod spectrum;
 pub mod zero_one;

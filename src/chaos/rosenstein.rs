@@ -142,13 +142,13 @@ fn slope(x: &[f64], y: &[f64]) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use ndarray::Array1;
 
     /// Lorenz (σ = 10, ρ = 28, β = 8/3) x(t) sampled at dt = 0.01 after a transient,
     /// integrated by RK4 at a tenth of the sample step.
-    fn lorenz_x(samples: usize) -> Array1<f64> {
+    pub(crate) fn lorenz_x(samples: usize) -> Array1<f64> {
         let f = |s: [f64; 3]| {
             [
                 10.0 * (s[1] - s[0]),

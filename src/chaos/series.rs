@@ -1,0 +1,164 @@
+//! Every time-series indicator of one coordinate: the samples after a 10 % transient,
+//! the dominant frequency, the velocity-zero section, the 0–1 test on the series
+//! down-sampled to an eighth of the mean period, Rosenstein's λ₁ and the label.
+
+use ndarray::{Array1, ArrayView1};
+
+use super::label::{Evidence, Label, label};
+use super::rosenstein::{Rosenstein, rosenstein};
+use super::sections::velocity_zero;
+use super::spectrum::{dominant_frequency, mean_frequency};
+use super::zero_one::zero_one_k;
+
+#[derive(Debug, Clone)]
+pub struct SeriesIndicators {
+    /// Samples analysed (after the transient).
+    pub samples: usize,
+    pub dominant_freq_hz: Option<f64>,
+    /// Velocity-zero section points (local maxima).
+    pub section_points: usize,
+    pub k01: Option<f64>,
+    pub lle: Option<Rosenstein>,
+    pub label: Option<Label>,
+}
+
+fn half_range(x: &[f64]) -> f64 {
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    0.5 * (hi - lo)
+}
+
+/// Indicators of `x(t)`; `v` its velocity if known (else central differences).
+/// Errors name what is wrong with the series.
+pub fn analyze_series(
+    t: ArrayView1<f64>,
+    x: ArrayView1<f64>,
+    v: Option<ArrayView1<f64>>,
+    seed: u64,
+) -> Result<SeriesIndicators, String> {
+    let n = t.len();
+    if n < 16 || x.len() != n {
+        return Err(format!("{n} samples: at least 16 are needed"));
+    }
+    if x.iter().chain(t.iter()).any(|a| !a.is_finite()) {
+        return Err("the series has non-finite values".into());
+    }
+    let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+    if dt.is_nan()
+        || dt <= 0.0
+        || (1..n)
+            .any(|i| ((t[i] - t[i - 1]) - dt).abs() > 1e-6 * dt.max(1e-300) + 1e-9 * t[i].abs())
+    {
+        return Err("the time column is not uniformly increasing (resample it first)".into());
+    }
+    let start = n / 10;
+    let (t, x) = (t.slice(ndarray::s![start..]), x.slice(ndarray::s![start..]));
+    let v: Array1<f64> = match v {
+        Some(v) => v.slice(ndarray::s![start..]).to_owned(),
+        None => Array1::from_iter((0..x.len()).map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(x.len() - 1));
+            (x[b] - x[a]) / ((b - a) as f64 * dt)
+        })),
+    };
+    let samples = x.len();
+    let dominant = dominant_frequency(x, dt);
+    let section: Vec<f64> = velocity_zero(t, x, v.view()).iter().map(|c| c.x).collect();
+    // The 0–1 test on the series sampled every 1/8 of the mean period (the inverse of the
+    // spectrum's mean frequency: a spectral peak may be a slow envelope, as Lorenz x's
+    // lobe switching is), inside the 1/10–1/2 MODEL.md §9 asks.
+    let k01 = mean_frequency(x, dt).and_then(|f| {
+        let stride = ((1.0 / f / 8.0) / dt).round().max(1.0) as usize;
+        let down: Array1<f64> = x.iter().step_by(stride).copied().collect();
+        zero_one_k(down.view(), 100, seed)
+    });
+    let lle = rosenstein(x, dt, 5);
+    let values: Vec<f64> = x.to_vec();
+    let quarter = samples / 4;
+    let range = 2.0 * half_range(&values);
+    let evidence = Evidence {
+        first_quarter_half_range: half_range(&values[..quarter.max(1)]),
+        last_quarter_half_range: half_range(&values[samples - quarter.max(1)..]),
+        section_values: &section,
+        range,
+        k01,
+        lle_per_s: lle.as_ref().map(|r| r.lle_per_s),
+    };
+    Ok(SeriesIndicators {
+        samples,
+        dominant_freq_hz: dominant,
+        section_points: section.len(),
+        k01,
+        lle,
+        label: label(&evidence),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(f: impl Fn(f64) -> f64, n: usize, dt: f64) -> SeriesIndicators {
+        let t = Array1::from_iter((0..n).map(|i| i as f64 * dt));
+        let x = t.mapv(&f);
+        analyze_series(t.view(), x.view(), None, 1).unwrap()
+    }
+
+    #[test]
+    fn labels_regular_decaying_and_growing_signals() {
+        let periodic = run(|t| (2.0 * t).sin() + 0.3 * (4.0 * t).cos(), 20_000, 0.01);
+        assert_eq!(
+            periodic.label,
+            Some(Label::Periodic),
+            "K {:?}, {} section points",
+            periodic.k01,
+            periodic.section_points
+        );
+        let quasi = run(
+            |t| (2.0 * t).sin() + 0.7 * (2.0 * std::f64::consts::SQRT_2 * t).sin(),
+            20_000,
+            0.01,
+        );
+        assert_eq!(
+            quasi.label,
+            Some(Label::QuasiPeriodic),
+            "K {:?}, {} section points",
+            quasi.k01,
+            quasi.section_points
+        );
+        assert!(quasi.k01.is_some_and(|k| k < 0.2), "regular motion: K ≈ 0");
+        let decaying = run(|t| (-0.05 * t).exp() * (3.0 * t).sin(), 20_000, 0.01);
+        assert_eq!(decaying.label, Some(Label::Decaying));
+        let unstable = run(|t| (0.05 * t).exp() * (3.0 * t).sin(), 20_000, 0.01);
+        assert_eq!(unstable.label, Some(Label::Unstable));
+    }
+
+    #[test]
+    fn labels_lorenz_x_chaotic() {
+        let x = crate::chaos::rosenstein::tests::lorenz_x(8000);
+        let t = Array1::from_iter((0..x.len()).map(|i| i as f64 * 0.01));
+        let r = analyze_series(t.view(), x.view(), None, 1).unwrap();
+        assert_eq!(r.label, Some(Label::Chaotic), "K {:?}", r.k01);
+        assert!(
+            r.k01.is_some_and(|k| k > 0.8) && r.lle.as_ref().is_some_and(|l| l.lle_per_s > 0.5)
+        );
+    }
+
+    #[test]
+    fn refuses_unevenly_sampled_or_short_series() {
+        let t = Array1::from_iter((0..100).map(|i| (i as f64).powf(1.1)));
+        assert!(
+            analyze_series(t.view(), t.view(), None, 1)
+                .unwrap_err()
+                .contains("not uniformly")
+        );
+        let t = Array1::from_iter((0..5).map(|i| i as f64));
+        assert!(
+            analyze_series(t.view(), t.view(), None, 1)
+                .unwrap_err()
+                .contains("at least 16")
+        );
+    }
+}
