@@ -41,6 +41,23 @@ pub enum Command {
         #[arg(long, value_name = "N")]
         max_cases: Option<u64>,
     },
+    /// Time-series indicators of columns of a Parquet or CSV file.
+    Analyze {
+        /// A .parquet or .csv file with a time column.
+        file: PathBuf,
+        /// Columns to analyse (default: every numeric column but time and velocities).
+        #[arg(long = "column", value_name = "NAME")]
+        columns: Vec<String>,
+        /// The time column (default: t_s, t, time or time_s).
+        #[arg(long, value_name = "NAME")]
+        time_column: Option<String>,
+        /// The case to analyse when the file holds several (a case_id column).
+        #[arg(long, value_name = "CASE_ID")]
+        case: Option<String>,
+        /// One JSON object per column, one per line (JSON Lines).
+        #[arg(long)]
+        json: bool,
+    },
     /// How far a run is: cases ok, failed and missing per shard, and what to resubmit.
     Status {
         /// The output directory of a run.
@@ -136,6 +153,31 @@ pub fn run(cli: Cli) -> i32 {
             flags,
             max_cases,
         } => load(&study, max_cases).and_then(|study| run_sweep(&study, flags)),
+        Command::Analyze {
+            file,
+            columns,
+            time_column,
+            case,
+            json,
+        } => {
+            match crate::analyze::analyze(&file, &columns, time_column.as_deref(), case.as_deref())
+            {
+                Ok(reports) => {
+                    if json {
+                        for r in &reports {
+                            println!("{}", crate::analyze::to_json(r));
+                        }
+                    } else {
+                        print!("{}", crate::analyze::to_text(&reports));
+                    }
+                    Ok(())
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    Err(EXIT_BAD_INPUT)
+                }
+            }
+        }
         Command::Status { out, shards, json } => match crate::status::read(&out, shards) {
             Ok(status) => {
                 if json {

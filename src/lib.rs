@@ -9,6 +9,7 @@
 //!
 //! `docs/MODEL.md` is the model; `README.md` the user's guide.
 
+pub mod analyze;
 pub mod chaos;
 pub mod cli;
 pub mod duffing;

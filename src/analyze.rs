@@ -1,0 +1,296 @@
+//! `kedsweep analyze FILE`: the time-series indicators (Rosenstein λ₁ with its fit region,
+//! the 0–1 test, the dominant frequency, the velocity-zero section count, the label) of
+//! columns of a Parquet or CSV file — measured data as much as kedsweep's own series.
+//! A kedsweep series file holds many cases: `--case` picks one.
+
+use std::collections::BTreeSet;
+use std::fs::File;
+use std::path::Path;
+
+use arrow_array::{Array, Float32Array, Float64Array, Int32Array, Int64Array, StringArray};
+use ndarray::Array1;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+
+use crate::chaos::series::{SeriesIndicators, analyze_series};
+use crate::study::error::closest;
+
+/// Numeric columns by name (in file order) and the case ids, if the file has them.
+struct Columns {
+    names: Vec<String>,
+    values: Vec<Vec<f64>>,
+    case_ids: Option<Vec<String>>,
+}
+
+/// A numeric Arrow column as f64 (nulls as NaN); `None` for other types.
+fn numeric(column: &dyn Array) -> Option<Vec<f64>> {
+    let any = column.as_any();
+    let cell = |i: usize, v: f64| if column.is_null(i) { f64::NAN } else { v };
+    let n = column.len();
+    if let Some(a) = any.downcast_ref::<Float64Array>() {
+        return Some((0..n).map(|i| cell(i, a.value(i))).collect());
+    }
+    if let Some(a) = any.downcast_ref::<Float32Array>() {
+        return Some((0..n).map(|i| cell(i, a.value(i) as f64)).collect());
+    }
+    if let Some(a) = any.downcast_ref::<Int64Array>() {
+        return Some((0..n).map(|i| cell(i, a.value(i) as f64)).collect());
+    }
+    any.downcast_ref::<Int32Array>()
+        .map(|a| (0..n).map(|i| cell(i, a.value(i) as f64)).collect())
+}
+
+fn read_parquet(path: &Path) -> Result<Columns, String> {
+    let file = File::open(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
+        .and_then(|b| b.build())
+        .map_err(|e| format!("{}: not a readable Parquet file: {e}", path.display()))?;
+    let mut out = Columns {
+        names: Vec::new(),
+        values: Vec::new(),
+        case_ids: None,
+    };
+    for batch in reader {
+        let batch = batch.map_err(|e| format!("{}: {e}", path.display()))?;
+        let schema = batch.schema();
+        for (field, column) in schema.fields().iter().zip(batch.columns()) {
+            let any = column.as_any();
+            let values = numeric(column.as_ref());
+            if let Some(values) = values {
+                match out.names.iter().position(|n| n == field.name()) {
+                    Some(k) => out.values[k].extend(values),
+                    None => {
+                        out.names.push(field.name().clone());
+                        out.values.push(values);
+                    }
+                }
+            } else if field.name() == "case_id" {
+                if let Some(a) = any.downcast_ref::<StringArray>() {
+                    out.case_ids
+                        .get_or_insert_with(Vec::new)
+                        .extend((0..a.len()).map(|i| a.value(i).to_string()));
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn read_csv(path: &Path) -> Result<Columns, String> {
+    let mut reader =
+        csv::Reader::from_path(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let headers: Vec<String> = reader
+        .headers()
+        .map_err(|e| format!("{}: {e}", path.display()))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let mut cells: Vec<Vec<String>> = vec![Vec::new(); headers.len()];
+    for (row, record) in reader.records().enumerate() {
+        let record = record.map_err(|e| format!("{}: row {}: {e}", path.display(), row + 2))?;
+        for (k, cell) in record.iter().enumerate().take(headers.len()) {
+            cells[k].push(cell.trim().to_string());
+        }
+    }
+    let mut out = Columns {
+        names: Vec::new(),
+        values: Vec::new(),
+        case_ids: None,
+    };
+    for (name, column) in headers.into_iter().zip(cells) {
+        let parsed: Option<Vec<f64>> = column
+            .iter()
+            .map(|c| {
+                if c.is_empty() {
+                    Some(f64::NAN)
+                } else {
+                    c.parse().ok()
+                }
+            })
+            .collect();
+        match parsed {
+            Some(values) => {
+                out.names.push(name);
+                out.values.push(values);
+            }
+            None if name == "case_id" => out.case_ids = Some(column),
+            None => {}
+        }
+    }
+    Ok(out)
+}
+
+/// kedsweep's velocity column of a displacement column.
+fn velocity_of(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "x_m" => "vx_m_s",
+        "y_m" => "vy_m_s",
+        "z_m" => "vz_m_s",
+        "rx_rad" => "wx_rad_s",
+        "ry_rad" => "wy_rad_s",
+        "rz_rad" => "wz_rad_s",
+        _ => return None,
+    })
+}
+
+/// The indicators of one column.
+pub struct ColumnReport {
+    pub column: String,
+    pub indicators: SeriesIndicators,
+}
+
+/// Reads `file` and analyses `columns` (default: every numeric column but the time and
+/// kedsweep's velocity columns) against `time_column` (default: t_s, t, time or time_s).
+pub fn analyze(
+    file: &Path,
+    columns: &[String],
+    time_column: Option<&str>,
+    case: Option<&str>,
+) -> Result<Vec<ColumnReport>, String> {
+    let ext = file
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let mut table = match ext.as_str() {
+        "parquet" | "pq" => read_parquet(file)?,
+        "csv" => read_csv(file)?,
+        _ => {
+            return Err(format!(
+                "{}: unknown format; valid: a .parquet or .csv file",
+                file.display()
+            ));
+        }
+    };
+    // Rows of one case.
+    if let Some(ids) = table.case_ids.take() {
+        let distinct: BTreeSet<&String> = ids.iter().collect();
+        let keep = match (case, distinct.len()) {
+            (Some(c), _) if distinct.contains(&c.to_string()) => c.to_string(),
+            (Some(c), _) => {
+                return Err(format!(
+                    "--case {c}: not in {}; it holds {}",
+                    file.display(),
+                    distinct
+                        .iter()
+                        .take(5)
+                        .map(|s| s.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+            }
+            (None, 1) => ids[0].clone(),
+            (None, n) => {
+                return Err(format!(
+                    "{} holds {n} cases; choose one with --case, e.g. --case {}",
+                    file.display(),
+                    distinct.iter().next().map(|s| s.as_str()).unwrap_or("")
+                ));
+            }
+        };
+        let rows: Vec<usize> = (0..ids.len()).filter(|&i| ids[i] == keep).collect();
+        for v in &mut table.values {
+            *v = rows.iter().map(|&i| v[i]).collect();
+        }
+    }
+    let names: Vec<&str> = table.names.iter().map(String::as_str).collect();
+    let find = |name: &str| -> Result<usize, String> {
+        names.iter().position(|n| *n == name).ok_or_else(|| {
+            let hint = closest(name, names.iter().copied())
+                .map(|c| format!("; did you mean `{c}`?"))
+                .unwrap_or_default();
+            format!(
+                "{}: no numeric column `{name}` (columns: {}){hint}",
+                file.display(),
+                names.join(", ")
+            )
+        })
+    };
+    let time = match time_column {
+        Some(t) => find(t)?,
+        None => ["t_s", "t", "time", "time_s"]
+            .iter()
+            .find_map(|t| names.iter().position(|n| n == t))
+            .ok_or_else(|| {
+                format!(
+                    "{}: no time column (t_s, t, time or time_s); name it with --time-column",
+                    file.display()
+                )
+            })?,
+    };
+    let chosen: Vec<usize> = if columns.is_empty() {
+        let velocities: Vec<&str> = names.iter().filter_map(|n| velocity_of(n)).collect();
+        // Columns that are null throughout (the Duffing model's y…wz) are not data.
+        (0..names.len())
+            .filter(|&k| {
+                k != time
+                    && !velocities.contains(&names[k])
+                    && table.values[k].iter().any(|v| !v.is_nan())
+            })
+            .collect()
+    } else {
+        columns.iter().map(|c| find(c)).collect::<Result<_, _>>()?
+    };
+    // Sorted by time.
+    let mut order: Vec<usize> = (0..table.values[time].len()).collect();
+    order.sort_by(|&a, &b| table.values[time][a].total_cmp(&table.values[time][b]));
+    let sorted = |k: usize| Array1::from_iter(order.iter().map(|&i| table.values[k][i]));
+    let t = sorted(time);
+    chosen
+        .into_iter()
+        .map(|k| {
+            let x = sorted(k);
+            let v = velocity_of(names[k])
+                .and_then(|v| names.iter().position(|n| *n == v))
+                .map(sorted);
+            let indicators = analyze_series(t.view(), x.view(), v.as_ref().map(|v| v.view()), 0)
+                .map_err(|e| format!("{}: column `{}`: {e}", file.display(), names[k]))?;
+            Ok(ColumnReport {
+                column: names[k].to_string(),
+                indicators,
+            })
+        })
+        .collect()
+}
+
+/// One JSON object per column: `{ "column", "lle_per_s", "lle_fit_start_s",
+/// "lle_fit_end_s", "k01", "dominant_freq_hz", "label", "samples", "section_points" }`.
+pub fn to_json(r: &ColumnReport) -> serde_json::Value {
+    let i = &r.indicators;
+    serde_json::json!({
+        "column": r.column,
+        "lle_per_s": i.lle.as_ref().map(|l| l.lle_per_s),
+        "lle_fit_start_s": i.lle.as_ref().map(|l| l.fit_start_s),
+        "lle_fit_end_s": i.lle.as_ref().map(|l| l.fit_end_s),
+        "k01": i.k01,
+        "dominant_freq_hz": i.dominant_freq_hz,
+        "label": i.label.map(|l| l.name()),
+        "samples": i.samples,
+        "section_points": i.section_points,
+    })
+}
+
+pub fn to_text(reports: &[ColumnReport]) -> String {
+    let opt = |x: Option<f64>, d: usize| x.map_or("—".to_string(), |v| format!("{v:.d$}"));
+    let mut out = String::from(
+        "column      samples  dominant_hz  sections     k01   lle_per_s  fit_s          label\n",
+    );
+    for r in reports {
+        let i = &r.indicators;
+        let fit = i.lle.as_ref().map_or("—".to_string(), |l| {
+            format!("{:.2}–{:.2}", l.fit_start_s, l.fit_end_s)
+        });
+        out.push_str(&format!(
+            "{:<10}  {:>7}  {:>11}  {:>8}  {:>6}  {:>10}  {:<13}  {}\n",
+            r.column,
+            i.samples,
+            opt(i.dominant_freq_hz, 4),
+            i.section_points,
+            opt(i.k01, 3),
+            opt(i.lle.as_ref().map(|l| l.lle_per_s), 4),
+            fit,
+            i.label.map_or("—", |l| l.name())
+        ));
+    }
+    out.push_str("the first 10 % of the samples is skipped as transient; — : not decidable from this series\n");
+    out
+}
