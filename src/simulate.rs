@@ -10,6 +10,7 @@ use crate::solve::factor::SymbolicCache;
 use crate::solve::newmark::{self, NewmarkSettings, Observer, Outcome, Workspace};
 use crate::solve::stats::IntegrationStats;
 use crate::solve::system::System;
+use crate::solve::tangent::Tangents;
 use crate::study::params::Initial;
 use crate::study::{Case, ModelKind};
 use std::sync::Arc;
@@ -82,6 +83,36 @@ pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
     shared: &Shared,
     observer: &mut O,
 ) -> CaseRun {
+    run_case_with_tangents(case, workspace, shared, observer, None)
+}
+
+/// One integration: from `given` (q, q̇) or the settings' initial state, with tangents
+/// propagated alongside when asked.
+fn integrate_any<S: System, O: Observer<S>>(
+    system: &mut S,
+    settings: &NewmarkSettings,
+    ws: &mut Workspace,
+    observer: &mut O,
+    given: Option<(&[f64], &[f64])>,
+    tangents: Option<&mut Tangents>,
+) -> (Outcome, IntegrationStats) {
+    match (tangents, given) {
+        (Some(t), given) => {
+            newmark::integrate_with_tangents(system, settings, ws, observer, given, t)
+        }
+        (None, Some((q0, v0))) => newmark::integrate_from(system, settings, ws, observer, q0, v0),
+        (None, None) => newmark::integrate(system, settings, ws, observer),
+    }
+}
+
+/// Integrates one case, propagating `tangents` (MODEL.md §9) when given.
+pub fn run_case_with_tangents<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
+    case: &Case,
+    workspace: &mut Option<Workspace>,
+    shared: &Shared,
+    observer: &mut O,
+    tangents: Option<&mut Tangents>,
+) -> CaseRun {
     let settings = NewmarkSettings::from_simulation(&case.params.simulation);
     match case.params.model {
         ModelKind::Duffing => {
@@ -90,21 +121,12 @@ pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
                 params: p.clone(),
                 nonlinear: case.params.simulation.nonlinear,
             };
-            let (outcome, stats) = match settings.initial {
-                // "rest" for the Duffing model is its given state (x(0), x'(0)), default 0.
-                Initial::Rest => {
-                    let ws = workspace_for(&system, &settings, workspace, &shared.symbolic);
-                    let (x0, v0) = ([p.initial_displacement], [p.initial_velocity]);
-                    newmark::integrate_from(&mut system, &settings, ws, observer, &x0, &v0)
-                }
-                Initial::Static => integrate_system(
-                    &mut system,
-                    &settings,
-                    workspace,
-                    &shared.symbolic,
-                    observer,
-                ),
-            };
+            let ws = workspace_for(&system, &settings, workspace, &shared.symbolic);
+            // "rest" for the Duffing model is its given state (x(0), x'(0)), default 0.
+            let (x0, v0) = ([p.initial_displacement], [p.initial_velocity]);
+            let given = (settings.initial == Initial::Rest).then_some((&x0[..], &v0[..]));
+            let (outcome, stats) =
+                integrate_any(&mut system, &settings, ws, observer, given, tangents);
             CaseRun {
                 outcome,
                 stats,
@@ -122,13 +144,9 @@ pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
                         .kinematics
                         .get(&system.model.trajectory, settings.dt, settings.steps);
                 system.model.jets = Some(table);
-                let (outcome, stats) = integrate_system(
-                    &mut system,
-                    &settings,
-                    workspace,
-                    &shared.symbolic,
-                    observer,
-                );
+                let ws = workspace_for(&system, &settings, workspace, &shared.symbolic);
+                let (outcome, stats) =
+                    integrate_any(&mut system, &settings, ws, observer, None, tangents);
                 CaseRun {
                     outcome,
                     stats,

@@ -22,7 +22,7 @@ use super::resolved;
 use crate::study::Study;
 use crate::sweep::Shard;
 
-pub const TABLES: [&str; 3] = ["cases", "series", "limbs"];
+pub const TABLES: [&str; 5] = ["cases", "series", "limbs", "sections", "lyapunov"];
 
 /// What `manifest.json` records.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -178,7 +178,7 @@ impl OutDir {
             .into_iter()
             .filter_map(|p| p.file_name().map(|n| n.to_owned()))
             .collect();
-        for table in ["series", "limbs"] {
+        for table in ["series", "limbs", "sections", "lyapunov"] {
             for part in parquet::parts(&self.table(table)).map_err(io(&self.root))? {
                 if mine(&part) && !part.file_name().is_some_and(|n| committed.contains(n)) {
                     std::fs::remove_file(&part).map_err(io(&part))?;

@@ -22,7 +22,7 @@ use crate::study::value::Value;
 use crate::sweep::result::{CaseResult, Status};
 
 /// Version of the table layouts; bumped when a column changes.
-pub const SCHEMA_VERSION: &str = "1";
+pub const SCHEMA_VERSION: &str = "2";
 
 /// Provenance written into every file (Arrow schema and Parquet key-value metadata).
 pub fn metadata(table: &str, study_hash: &str, study_name: &str) -> HashMap<String, String> {
@@ -174,6 +174,20 @@ fn case_fields() -> Vec<Field> {
     f.push(f64_field("max_joint_displacement_ratio", true));
     f.push(f64_field("max_rotation_rad", true));
     f.push(Field::new("valid", DataType::Boolean, true));
+    f.push(f64_field("lle_per_s", true));
+    f.push(Field::new("lle_converged", DataType::Boolean, true));
+    f.push(f64_field("lle_window_s", true));
+    f.push(f64_field("lle_series_per_s", true));
+    for axis in ["x", "y", "z"] {
+        f.push(f64_field(&format!("k01_{axis}"), true));
+        f.push(f64_field(&format!("dominant_freq_{axis}_hz"), true));
+        f.push(Field::new(format!("label_{axis}"), dictionary(), true));
+        f.push(Field::new(
+            format!("sections_{axis}"),
+            DataType::Int64,
+            true,
+        ));
+    }
     f
 }
 
@@ -242,8 +256,92 @@ pub fn cases_batch(
             && r.record.max_joint_displacement_ratio <= p.mechanism.validity_limit
             && r.record.max_rotation_rad <= p.mechanism.rotation_limit;
         values.push((ran && mech).then_some(Value::Bool(valid)));
+        let lya = r.lyapunov.as_ref();
+        values.push(lya.and_then(|l| l.lle_per_s).map(Value::Real));
+        values.push(lya.and_then(|l| l.converged).map(Value::Bool));
+        values.push(
+            lya.filter(|l| l.window_s > 0.0)
+                .map(|l| Value::Real(l.window_s)),
+        );
+        let series_lle = r
+            .coordinates
+            .iter()
+            .filter_map(|c| c.indicators.as_ref()?.lle.as_ref().map(|l| l.lle_per_s))
+            .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
+        values.push(series_lle.map(Value::Real));
+        for axis in ["x", "y", "z"] {
+            let c = r.coordinates.iter().find(|c| c.name == axis);
+            let ind = c.and_then(|c| c.indicators.as_ref());
+            values.push(ind.and_then(|i| i.k01).map(Value::Real));
+            values.push(ind.and_then(|i| i.dominant_freq_hz).map(Value::Real));
+            values.push(
+                ind.and_then(|i| i.label)
+                    .map(|l| Value::Text(l.name().into())),
+            );
+            values.push(c.map(|c| Value::Integer(c.section.len() as i64)));
+        }
         for (column, value) in t.columns.iter_mut().zip(values) {
             column.push(value);
+        }
+    }
+    t.finish(metadata)
+}
+
+/// The sections table: the velocity-zero section points of x, y, z per case.
+pub fn sections_batch(
+    rows: &[(&Case, &CaseResult)],
+    metadata: HashMap<String, String>,
+) -> RecordBatch {
+    let fields = vec![
+        Field::new("case_id", DataType::Utf8, false),
+        Field::new("section", dictionary(), false),
+        Field::new("k", DataType::Int64, false),
+        f64_field("t_s", false),
+        f64_field("value", false),
+        f64_field("velocity", false),
+    ];
+    let mut t = Table::new(fields);
+    for (case, r) in rows {
+        for c in &r.coordinates {
+            for (k, p) in c.section.iter().enumerate() {
+                let values = [
+                    Value::Text(case.case_id.clone()),
+                    Value::Text(format!("velocity-zero {}", c.name)),
+                    Value::Integer(k as i64),
+                    Value::Real(p.t),
+                    Value::Real(p.x),
+                    Value::Real(p.v),
+                ];
+                for (column, value) in t.columns.iter_mut().zip(values) {
+                    column.push(Some(value));
+                }
+            }
+        }
+    }
+    t.finish(metadata)
+}
+
+/// The lyapunov table: the running tangent-method λ₁ at each counted renormalisation.
+pub fn lyapunov_batch(
+    rows: &[(&Case, &CaseResult)],
+    metadata: HashMap<String, String>,
+) -> RecordBatch {
+    let fields = vec![
+        Field::new("case_id", DataType::Utf8, false),
+        f64_field("t_s", false),
+        f64_field("lle_per_s", false),
+    ];
+    let mut t = Table::new(fields);
+    for (case, r) in rows {
+        for &(time, value) in r.lyapunov.iter().flat_map(|l| l.running.iter()) {
+            let values = [
+                Value::Text(case.case_id.clone()),
+                Value::Real(time),
+                Value::Real(value),
+            ];
+            for (column, value) in t.columns.iter_mut().zip(values) {
+                column.push(Some(value));
+            }
         }
     }
     t.finish(metadata)

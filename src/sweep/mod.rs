@@ -13,16 +13,19 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
+use crate::chaos::sections::velocity_zero;
+use crate::chaos::series::analyze_series;
 use crate::fem::modal;
 use crate::fem::model::MechanismModel;
 use crate::output::layout::{LayoutError, OutDir};
 use crate::output::{parquet, tables};
 use crate::simulate;
 use crate::solve::newmark::Workspace;
+use crate::solve::tangent::{TangentSettings, Tangents};
 use crate::study::{Case, ModelKind, Study};
 use progress::Progress;
 use record::Recorder;
-use result::{CaseResult, Status};
+use result::{CaseResult, Coordinate, Lyapunov, Status};
 
 /// `--shard I/N`: the cases with `index mod N = I`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -99,6 +102,62 @@ pub enum RunError {
     Threads { threads: usize, message: String },
 }
 
+/// The tangent settings of a case, its seed from the case id.
+fn tangents_for(case: &Case, study: &Study, n_dof: usize) -> Option<Tangents> {
+    let l = &study.indicators.lyapunov;
+    l.enabled.then(|| {
+        let seed = u64::from_str_radix(&case.case_id, 16).unwrap_or(0);
+        Tangents::new(
+            n_dof,
+            l.vectors,
+            TangentSettings {
+                renorm_steps: l.renorm_steps as u64,
+                transient: l.transient,
+                seed,
+            },
+        )
+    })
+}
+
+/// λ₁ and whether it settled: it moved less than max(5 % of |λ₁|, 0.05 1/s) over the last
+/// quarter of the window (MODEL.md §9).
+fn lyapunov_of(t: &Tangents) -> Lyapunov {
+    let lle = t.estimate();
+    let converged = lle.and_then(|l| {
+        let (t_end, _) = *t.running.last()?;
+        let from = t_end - 0.25 * t.window();
+        let (_, earlier) = *t.running.iter().find(|(s, _)| *s >= from)?;
+        Some((l - earlier).abs() < (0.05 * l.abs()).max(0.05))
+    });
+    Lyapunov {
+        lle_per_s: lle,
+        converged,
+        window_s: t.window(),
+        running: t.running.clone(),
+    }
+}
+
+/// Series indicators and sections of the platform coordinates from the recorded series.
+fn coordinates_of(record: &Recorder, mechanism: bool, seed: u64) -> Vec<Coordinate> {
+    let series = record.series();
+    let names: &[(&str, usize, usize)] = if mechanism {
+        &[("x", 1, 7), ("y", 2, 8), ("z", 3, 9)]
+    } else {
+        &[("x", 1, 7)]
+    };
+    names
+        .iter()
+        .map(|&(name, xc, vc)| {
+            let (t, x, v) = (series.column(0), series.column(xc), series.column(vc));
+            Coordinate {
+                name,
+                indicators: analyze_series(t, x, Some(v), seed).ok(),
+                section: velocity_zero(t, x, v),
+            }
+        })
+        .collect()
+}
+
 /// Integrates one case and gathers what the tables need; a panic becomes a failed row.
 pub fn run_one(
     case: &Case,
@@ -107,23 +166,37 @@ pub fn run_one(
     shared: &simulate::Shared,
 ) -> CaseResult {
     let started = Instant::now();
+    let mechanism = case.params.model == ModelKind::Mechanism;
     let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         faer::set_global_parallelism(faer::Par::Seq);
-        let frequencies_hz = (case.params.model == ModelKind::Mechanism)
-            .then(|| MechanismModel::new(case).ok())
-            .flatten()
-            .and_then(|model| {
-                let frozen = model.freeze(&model.pose(0.0));
-                let modes = modal::modes(&model, &frozen, None, 6).ok()?;
-                (modes.len() == 6).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
-            });
+        let model = mechanism.then(|| MechanismModel::new(case).ok()).flatten();
+        let frequencies_hz = model.as_ref().and_then(|model| {
+            let frozen = model.freeze(&model.pose(0.0));
+            let modes = modal::modes(model, &frozen, None, 6).ok()?;
+            (modes.len() == 6).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
+        });
+        let n_dof = model.as_ref().map_or(1, |m| m.n_dof());
+        let mut tangents = tangents_for(case, study, n_dof);
         let mut recorder = Recorder::new(study.output.every);
-        let run = simulate::run_case(case, workspace, shared, &mut recorder);
-        (run, frequencies_hz, recorder)
+        let run = simulate::run_case_with_tangents(
+            case,
+            workspace,
+            shared,
+            &mut recorder,
+            tangents.as_mut(),
+        );
+        (
+            run,
+            frequencies_hz,
+            recorder,
+            tangents.as_ref().map(lyapunov_of),
+        )
     }));
+    let seed = u64::from_str_radix(&case.case_id, 16).unwrap_or(0);
     match attempt {
-        Ok((run, frequencies_hz, record)) => {
+        Ok((run, frequencies_hz, record, lyapunov)) => {
             let (status, message) = CaseResult::status_of(&run.outcome);
+            let coordinates = coordinates_of(&record, mechanism, seed);
             CaseResult {
                 index: case.index,
                 status,
@@ -132,6 +205,8 @@ pub fn run_one(
                 frequencies_hz,
                 record,
                 wall_time_s: started.elapsed().as_secs_f64(),
+                lyapunov,
+                coordinates,
             }
         }
         Err(panic) => {
@@ -140,15 +215,16 @@ pub fn run_one(
                 .downcast_ref::<String>()
                 .cloned()
                 .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
-            let run = simulate::CaseRun::failed(String::new());
             CaseResult {
                 index: case.index,
                 status: Status::Failed,
                 message: format!("internal error: {}", what.unwrap_or_else(|| "panic".into())),
-                run,
+                run: simulate::CaseRun::failed(String::new()),
                 frequencies_hz: None,
                 record: Recorder::new(study.output.every),
                 wall_time_s: started.elapsed().as_secs_f64(),
+                lyapunov: None,
+                coordinates: Vec::new(),
             }
         }
     }
@@ -196,6 +272,14 @@ fn flush(
     write(
         "limbs",
         tables::limbs_batch(&rows, tables::metadata("limbs", hash, &study.name)),
+    )?;
+    write(
+        "sections",
+        tables::sections_batch(&rows, tables::metadata("sections", hash, &study.name)),
+    )?;
+    write(
+        "lyapunov",
+        tables::lyapunov_batch(&rows, tables::metadata("lyapunov", hash, &study.name)),
     )?;
     write(
         "cases",

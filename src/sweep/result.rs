@@ -23,6 +23,26 @@ impl Status {
     }
 }
 
+/// The tangent-method estimate of one case.
+#[derive(Debug, Clone)]
+pub struct Lyapunov {
+    /// λ₁, 1/s (none if the run ended before a window was counted).
+    pub lle_per_s: Option<f64>,
+    /// Moved less than max(5 % of |λ₁|, 0.05 1/s) over the last quarter of the window.
+    pub converged: Option<bool>,
+    pub window_s: f64,
+    /// (t, running λ₁).
+    pub running: Vec<(f64, f64)>,
+}
+
+/// The series indicators and velocity-zero section of one platform coordinate.
+#[derive(Debug, Clone)]
+pub struct Coordinate {
+    pub name: &'static str,
+    pub indicators: Option<crate::chaos::series::SeriesIndicators>,
+    pub section: Vec<crate::chaos::sections::Crossing>,
+}
+
 /// One case's results.
 #[derive(Debug, Clone)]
 pub struct CaseResult {
@@ -36,6 +56,9 @@ pub struct CaseResult {
     pub record: Recorder,
     /// The whole case: setup, modes, integration.
     pub wall_time_s: f64,
+    pub lyapunov: Option<Lyapunov>,
+    /// x, y, z (the Duffing model: x).
+    pub coordinates: Vec<Coordinate>,
 }
 
 impl CaseResult {
