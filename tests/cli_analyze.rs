@@ -110,6 +110,81 @@ fn analyze_reads_a_kedsweep_series_one_case_at_a_time() {
     assert_eq!(labels[0].0, "periodic", "F = 0.1: {labels:?}");
     assert!(labels[0].1 < 0.2, "{labels:?}");
     assert_eq!(labels[1].0, "chaotic", "F = 0.3: {labels:?}");
+    // The sweep's own indicator columns agree, and the two indicator tables are written.
+    use arrow_array::{
+        Array, BooleanArray, DictionaryArray, Float64Array, StringArray, types::Int32Type,
+    };
+    let part = std::fs::read_dir(out.join("cases"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(
+        std::fs::File::open(&part).unwrap(),
+    )
+    .unwrap()
+    .build()
+    .unwrap();
+    for batch in reader {
+        let batch = batch.unwrap();
+        let lle = batch
+            .column_by_name("lle_per_s")
+            .unwrap()
+            .as_any()
+            .downcast_ref::<Float64Array>()
+            .unwrap()
+            .clone();
+        let converged = batch
+            .column_by_name("lle_converged")
+            .unwrap()
+            .as_any()
+            .downcast_ref::<BooleanArray>()
+            .unwrap()
+            .clone();
+        let label = batch
+            .column_by_name("label_x")
+            .unwrap()
+            .as_any()
+            .downcast_ref::<DictionaryArray<Int32Type>>()
+            .unwrap()
+            .clone();
+        let ids = batch
+            .column_by_name("case_id")
+            .unwrap()
+            .as_any()
+            .downcast_ref::<StringArray>()
+            .unwrap()
+            .clone();
+        assert_eq!(
+            lle.null_count() + converged.null_count() + label.null_count(),
+            0,
+            "filled for ok cases"
+        );
+        let names = label
+            .values()
+            .as_any()
+            .downcast_ref::<StringArray>()
+            .unwrap();
+        for i in 0..batch.num_rows() {
+            let chaotic = ids.value(i) == plan["cases"][1]["case_id"].as_str().unwrap();
+            // F = 0.3: λ1 > 0 (0.158 in the long run); F = 0.1: the periodic orbit decays at −c/2m.
+            assert_eq!(lle.value(i) > 0.1, chaotic, "λ1 {}", lle.value(i));
+            if !chaotic {
+                assert!((lle.value(i) + 0.1).abs() < 0.01, "λ1 {}", lle.value(i));
+            }
+            assert_eq!(
+                names.value(label.key(i).unwrap()),
+                if chaotic { "chaotic" } else { "periodic" }
+            );
+        }
+    }
+    for table in ["sections", "lyapunov"] {
+        assert!(
+            std::fs::read_dir(out.join(table)).unwrap().count() > 0,
+            "{table}"
+        );
+    }
     let (code, _, stderr) = kedsweep(&["analyze", part.to_str().unwrap(), "--case", "nope"]);
     assert_eq!(code, 2);
     assert!(stderr.contains("--case nope: not in"), "{stderr}");
