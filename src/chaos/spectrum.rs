@@ -7,9 +7,9 @@ use ndarray::ArrayView1;
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
 
-/// The dominant frequency in Hz of samples spaced `dt` seconds apart (at least 8
-/// samples, not all equal), else `None`.
-pub fn dominant_frequency(x: ArrayView1<f64>, dt: f64) -> Option<f64> {
+/// The FFT of `x` with its mean removed and a Hann window, or `None` for fewer than 8
+/// samples, a bad dt or non-finite values.
+fn windowed_spectrum(x: ArrayView1<f64>, dt: f64) -> Option<Vec<Complex<f64>>> {
     let n = x.len();
     if n < 8 || !dt.is_finite() || dt <= 0.0 || x.iter().any(|v| !v.is_finite()) {
         return None;
@@ -24,6 +24,14 @@ pub fn dominant_frequency(x: ArrayView1<f64>, dt: f64) -> Option<f64> {
         })
         .collect();
     FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    Some(buffer)
+}
+
+/// The dominant frequency in Hz of samples spaced `dt` seconds apart (at least 8
+/// samples, not all equal), else `None`.
+pub fn dominant_frequency(x: ArrayView1<f64>, dt: f64) -> Option<f64> {
+    let n = x.len();
+    let buffer = windowed_spectrum(x, dt)?;
     let magnitude: Vec<f64> = buffer[..n / 2 + 1].iter().map(|c| c.norm()).collect();
     let (k, peak) = magnitude
         .iter()
@@ -51,19 +59,7 @@ pub fn dominant_frequency(x: ArrayView1<f64>, dt: f64) -> Option<f64> {
 /// Rosenstein et al.'s "mean period" is its inverse.
 pub fn mean_frequency(x: ArrayView1<f64>, dt: f64) -> Option<f64> {
     let n = x.len();
-    if n < 8 || !dt.is_finite() || dt <= 0.0 || x.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    let mean = x.iter().sum::<f64>() / n as f64;
-    let mut buffer: Vec<Complex<f64>> = x
-        .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            let w = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / (n - 1) as f64).cos();
-            Complex::new((v - mean) * w, 0.0)
-        })
-        .collect();
-    FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    let buffer = windowed_spectrum(x, dt)?;
     let (mut weighted, mut total) = (0.0, 0.0);
     for (k, c) in buffer[1..n / 2 + 1].iter().enumerate() {
         let power = c.norm_sqr();

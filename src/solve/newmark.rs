@@ -225,9 +225,14 @@ pub fn integrate<S: System, O: Observer<S>>(
     ws: &mut Workspace,
     observer: &mut O,
 ) -> (Outcome, IntegrationStats) {
+    timed(|stats| run(system, settings, ws, observer, stats, None, None))
+}
+
+/// Runs an integration, recording its wall time in its statistics.
+fn timed(run: impl FnOnce(&mut IntegrationStats) -> Outcome) -> (Outcome, IntegrationStats) {
     let started = Instant::now();
     let mut stats = IntegrationStats::default();
-    let outcome = run(system, settings, ws, observer, &mut stats, None, None);
+    let outcome = run(&mut stats);
     stats.wall_time_s = started.elapsed().as_secs_f64();
     (outcome, stats)
 }
@@ -241,19 +246,7 @@ pub fn integrate_with_tangents<S: System, O: Observer<S>>(
     given: Option<(&[f64], &[f64])>,
     tangents: &mut super::tangent::Tangents,
 ) -> (Outcome, IntegrationStats) {
-    let started = Instant::now();
-    let mut stats = IntegrationStats::default();
-    let outcome = run(
-        system,
-        settings,
-        ws,
-        observer,
-        &mut stats,
-        given,
-        Some(tangents),
-    );
-    stats.wall_time_s = started.elapsed().as_secs_f64();
-    (outcome, stats)
+    timed(|stats| run(system, settings, ws, observer, stats, given, Some(tangents)))
 }
 
 /// Integrates `system` from the given (q, q̇) at t = 0 instead of `settings.initial`
@@ -266,19 +259,7 @@ pub fn integrate_from<S: System, O: Observer<S>>(
     q0: &[f64],
     v0: &[f64],
 ) -> (Outcome, IntegrationStats) {
-    let started = Instant::now();
-    let mut stats = IntegrationStats::default();
-    let outcome = run(
-        system,
-        settings,
-        ws,
-        observer,
-        &mut stats,
-        Some((q0, v0)),
-        None,
-    );
-    stats.wall_time_s = started.elapsed().as_secs_f64();
-    (outcome, stats)
+    timed(|stats| run(system, settings, ws, observer, stats, Some((q0, v0)), None))
 }
 
 /// Freezes the unit at t and builds M, K_L, C = a_M M + a_K K_L, D = a0 M + a1 C and
