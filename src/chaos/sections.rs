@@ -54,6 +54,25 @@ fn bisect(mut a: f64, mut b: f64, f: impl Fn(f64) -> f64) -> f64 {
     0.5 * (a + b)
 }
 
+/// The crossing in sample interval i: the root of `f(x, ẋ)` on the interval's Hermite
+/// cubic, found by bisection, with the interpolated state there.
+fn interpolate(
+    t: &ArrayView1<f64>,
+    x: &ArrayView1<f64>,
+    v: &ArrayView1<f64>,
+    i: usize,
+    f: impl Fn((f64, f64)) -> f64,
+) -> Crossing {
+    let at = |s: f64| hermite(t[i], t[i + 1], x[i], v[i], x[i + 1], v[i + 1], s);
+    let tc = bisect(t[i], t[i + 1], |s| f(at(s)));
+    let (xc, vc) = at(tc);
+    Crossing {
+        t: tc,
+        x: xc,
+        v: vc,
+    }
+}
+
 fn check(t: &ArrayView1<f64>, x: &ArrayView1<f64>, v: &ArrayView1<f64>) -> bool {
     t.len() == x.len() && t.len() == v.len() && t.len() >= 2
 }
@@ -80,14 +99,7 @@ pub fn hyperplane(
             Direction::Both => up || down,
         };
         if wanted {
-            let at = |s: f64| hermite(t[i], t[i + 1], x[i], v[i], x[i + 1], v[i + 1], s);
-            let tc = bisect(t[i], t[i + 1], |s| at(s).0 - level);
-            let (xc, vc) = at(tc);
-            out.push(Crossing {
-                t: tc,
-                x: xc,
-                v: vc,
-            });
+            out.push(interpolate(&t, &x, &v, i, |p| p.0 - level));
         }
     }
     out
@@ -101,14 +113,7 @@ pub fn velocity_zero(t: ArrayView1<f64>, x: ArrayView1<f64>, v: ArrayView1<f64>)
     }
     for i in 0..t.len() - 1 {
         if v[i] > 0.0 && v[i + 1] <= 0.0 {
-            let at = |s: f64| hermite(t[i], t[i + 1], x[i], v[i], x[i + 1], v[i + 1], s);
-            let tc = bisect(t[i], t[i + 1], |s| at(s).1);
-            let (xc, vc) = at(tc);
-            out.push(Crossing {
-                t: tc,
-                x: xc,
-                v: vc,
-            });
+            out.push(interpolate(&t, &x, &v, i, |p| p.1));
         }
     }
     out
