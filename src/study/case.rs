@@ -230,36 +230,23 @@ fn resolve_mechanism(
 ) -> Result<(Material, Arc<Trajectory>, String), StudyError> {
     let source = ctx.source;
     let m = &p.mechanism;
-    let material = *ctx.materials.get(&m.material).ok_or_else(|| {
-        StudyError::at(
-            source,
-            &origin(param_index("material"), assignments),
-            format!("unknown material \"{}\"", m.material),
-        )
-        .valid(format!(
-            "one of {}, or a [materials.{}] table",
-            names(ctx.materials),
-            m.material
-        ))
-        .suggest(&m.material, ctx.materials.keys().map(String::as_str))
-    })?;
-    let trajectory = ctx
-        .trajectories
-        .get(&m.trajectory)
-        .cloned()
-        .ok_or_else(|| {
-            StudyError::at(
-                source,
-                &origin(param_index("trajectory"), assignments),
-                format!("unknown trajectory \"{}\"", m.trajectory),
-            )
-            .valid(format!(
-                "one of {}, or a [trajectories.{}] table",
-                names(ctx.trajectories),
-                m.trajectory
-            ))
-            .suggest(&m.trajectory, ctx.trajectories.keys().map(String::as_str))
-        })?;
+    let material = *named(
+        ctx.materials,
+        "material",
+        &m.material,
+        "materials",
+        source,
+        assignments,
+    )?;
+    let trajectory = named(
+        ctx.trajectories,
+        "trajectory",
+        &m.trajectory,
+        "trajectories",
+        source,
+        assignments,
+    )?
+    .clone();
     let sim = &p.simulation;
     let key = (
         m.trajectory.clone(),
@@ -313,6 +300,30 @@ fn resolve_mechanism(
         ctx.strokes.insert(stroke_key);
     }
     Ok((material, trajectory, motion))
+}
+
+/// The study's entry `name` of a named table (materials, trajectories), or an error at
+/// where the case's `param` was written, with the valid names and a suggestion.
+fn named<'a, V>(
+    map: &'a BTreeMap<String, V>,
+    param: &str,
+    name: &str,
+    table: &str,
+    source: &SourceMap,
+    assignments: &[Assignment],
+) -> Result<&'a V, StudyError> {
+    map.get(name).ok_or_else(|| {
+        StudyError::at(
+            source,
+            &origin(param_index(param), assignments),
+            format!("unknown {param} \"{name}\""),
+        )
+        .valid(format!(
+            "one of {}, or a [{table}.{name}] table",
+            names(map)
+        ))
+        .suggest(name, map.keys().map(String::as_str))
+    })
 }
 
 fn names<V>(map: &BTreeMap<String, V>) -> String {
