@@ -36,6 +36,25 @@ impl NewmarkConstants {
     }
 }
 
+impl NewmarkConstants {
+    /// Step 5's combinations: `inertia = a0 q + a2 q̇ + a3 q̈` (multiplied by M) and
+    /// `damping = a1 q + a4 q̇ + a5 q̈` (multiplied by C), for states and tangent vectors.
+    pub fn step5(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        acc: &[f64],
+        inertia: &mut [f64],
+        damping: &mut [f64],
+    ) {
+        let a = &self.a;
+        for i in 0..q.len() {
+            inertia[i] = a[0] * q[i] + a[2] * v[i] + a[3] * acc[i];
+            damping[i] = a[1] * q[i] + a[4] * v[i] + a[5] * acc[i];
+        }
+    }
+}
+
 /// What the integrator needs from a case's settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NewmarkSettings {
@@ -356,10 +375,7 @@ fn run<S: System, O: Observer<S>>(
         system.load(t_next, &mut ws.load);
         // Q* = Q + M(a0 q + a2 q̇ + a3 q̈) + C(a1 q + a4 q̇ + a5 q̈) (Step 5).
         let (q, v, acc) = (&ws.state.q, &ws.state.v, &ws.state.a);
-        for i in 0..n {
-            ws.work[i] = a[0] * q[i] + a[2] * v[i] + a[3] * acc[i];
-            ws.work2[i] = a[1] * q[i] + a[4] * v[i] + a[5] * acc[i];
-        }
+        k.step5(q, v, acc, &mut ws.work, &mut ws.work2);
         ws.mass.mul_two(
             &ws.work,
             &ws.damping,

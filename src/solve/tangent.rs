@@ -202,10 +202,7 @@ impl Tangents {
         let a = &k.a;
         let n = self.rhs.len();
         let (dq, dv, da) = (&mut self.dq[v], &mut self.dv[v], &mut self.da[v]);
-        for i in 0..n {
-            self.work[i] = a[0] * dq[i] + a[2] * dv[i] + a[3] * da[i];
-            self.work2[i] = a[1] * dq[i] + a[4] * dv[i] + a[5] * da[i];
-        }
+        k.step5(dq, dv, da, &mut self.work, &mut self.work2);
         ws.mass.mul_two(
             &self.work,
             &ws.damping,
