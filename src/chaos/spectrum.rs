@@ -41,18 +41,28 @@ pub fn dominant_frequency(x: ArrayView1<f64>, dt: f64) -> Option<f64> {
     if *peak <= 0.0 {
         return None;
     }
-    let delta = if k + 1 < magnitude.len() && magnitude[k - 1] > 0.0 && magnitude[k + 1] > 0.0 {
-        let (a, b, c) = (magnitude[k - 1].ln(), peak.ln(), magnitude[k + 1].ln());
-        let denominator = a - 2.0 * b + c;
-        if denominator != 0.0 {
-            0.5 * (a - c) / denominator
-        } else {
-            0.0
-        }
+    let delta = if k + 1 < magnitude.len() {
+        peak_offset(magnitude[k - 1], *peak, magnitude[k + 1])
     } else {
         0.0
     };
     Some((k as f64 + delta) / (n as f64 * dt))
+}
+
+/// Where the peak of a log-parabola through three bin magnitudes lies, in bins from the
+/// middle one, within ±½. Only around a local maximum: bin 0 (a trend's leakage) may
+/// exceed the peak, and a parabola through a non-maximum points anywhere — below 0 Hz.
+fn peak_offset(before: f64, peak: f64, after: f64) -> f64 {
+    if !(before > 0.0 && after > 0.0 && before <= peak && after <= peak) {
+        return 0.0;
+    }
+    let (a, b, c) = (before.ln(), peak.ln(), after.ln());
+    let denominator = a - 2.0 * b + c;
+    if denominator < 0.0 {
+        (0.5 * (a - c) / denominator).clamp(-0.5, 0.5)
+    } else {
+        0.0
+    }
 }
 
 /// The power-weighted mean frequency Σ f P(f) / Σ P(f) in Hz (mean removed, Hann window):
@@ -86,6 +96,18 @@ mod tests {
             let found = dominant_frequency(x.view(), 1e-3).unwrap();
             assert!((found - f).abs() < 0.01, "{f} Hz: found {found}");
         }
+    }
+
+    #[test]
+    fn the_peak_offset_stays_within_half_a_bin() {
+        // Bin 0 above the peak (a drift's leakage, as a 10 s mechanism series gave): the
+        // unguarded parabola through (100, 50, 24) put the peak 17.5 bins below, at a
+        // negative frequency. Now: no offset. A true maximum: the exact log-parabola
+        // vertex (a Gaussian peak at +0.25 bin is recovered exactly).
+        assert_eq!(peak_offset(100.0, 50.0, 24.0), 0.0);
+        let g = |x: f64| (-(x - 0.25f64).powi(2)).exp();
+        assert!((peak_offset(g(-1.0), g(0.0), g(1.0)) - 0.25).abs() < 1e-12);
+        assert!(peak_offset(1.0, 1.0 + 1e-12, 1.0).abs() <= 0.5);
     }
 
     #[test]
