@@ -7,11 +7,12 @@ use std::collections::BTreeSet;
 use std::fs::File;
 use std::path::Path;
 
-use arrow_array::{Array, Float32Array, Float64Array, Int32Array, Int64Array, StringArray};
+use arrow_array::{Array, StringArray};
 use ndarray::Array1;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use crate::chaos::series::{SeriesIndicators, analyze_series};
+use crate::output::read::numeric;
 use crate::study::error::closest;
 
 /// Numeric columns by name (in file order) and the case ids, if the file has them.
@@ -19,24 +20,6 @@ struct Columns {
     names: Vec<String>,
     values: Vec<Vec<f64>>,
     case_ids: Option<Vec<String>>,
-}
-
-/// A numeric Arrow column as f64 (nulls as NaN); `None` for other types.
-fn numeric(column: &dyn Array) -> Option<Vec<f64>> {
-    let any = column.as_any();
-    let cell = |i: usize, v: f64| if column.is_null(i) { f64::NAN } else { v };
-    let n = column.len();
-    if let Some(a) = any.downcast_ref::<Float64Array>() {
-        return Some((0..n).map(|i| cell(i, a.value(i))).collect());
-    }
-    if let Some(a) = any.downcast_ref::<Float32Array>() {
-        return Some((0..n).map(|i| cell(i, a.value(i) as f64)).collect());
-    }
-    if let Some(a) = any.downcast_ref::<Int64Array>() {
-        return Some((0..n).map(|i| cell(i, a.value(i) as f64)).collect());
-    }
-    any.downcast_ref::<Int32Array>()
-        .map(|a| (0..n).map(|i| cell(i, a.value(i) as f64)).collect())
 }
 
 fn read_parquet(path: &Path) -> Result<Columns, String> {

@@ -4,5 +4,6 @@
 pub mod columns;
 pub mod layout;
 pub mod parquet;
+pub mod read;
 pub mod resolved;
 pub mod tables;
