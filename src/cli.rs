@@ -69,6 +69,48 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The paper's Figs. 3–11 (PNG) and REPRODUCTION.md from a run of studies/paper.toml,
+    /// or per-case phase-diagram sheets (--case) from any run.
+    Figures {
+        /// The output directory of a finished run.
+        out: PathBuf,
+        /// Where the PNGs go (default OUT/figures).
+        #[arg(long, value_name = "DIR")]
+        figures: Option<PathBuf>,
+        /// Draw a phase-diagram sheet of this case (index or case id) instead; repeatable.
+        #[arg(long = "case", value_name = "INDEX|CASE_ID")]
+        cases: Vec<String>,
+        /// A run of studies/paper-static.toml (quasi-static start) for the report.
+        #[arg(long = "static", value_name = "OUT")]
+        static_run: Option<PathBuf>,
+        /// A run of studies/paper-long.toml (longer windows) for the report.
+        #[arg(long = "long", value_name = "OUT")]
+        long_run: Option<PathBuf>,
+        /// Where the report goes (default OUT/REPRODUCTION.md).
+        #[arg(long, value_name = "FILE")]
+        report: Option<PathBuf>,
+    },
+    /// Re-run a study and compare it with a stored golden run: exit 0 within tolerance,
+    /// 1 if anything drifted, 2 on bad input.
+    Check {
+        /// The study file (TOML).
+        study: PathBuf,
+        /// The golden data directory (golden.json, cases.csv, series.csv).
+        #[arg(long, value_name = "DIR")]
+        golden: PathBuf,
+        /// Rewrite the golden files from this run (and say what changed).
+        #[arg(long)]
+        update: bool,
+        /// Keep the fresh run in this directory (default: a temporary one, removed).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long, value_name = "N")]
+        threads: Option<usize>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Natural frequencies and energy splits of one case at one time.
     Modes {
         /// The study file (TOML).
@@ -178,6 +220,72 @@ pub fn run(cli: Cli) -> i32 {
                 }
             }
         }
+        Command::Figures {
+            out,
+            figures,
+            cases,
+            static_run,
+            long_run,
+            report,
+        } => {
+            let options = crate::figures::FiguresOptions {
+                out,
+                figures,
+                cases,
+                static_run,
+                long_run,
+                report,
+                command: quoted_command(),
+            };
+            match crate::figures::figures(&options) {
+                Ok(summary) => {
+                    for w in &summary.warnings {
+                        eprintln!("warning: {w}");
+                    }
+                    for f in &summary.files {
+                        println!("{}", f.display());
+                    }
+                    Ok(())
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    Err(EXIT_BAD_INPUT)
+                }
+            }
+        }
+        Command::Check {
+            study,
+            golden,
+            update,
+            out,
+            threads,
+            quiet,
+        } => load(&study, None).and_then(|study| {
+            if threads == Some(0) {
+                eprintln!("error: --threads 0: give at least 1 thread");
+                return Err(EXIT_BAD_INPUT);
+            }
+            let options = crate::check::CheckOptions {
+                golden,
+                update,
+                out,
+                threads,
+                quiet,
+            };
+            match crate::check::check(&study, &options) {
+                Ok(report) => {
+                    print!("{}", report.text);
+                    match report.exit_code() {
+                        0 => Ok(()),
+                        code => Err(code),
+                    }
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    Err(EXIT_BAD_INPUT)
+                }
+            }
+        }),
         Command::Status { out, shards, json } => match crate::status::read(&out, shards) {
             Ok(status) => {
                 if json {
@@ -280,3 +388,10 @@ fn run_sweep(study: &Study, flags: RunFlags) -> Result<(), i32> {
 
 /// Some cases did not end ok (their rows say why).
 pub const EXIT_SOME_FAILED: i32 = 1;
+
+/// This process's command line as the report quotes it (`kedsweep` and its arguments).
+fn quoted_command() -> String {
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    args.insert(0, "kedsweep".into());
+    args.join(" ")
+}

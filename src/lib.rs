@@ -11,9 +11,11 @@
 
 pub mod analyze;
 pub mod chaos;
+pub mod check;
 pub mod cli;
 pub mod duffing;
 pub mod fem;
+pub mod figures;
 pub mod mechanism;
 pub mod modes;
 pub mod output;

@@ -1,0 +1,304 @@
+//! `REPRODUCTION.md`: for each of the paper's figures, its words next to our indicators
+//! for the same two cases — from rest, from a quasi-static start, and over a longer
+//! window — the figure, and a verdict per claim with the reason.
+
+use std::fmt::Write;
+
+use super::paper::{FIGURES, Figure};
+use super::run::{AXES, Run};
+use super::verdict::{Judgement, Pair, Verdict, claim_words, judge_claim};
+
+/// The names of the runs in the report's columns.
+pub const REST: &str = "from rest";
+pub const STATIC: &str = "quasi-static start";
+pub const LONG: &str = "longer run";
+
+/// One run the report draws on, with the figure directory relative to the report.
+pub struct Source<'a> {
+    /// "from rest", "quasi-static start", "longer run".
+    pub name: &'static str,
+    pub run: &'a Run,
+    /// Per figure (in FIGURES order), the pair of cases if the run has both.
+    pub pairs: Vec<Option<Pair<'a>>>,
+    /// Where its figures are, relative to the report (None: not drawn).
+    pub figures: Option<String>,
+}
+
+fn number(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        "–".into()
+    }
+}
+
+fn provenance(s: &Source) -> String {
+    let m = &s.run.manifest;
+    let duration = s
+        .run
+        .cases
+        .numbers("duration_s")
+        .map(|d| {
+            let (lo, hi) = d
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+            if lo == hi {
+                format!("{lo} s")
+            } else {
+                format!("{lo}–{hi} s")
+            }
+        })
+        .unwrap_or_default();
+    format!(
+        "- {}: `{}` — study `{}` (hash {}, {} cases, duration {duration}), kedsweep {} at git {}",
+        s.name,
+        s.run.root.display(),
+        m.study_name,
+        m.study_hash,
+        m.case_count,
+        m.kedsweep_version,
+        m.git_revision.as_deref().unwrap_or("unknown"),
+    )
+}
+
+fn indicator_table(figure: &Figure, sources: &[Source], index: usize) -> String {
+    let mut columns: Vec<(String, &Run, usize)> = Vec::new();
+    for s in sources {
+        if let Some(pair) = &s.pairs[index] {
+            for (v, &row) in pair.rows.iter().enumerate() {
+                columns.push((
+                    format!("{} ({})", figure.variants[v].legend, s.name),
+                    s.run,
+                    row,
+                ));
+            }
+        }
+    }
+    let mut out = String::new();
+    let head: Vec<&str> = columns.iter().map(|c| c.0.as_str()).collect();
+    let _ = writeln!(out, "| | {} |", head.join(" | "));
+    let _ = writeln!(out, "|---|{}", "---|".repeat(columns.len()));
+    let row = |out: &mut String, name: &str, f: &dyn Fn(&Run, usize) -> String| {
+        let cells: Vec<String> = columns.iter().map(|(_, run, r)| f(run, *r)).collect();
+        let _ = writeln!(out, "| {name} | {} |", cells.join(" | "));
+    };
+    row(&mut out, "window [s]", &|run, r| {
+        number(run.number("duration_s", r), 2)
+    });
+    row(&mut out, "λ₁ tangent [1/s]", &|run, r| {
+        let converged = run.cases.bools("lle_converged").and_then(|v| v[r]);
+        let mark = if converged == Some(true) {
+            ""
+        } else {
+            " (not converged)"
+        };
+        format!("{}{mark}", number(run.number("lle_per_s", r), 3))
+    });
+    row(&mut out, "λ₁ Rosenstein [1/s]", &|run, r| {
+        number(run.number("lle_series_per_s", r), 3)
+    });
+    for (_, _, a) in AXES {
+        row(&mut out, &format!("label {a}"), &|run, r| {
+            let l = run.text(&format!("label_{a}"), r);
+            if l.is_empty() { "–".into() } else { l.into() }
+        });
+    }
+    for (_, _, a) in AXES {
+        row(&mut out, &format!("0–1 K {a}"), &|run, r| {
+            number(run.number(&format!("k01_{a}"), r), 2)
+        });
+    }
+    for (_, _, a) in AXES {
+        row(&mut out, &format!("f dominant {a} [Hz]"), &|run, r| {
+            number(run.number(&format!("dominant_freq_{a}_hz"), r), 2)
+        });
+    }
+    for (_, _, a) in AXES {
+        row(&mut out, &format!("RMS {a} [µm]"), &|run, r| {
+            number(1e6 * run.number(&format!("rms_{a}_m"), r), 1)
+        });
+    }
+    row(&mut out, "f1 at t = 0 [Hz]", &|run, r| {
+        number(run.number("f1_hz", r), 3)
+    });
+    out
+}
+
+fn cell(j: &Option<Judgement>) -> String {
+    match j {
+        None => "(not run)".into(),
+        Some(j) => format!("**{}** — {}", j.verdict.word(), j.reason),
+    }
+}
+
+/// The whole report as Markdown. `command` is the invocation that regenerates it.
+pub fn render(command: &str, sources: &[Source]) -> String {
+    let mut out = String::new();
+    let mut summary = String::new();
+    let mut counts = vec![[0usize; 3]; sources.len()];
+    let mut changed: Vec<String> = Vec::new();
+    let mut body = String::new();
+    for (index, figure) in FIGURES.iter().enumerate() {
+        let _ = writeln!(
+            body,
+            "## Fig. {} — {}, {}: {} vs {}\n",
+            figure.number,
+            figure.trajectory,
+            figure.compares,
+            figure.variants[0].legend,
+            figure.variants[1].legend
+        );
+        let _ = writeln!(
+            body,
+            "The paper: “From Fig. {}, {}”\n",
+            figure.number, figure.words
+        );
+        let _ = writeln!(body, "{}", indicator_table(figure, sources, index));
+        let _ = writeln!(
+            body,
+            "| claim | {} |",
+            sources
+                .iter()
+                .map(|s| s.name)
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+        let _ = writeln!(body, "|---|{}", "---|".repeat(sources.len()));
+        for claim in figure.claims {
+            let judgements: Vec<Option<Judgement>> = sources
+                .iter()
+                .map(|s| {
+                    s.pairs[index]
+                        .as_ref()
+                        .map(|p| judge_claim(figure, claim, p))
+                })
+                .collect();
+            let words = claim_words(figure, claim);
+            let cells: Vec<String> = judgements.iter().map(cell).collect();
+            let _ = writeln!(body, "| {words} | {} |", cells.join(" | "));
+            let verdicts: Vec<String> = judgements
+                .iter()
+                .map(|j| {
+                    j.as_ref()
+                        .map_or("–".into(), |j| j.verdict.word().to_string())
+                })
+                .collect();
+            let _ = writeln!(
+                summary,
+                "| {} | {words} | {} |",
+                figure.number,
+                verdicts.join(" | ")
+            );
+            for (c, j) in counts.iter_mut().zip(&judgements) {
+                if let Some(j) = j {
+                    c[j.verdict as usize] += 1;
+                }
+            }
+            let static_start = sources.iter().position(|s| s.name == STATIC);
+            if let (Some(Some(a)), Some(Some(b))) = (
+                judgements.first(),
+                static_start.and_then(|k| judgements.get(k)),
+            ) && a.verdict != b.verdict
+            {
+                changed.push(format!(
+                    "Fig. {} “{words}”: {} from rest, {} from the quasi-static start",
+                    figure.number,
+                    a.verdict.word(),
+                    b.verdict.word()
+                ));
+            }
+        }
+        let _ = writeln!(body);
+        for s in sources {
+            if let (Some(dir), Some(_)) = (&s.figures, &s.pairs[index]) {
+                let _ = writeln!(
+                    body,
+                    "![Fig. {} ({})]({dir}/{})\n",
+                    figure.number,
+                    s.name,
+                    figure.file_name()
+                );
+            }
+        }
+    }
+
+    let _ = writeln!(out, "# Reproduction of the paper's Figs. 3–11\n");
+    let _ = writeln!(
+        out,
+        "Generated by `{command}` — do not edit by hand; re-run it after a change to the model or the code.\n"
+    );
+    let _ = writeln!(out, "Runs:\n");
+    for s in sources {
+        let _ = writeln!(out, "{}", provenance(s));
+    }
+    let _ = writeln!(out, "\n{RULES}");
+    let _ = writeln!(out, "## Summary\n");
+    let _ = writeln!(
+        out,
+        "| Fig. | claim | {} |",
+        sources
+            .iter()
+            .map(|s| s.name)
+            .collect::<Vec<_>>()
+            .join(" | ")
+    );
+    let _ = writeln!(out, "|---|---|{}", "---|".repeat(sources.len()));
+    out.push_str(&summary);
+    let _ = writeln!(out);
+    for (s, c) in sources.iter().zip(&counts) {
+        let _ = writeln!(
+            out,
+            "- {}: {} agree, {} disagree, {} not decidable",
+            s.name,
+            c[Verdict::Agrees as usize],
+            c[Verdict::Disagrees as usize],
+            c[Verdict::NotDecidable as usize]
+        );
+    }
+    if sources.iter().any(|s| s.name == STATIC) {
+        if changed.is_empty() {
+            let _ = writeln!(
+                out,
+                "- No verdict changes between the start from rest and the quasi-static start."
+            );
+        } else {
+            let _ = writeln!(out, "- Verdicts that change with the quasi-static start:");
+            for c in &changed {
+                let _ = writeln!(out, "  - {c}");
+            }
+        }
+    }
+    let _ = writeln!(out);
+    out.push_str(&body);
+    out
+}
+
+const RULES: &str = "## How to read it
+
+Each figure compares two cases of one trajectory. The tables give, per case and run, the
+indicators of `docs/INDICATORS.md`: the tangent-method λ₁ of the whole mechanism state
+(with its window and whether the running estimate converged), Rosenstein's λ₁ from the
+platform series, and per coordinate the label, the 0–1 test's K, the dominant frequency and
+the RMS of the elastic displacement. The model is fixed by MODEL.md: nothing here was tuned
+to agree with the paper.
+
+Verdicts (`src/figures/verdict.rs`):
+- **chaotic**: agrees if the label is `chaotic` (K > 0.8 and λ₁ not negative); disagrees if
+  λ₁ < 0, with or without a label (nearby motions converge over the window — a finite-time
+  exponent if not converged, which still contradicts \"long-term unpredictability\" on that
+  window), or if K < 0.5; otherwise not decidable.
+- **periodic / quasi-periodic**: agrees if the label says so; **regular** (the paper's word for
+  some cases) agrees with periodic, quasi-periodic or decaying; any other label disagrees.
+- No label (fewer than 8 velocity-zero section points) or `unstable` (the amplitude still
+  grows: a start-up transient): not decidable.
+- **effect of a parameter**: the relative RMS distance of the two cases' displacement series
+  (largest over x, y, z). Our reading of the paper's words: \"a certain effect\" ≥ 5 %, \"an
+  obvious effect\" ≥ 20 %, \"a very obvious effect\" ≥ 50 %.
+- A claim about both cases takes the worse of the two verdicts.
+
+The paper's text for Figs. 6 and 7 names Eq. (21), but both figures are in its numerical
+example 2, whose motion is Eq. (22); we read them as Eq. (22). A 1 s window (the paper's)
+holds 4–17 periods of the lowest modes, so an exponent of order 1 1/s is not converged in it:
+the \"longer run\" column repeats the cases as far as the limb stroke allows (eq21 10 s, eq22
+5.8 s, eq23 1.73 s: `studies/paper-long.toml`).
+";

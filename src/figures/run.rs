@@ -1,0 +1,163 @@
+//! A finished run read back for plotting and reporting: its manifest, the cases table,
+//! and per case the platform's x, y, z phase-plane series and section points.
+
+use std::path::{Path, PathBuf};
+
+use crate::output::layout::{Manifest, OutDir};
+use crate::output::read::{ReadError, Table, read_table};
+
+/// The coordinates a phase diagram shows: displacement and velocity columns, axis name.
+pub const AXES: [(&str, &str, &str); 3] = [
+    ("x_m", "vx_m_s", "x"),
+    ("y_m", "vy_m_s", "y"),
+    ("z_m", "vz_m_s", "z"),
+];
+
+/// Why a run cannot be read.
+#[derive(Debug, thiserror::Error)]
+pub enum RunReadError {
+    #[error(
+        "{path} is not a finished kedsweep run ({why}); pass the --out directory of `kedsweep run`"
+    )]
+    NotARun { path: PathBuf, why: String },
+    #[error(transparent)]
+    Read(#[from] ReadError),
+    #[error("{path}: table `{table}` has no column `{column}` (written by another kedsweep?)")]
+    Column {
+        path: PathBuf,
+        table: String,
+        column: String,
+    },
+}
+
+/// One phase-plane curve and its section points.
+#[derive(Debug, Clone, Default)]
+pub struct Phase {
+    pub displacement: Vec<f64>,
+    pub velocity: Vec<f64>,
+    /// (value, velocity) at the section points of this coordinate.
+    pub sections: Vec<(f64, f64)>,
+}
+
+/// A run read back.
+pub struct Run {
+    pub root: PathBuf,
+    pub manifest: Manifest,
+    pub cases: Table,
+    series: Table,
+    sections: Table,
+}
+
+fn need<'a, T: ?Sized>(
+    value: Option<&'a T>,
+    root: &Path,
+    table: &str,
+    column: &str,
+) -> Result<&'a T, RunReadError> {
+    value.ok_or_else(|| RunReadError::Column {
+        path: root.to_path_buf(),
+        table: table.into(),
+        column: column.into(),
+    })
+}
+
+impl Run {
+    pub fn open(root: &Path) -> Result<Run, RunReadError> {
+        let not_a_run = |why: String| RunReadError::NotARun {
+            path: root.to_path_buf(),
+            why,
+        };
+        let out = OutDir::open(root).map_err(|e| not_a_run(e.to_string()))?;
+        let cases = read_table(&out.table("cases"))?;
+        if cases.rows == 0 {
+            return Err(not_a_run("its cases table is empty".into()));
+        }
+        let series = read_table(&out.table("series"))?;
+        let sections = read_table(&out.table("sections"))?;
+        let run = Run {
+            root: root.to_path_buf(),
+            manifest: out.manifest,
+            cases,
+            series,
+            sections,
+        };
+        for column in ["case_id", "label", "status"] {
+            need(run.cases.texts(column), root, "cases", column)?;
+        }
+        Ok(run)
+    }
+
+    pub fn case_ids(&self) -> &[String] {
+        self.cases.texts("case_id").unwrap_or(&[])
+    }
+
+    pub fn labels(&self) -> &[String] {
+        self.cases.texts("label").unwrap_or(&[])
+    }
+
+    /// A number of the cases table (NaN if missing or null).
+    pub fn number(&self, column: &str, row: usize) -> f64 {
+        self.cases.numbers(column).map_or(f64::NAN, |v| v[row])
+    }
+
+    /// A text of the cases table ("" if missing).
+    pub fn text(&self, column: &str, row: usize) -> &str {
+        self.cases.texts(column).map_or("", |v| &v[row])
+    }
+
+    /// The case rows matching an index or case id as `--case` gives it.
+    pub fn find_case(&self, key: &str) -> Option<usize> {
+        if let Some(row) = self.case_ids().iter().position(|id| id == key) {
+            return Some(row);
+        }
+        let index: f64 = key.parse::<u64>().ok()? as f64;
+        self.cases
+            .numbers("index")?
+            .iter()
+            .position(|&i| i == index)
+    }
+
+    /// The row of the case with these physical parameters (the paper's figures).
+    pub fn find_paper_case(
+        &self,
+        trajectory: &str,
+        material: &str,
+        diameter_m: f64,
+        platform_mass_kg: f64,
+    ) -> Option<usize> {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+        (0..self.cases.rows).find(|&r| {
+            self.text("trajectory", r) == trajectory
+                && self.text("material", r) == material
+                && close(self.number("diameter_m", r), diameter_m)
+                && close(self.number("platform_mass_kg", r), platform_mass_kg)
+        })
+    }
+
+    /// The phase-plane curves of x, y, z of one case, with their section points.
+    pub fn phases(&self, row: usize) -> Result<[Phase; 3], RunReadError> {
+        let id = &self.case_ids()[row];
+        let mut out: [Phase; 3] = Default::default();
+        let series_rows = self.series.rows_where("case_id", id);
+        let section_rows = self.sections.rows_where("case_id", id);
+        for (phase, (x, v, axis)) in out.iter_mut().zip(AXES) {
+            let xs = need(self.series.numbers(x), &self.root, "series", x)?;
+            let vs = need(self.series.numbers(v), &self.root, "series", v)?;
+            phase.displacement = series_rows.iter().map(|&i| xs[i]).collect();
+            phase.velocity = series_rows.iter().map(|&i| vs[i]).collect();
+            if let (Some(names), Some(values), Some(velocities)) = (
+                self.sections.texts("section"),
+                self.sections.numbers("value"),
+                self.sections.numbers("velocity"),
+            ) {
+                let wanted = format!("velocity-zero {axis}");
+                phase.sections = section_rows
+                    .iter()
+                    .filter(|&&i| names[i] == wanted)
+                    .map(|&i| (values[i], velocities[i]))
+                    .collect();
+            }
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,328 @@
+//! Holding the paper's claims against the indicators of a run: a verdict per claim
+//! (agrees, disagrees, not decidable) with its reason, by the rules in
+//! `docs/REPRODUCTION.md`.
+
+use super::paper::{Claim, Figure, Motion};
+use super::run::{AXES, Run};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Verdict {
+    Agrees,
+    NotDecidable,
+    Disagrees,
+}
+
+impl Verdict {
+    pub fn word(self) -> &'static str {
+        match self {
+            Verdict::Agrees => "agrees",
+            Verdict::Disagrees => "disagrees",
+            Verdict::NotDecidable => "not decidable",
+        }
+    }
+}
+
+/// A verdict and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Judgement {
+    pub verdict: Verdict,
+    pub reason: String,
+}
+
+/// The indicators of one case that the rules use.
+#[derive(Debug, Clone)]
+pub struct Evidence {
+    pub label: Option<String>,
+    pub k01: Option<f64>,
+    pub sections: Option<f64>,
+    pub lle_per_s: Option<f64>,
+    pub lle_converged: Option<bool>,
+    pub lle_window_s: Option<f64>,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+impl Evidence {
+    pub fn of(run: &Run, row: usize, axis: usize) -> Evidence {
+        let a = AXES[axis].2;
+        let label = run.text(&format!("label_{a}"), row);
+        Evidence {
+            label: (!label.is_empty()).then(|| label.to_string()),
+            k01: finite(run.number(&format!("k01_{a}"), row)),
+            sections: finite(run.number(&format!("sections_{a}"), row)),
+            lle_per_s: finite(run.number("lle_per_s", row)),
+            lle_converged: run.cases.bools("lle_converged").and_then(|v| v[row]),
+            lle_window_s: finite(run.number("lle_window_s", row)),
+        }
+    }
+
+    fn exponent(&self) -> String {
+        match self.lle_per_s {
+            None => "λ₁ not computed".into(),
+            Some(l) => {
+                let window = self
+                    .lle_window_s
+                    .map_or(String::new(), |w| format!(" over {w:.2} s"));
+                let converged = if self.lle_converged == Some(true) {
+                    "converged"
+                } else {
+                    "finite-time, not converged"
+                };
+                format!("λ₁ = {l:.3} 1/s{window} ({converged})")
+            }
+        }
+    }
+
+    fn k(&self) -> String {
+        self.k01.map_or(
+            "0–1 test not computed (too few samples at 1/8 of the mean period)".into(),
+            |k| format!("K = {k:.2}"),
+        )
+    }
+}
+
+fn judge(verdict: Verdict, reason: String) -> Judgement {
+    Judgement { verdict, reason }
+}
+
+/// The verdict on "the motion is `expected`" for one case's coordinate.
+pub fn judge_motion(expected: Motion, e: &Evidence) -> Judgement {
+    if expected == Motion::Chaotic
+        && e.label.as_deref() != Some("chaotic")
+        && e.lle_per_s.is_some_and(|l| l < 0.0)
+    {
+        let label = e.label.as_deref().unwrap_or("none");
+        return judge(
+            Verdict::Disagrees,
+            format!(
+                "{} (< 0: nearby motions converge); label {label}; {}",
+                e.exponent(),
+                e.k()
+            ),
+        );
+    }
+    let Some(label) = e.label.as_deref() else {
+        let n = e.sections.map_or("no".into(), |n| format!("{n}"));
+        return judge(
+            Verdict::NotDecidable,
+            format!("no label: {n} velocity-zero section points in the window (8 needed)"),
+        );
+    };
+    if label == "unstable" {
+        return judge(
+            Verdict::NotDecidable,
+            "label unstable: the amplitude grows through the window (a start-up transient, not yet a motion with a class)".into(),
+        );
+    }
+    let regular = matches!(label, "periodic" | "quasi-periodic" | "decaying");
+    let evidence = format!("label {label}; {}; {}", e.k(), e.exponent());
+    let verdict = match expected {
+        Motion::Chaotic if label == "chaotic" => Verdict::Agrees,
+        Motion::Chaotic => {
+            if e.k01.is_some_and(|k| k < 0.5) {
+                Verdict::Disagrees
+            } else {
+                Verdict::NotDecidable
+            }
+        }
+        Motion::Regular if regular => Verdict::Agrees,
+        Motion::Periodic | Motion::QuasiPeriodic if label == expected.word() => Verdict::Agrees,
+        _ => Verdict::Disagrees,
+    };
+    judge(verdict, evidence)
+}
+
+/// The relative RMS distance of two equally sampled series (0 equal, up to 2).
+pub fn relative_distance(a: &[f64], b: &[f64]) -> Option<f64> {
+    let n = a.len().min(b.len());
+    if n == 0 {
+        return None;
+    }
+    let rms =
+        |f: &dyn Fn(usize) -> f64| ((0..n).map(|i| f(i).powi(2)).sum::<f64>() / n as f64).sqrt();
+    let scale = rms(&|i| a[i]).max(rms(&|i| b[i]));
+    (scale > 0.0).then(|| rms(&|i| a[i] - b[i]) / scale)
+}
+
+/// A figure's two cases in one run: rows in the cases table and their x, y, z series.
+pub struct Pair<'a> {
+    pub run: &'a Run,
+    pub rows: [usize; 2],
+    pub phases: [[super::run::Phase; 3]; 2],
+}
+
+impl Pair<'_> {
+    /// The compared parameter's effect per coordinate: the relative RMS distance of the
+    /// two displacement series.
+    pub fn effects(&self) -> [Option<f64>; 3] {
+        std::array::from_fn(|k| {
+            relative_distance(
+                &self.phases[0][k].displacement,
+                &self.phases[1][k].displacement,
+            )
+        })
+    }
+}
+
+fn combine(parts: Vec<(String, Judgement)>) -> Judgement {
+    let verdict = parts
+        .iter()
+        .map(|(_, j)| j.verdict)
+        .max()
+        .unwrap_or(Verdict::NotDecidable);
+    let reason = parts
+        .iter()
+        .map(|(who, j)| format!("{who}: {}", j.reason))
+        .collect::<Vec<_>>()
+        .join("; ");
+    judge(verdict, reason)
+}
+
+/// The verdict on one claim of `figure` from the pair of cases of one run.
+pub fn judge_claim(figure: &Figure, claim: &Claim, pair: &Pair) -> Judgement {
+    match *claim {
+        Claim::Motion {
+            axis,
+            variant,
+            motion,
+        } => {
+            let which: Vec<usize> = variant.map_or(vec![0, 1], |v| vec![v]);
+            combine(
+                which
+                    .into_iter()
+                    .map(|v| {
+                        let e = Evidence::of(pair.run, pair.rows[v], axis);
+                        (
+                            figure.variants[v].legend.to_string(),
+                            judge_motion(motion, &e),
+                        )
+                    })
+                    .collect(),
+            )
+        }
+        Claim::Effect(strength) => {
+            let effects = pair.effects();
+            let largest = effects.iter().flatten().fold(f64::NAN, |m, &e| m.max(e));
+            if largest.is_nan() {
+                return judge(Verdict::NotDecidable, "no series to compare".into());
+            }
+            let listed = effects
+                .iter()
+                .zip(AXES)
+                .map(|(e, (_, _, a))| {
+                    e.map_or(format!("{a} –"), |e| format!("{a} {:.0} %", 100.0 * e))
+                })
+                .collect::<Vec<_>>()
+                .join(", ");
+            let verdict = if largest >= strength.threshold() {
+                Verdict::Agrees
+            } else {
+                Verdict::Disagrees
+            };
+            judge(
+                verdict,
+                format!(
+                    "relative RMS distance of the two series: {listed} (\"{}\" needs ≥ {:.0} %)",
+                    strength.words(),
+                    100.0 * strength.threshold()
+                ),
+            )
+        }
+    }
+}
+
+/// A claim in words, for tables.
+pub fn claim_words(figure: &Figure, claim: &Claim) -> String {
+    match *claim {
+        Claim::Motion {
+            axis,
+            variant,
+            motion,
+        } => {
+            let who = variant.map_or("both".to_string(), |v| {
+                figure.variants[v].legend.to_string()
+            });
+            format!("{} {} ({who})", AXES[axis].2, motion.word())
+        }
+        Claim::Effect(s) => format!("{} has {}", figure.compares, s.words()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn evidence(label: Option<&str>, k01: Option<f64>, lle: Option<f64>) -> Evidence {
+        Evidence {
+            label: label.map(str::to_string),
+            k01,
+            sections: Some(20.0),
+            lle_per_s: lle,
+            lle_converged: Some(false),
+            lle_window_s: Some(0.9),
+        }
+    }
+
+    #[test]
+    fn motion_rules() {
+        let chaotic = evidence(Some("chaotic"), Some(0.95), Some(0.4));
+        assert_eq!(
+            judge_motion(Motion::Chaotic, &chaotic).verdict,
+            Verdict::Agrees
+        );
+        assert_eq!(
+            judge_motion(Motion::Regular, &chaotic).verdict,
+            Verdict::Disagrees
+        );
+        let quasi = evidence(Some("quasi-periodic"), None, Some(-1.6));
+        assert_eq!(
+            judge_motion(Motion::Chaotic, &quasi).verdict,
+            Verdict::Disagrees
+        );
+        assert_eq!(
+            judge_motion(Motion::QuasiPeriodic, &quasi).verdict,
+            Verdict::Agrees
+        );
+        assert_eq!(
+            judge_motion(Motion::Periodic, &quasi).verdict,
+            Verdict::Disagrees
+        );
+        assert_eq!(
+            judge_motion(Motion::Regular, &quasi).verdict,
+            Verdict::Agrees
+        );
+        // A regular label with a positive finite-time exponent and no 0–1 test: undecided.
+        let unsure = evidence(Some("quasi-periodic"), None, Some(0.2));
+        assert_eq!(
+            judge_motion(Motion::Chaotic, &unsure).verdict,
+            Verdict::NotDecidable
+        );
+        // Without a label a negative exponent still refutes chaos, but decides nothing else.
+        let none = evidence(None, None, Some(-1.0));
+        assert_eq!(
+            judge_motion(Motion::Chaotic, &none).verdict,
+            Verdict::Disagrees
+        );
+        assert_eq!(
+            judge_motion(Motion::Periodic, &none).verdict,
+            Verdict::NotDecidable
+        );
+        let none = evidence(None, None, None);
+        assert_eq!(
+            judge_motion(Motion::Chaotic, &none).verdict,
+            Verdict::NotDecidable
+        );
+    }
+
+    #[test]
+    fn distance_of_series() {
+        let a = [1.0, -1.0, 1.0, -1.0];
+        assert_eq!(relative_distance(&a, &a), Some(0.0));
+        let b = a.map(|x| 2.0 * x);
+        // rms(a − b) = 1, max rms = 2.
+        assert!((relative_distance(&a, &b).unwrap() - 0.5).abs() < 1e-15);
+        assert_eq!(relative_distance(&[0.0; 3], &[0.0; 3]), None);
+    }
+}
