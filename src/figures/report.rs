@@ -121,6 +121,21 @@ fn indicator_table(figure: &Figure, sources: &[Source], index: usize) -> String 
     row(&mut out, "f1 at t = 0 [Hz]", &|run, r| {
         number(run.number("f1_hz", r), 3)
     });
+    row(&mut out, "max joint displacement ratio", &|run, r| {
+        number(run.number("max_joint_displacement_ratio", r), 4)
+    });
+    row(&mut out, "max platform rotation [rad]", &|run, r| {
+        number(run.number("max_rotation_rad", r), 4)
+    });
+    row(&mut out, "within the model's validity", &|run, r| match run
+        .cases
+        .bools("valid")
+        .and_then(|v| v[r])
+    {
+        Some(true) => "yes".into(),
+        Some(false) => "**no**".into(),
+        None => "–".into(),
+    });
     out
 }
 
@@ -232,6 +247,8 @@ pub fn render(command: &str, sources: &[Source]) -> String {
         let _ = writeln!(out, "{}", provenance(s));
     }
     let _ = writeln!(out, "\n{RULES}");
+    let _ = writeln!(out, "## Findings\n");
+    out.push_str(&findings(sources));
     let _ = writeln!(out, "## Summary\n");
     let _ = writeln!(
         out,
@@ -291,6 +308,8 @@ Verdicts (`src/figures/verdict.rs`):
   some cases) agrees with periodic, quasi-periodic or decaying; any other label disagrees.
 - No label (fewer than 8 velocity-zero section points) or `unstable` (the amplitude still
   grows: a start-up transient): not decidable.
+- A case outside the model's validity (`valid = false`: joint displacement or platform
+  rotation beyond MODEL.md's limits): every claim about it is not decidable.
 - **effect of a parameter**: the relative RMS distance of the two cases' displacement series
   (largest over x, y, z). Our reading of the paper's words: \"a certain effect\" ≥ 5 %, \"an
   obvious effect\" ≥ 20 %, \"a very obvious effect\" ≥ 50 %.
@@ -301,4 +320,110 @@ example 2, whose motion is Eq. (22); we read them as Eq. (22). A 1 s window (the
 holds 4–17 periods of the lowest modes, so an exponent of order 1 1/s is not converged in it:
 the \"longer run\" column repeats the cases as far as the limb stroke allows (eq21 10 s, eq22
 5.8 s, eq23 1.73 s: `studies/paper-long.toml`).
+";
+
+/// The exponents of every figure case per run: the range, and how many are positive.
+fn findings(sources: &[Source]) -> String {
+    let mut out = String::new();
+    for s in sources {
+        let mut rows: Vec<usize> = s.pairs.iter().flatten().flat_map(|p| p.rows).collect();
+        rows.sort_unstable();
+        rows.dedup();
+        let lle: Vec<f64> = rows
+            .iter()
+            .map(|&r| s.run.number("lle_per_s", r))
+            .filter(|l| l.is_finite())
+            .collect();
+        let converged = rows
+            .iter()
+            .filter(|&&r| s.run.cases.bools("lle_converged").and_then(|v| v[r]) == Some(true))
+            .count();
+        let valid = |r: usize| s.run.cases.bools("valid").and_then(|v| v[r]) != Some(false);
+        let positive_invalid = rows
+            .iter()
+            .filter(|&&r| s.run.number("lle_per_s", r) > 0.0 && !valid(r))
+            .count();
+        let invalid = rows.iter().filter(|&&r| !valid(r)).count();
+        let (lo, hi) = lle
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &l| {
+                (a.min(l), b.max(l))
+            });
+        let k_computed = rows
+            .iter()
+            .flat_map(|&r| AXES.map(|(_, _, a)| s.run.number(&format!("k01_{a}"), r)))
+            .filter(|k| k.is_finite())
+            .count();
+        let invalid_rows: Vec<usize> = rows.iter().copied().filter(|&r| !valid(r)).collect();
+        let span = |column: &str| {
+            invalid_rows
+                .iter()
+                .map(|&r| s.run.number(column, r))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                    (a.min(x), b.max(x))
+                })
+        };
+        let outside = if invalid_rows.is_empty() {
+            String::new()
+        } else {
+            let (r0, r1) = span("max_rotation_rad");
+            let (j0, j1) = span("max_joint_displacement_ratio");
+            let labels: Vec<&str> = invalid_rows
+                .iter()
+                .map(|&r| s.run.labels()[r].as_str())
+                .collect();
+            format!(
+                " Outside the validity: {} (platform rotation {}–{} rad, joint displacement {}–{} % of the shortest limb).",
+                labels.join(", "),
+                number(r0, 3),
+                number(r1, 3),
+                number(100.0 * j0, 1),
+                number(100.0 * j1, 1)
+            )
+        };
+        let rosenstein = rows
+            .iter()
+            .map(|&r| s.run.number("lle_series_per_s", r))
+            .filter(|l| l.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let _ = writeln!(
+            out,
+            "- {}: {} cases ({invalid} outside the model's validity); tangent λ₁ from {} to {} 1/s, {} of them positive ({positive_invalid} of those outside the validity), {} converged; the 0–1 test computable on {} of {} coordinates; Rosenstein's λ₁ up to {}.{outside}",
+            s.name,
+            rows.len(),
+            number(lo, 3),
+            number(hi, 3),
+            lle.iter().filter(|&&l| l > 0.0).count(),
+            converged,
+            k_computed,
+            3 * rows.len(),
+            if rosenstein.is_finite() {
+                format!("{rosenstein:.1} 1/s")
+            } else {
+                "– (not computed)".into()
+            },
+        );
+    }
+    out.push_str(FINDINGS);
+    out.push('\n');
+    out
+}
+
+const FINDINGS: &str = "
+A negative λ₁ means that every small perturbation of the whole state (all limb and platform
+DOFs) shrinks over the window: the motion is a damped, trajectory-driven response, not
+chaos. Its rate is close to the damping of the lowest modes (ζω ≈ 0.02 · 2π · 4–17 Hz ≈
+0.5–2 1/s). The phase curves that look \"irregular and bounded\" are the start-up transient
+of the lowest modes riding on the slow quasi-static deflection the trajectory's inertia and
+gravity loads impose (the dominant frequencies near 1 Hz and below are that deflection, not
+a vibration). This slow drift also keeps the 0–1 test (sampled at 1/8 of the mean period)
+from having enough samples for most coordinates, and makes Rosenstein's estimate (from the
+platform series, largest over x, y, z) meaningless here: it measures the divergence of a
+non-stationary series, and no verdict uses it.
+
+Cases outside the model's validity (MODEL.md's joint constraint is linear: it holds for
+joint displacements up to `validity_limit` of the shortest limb and platform rotations up to
+`rotation_limit_rad`) are the only ones with positive exponents; every claim about them is
+\"not decidable\" — for the diameter figures that includes the effect claim, although the
+slender d = 10 mm limbs plainly deflect far more.
 ";

@@ -38,6 +38,10 @@ pub struct Evidence {
     pub lle_per_s: Option<f64>,
     pub lle_converged: Option<bool>,
     pub lle_window_s: Option<f64>,
+    /// Whether the run stayed inside the model's validity (MODEL.md: joint displacement
+    /// and rotation limits); `None` if not recorded.
+    pub valid: Option<bool>,
+    pub max_joint_displacement_ratio: Option<f64>,
 }
 
 fn finite(x: f64) -> Option<f64> {
@@ -55,6 +59,8 @@ impl Evidence {
             lle_per_s: finite(run.number("lle_per_s", row)),
             lle_converged: run.cases.bools("lle_converged").and_then(|v| v[row]),
             lle_window_s: finite(run.number("lle_window_s", row)),
+            valid: run.cases.bools("valid").and_then(|v| v[row]),
+            max_joint_displacement_ratio: finite(run.number("max_joint_displacement_ratio", row)),
         }
     }
 
@@ -87,8 +93,24 @@ fn judge(verdict: Verdict, reason: String) -> Judgement {
     Judgement { verdict, reason }
 }
 
+/// Not decidable: the case left the model's validity, so its motion says nothing.
+fn invalid(e: &Evidence) -> Option<Judgement> {
+    (e.valid == Some(false)).then(|| {
+        let ratio = e
+            .max_joint_displacement_ratio
+            .map_or(String::new(), |r| format!(" (max joint displacement ratio {r:.3})"));
+        judge(
+            Verdict::NotDecidable,
+            format!("the case leaves the model's validity{ratio}: the small-deflection model does not hold there"),
+        )
+    })
+}
+
 /// The verdict on "the motion is `expected`" for one case's coordinate.
 pub fn judge_motion(expected: Motion, e: &Evidence) -> Judgement {
+    if let Some(invalid) = invalid(e) {
+        return invalid;
+    }
     if expected == Motion::Chaotic
         && e.label.as_deref() != Some("chaotic")
         && e.lle_per_s.is_some_and(|l| l < 0.0)
@@ -203,6 +225,15 @@ pub fn judge_claim(figure: &Figure, claim: &Claim, pair: &Pair) -> Judgement {
             )
         }
         Claim::Effect(strength) => {
+            let invalid: Vec<(String, Judgement)> = (0..2)
+                .filter_map(|v| {
+                    invalid(&Evidence::of(pair.run, pair.rows[v], 0))
+                        .map(|j| (figure.variants[v].legend.to_string(), j))
+                })
+                .collect();
+            if !invalid.is_empty() {
+                return combine(invalid);
+            }
             let effects = pair.effects();
             let largest = effects.iter().flatten().fold(f64::NAN, |m, &e| m.max(e));
             if largest.is_nan() {
@@ -262,6 +293,8 @@ mod tests {
             lle_per_s: lle,
             lle_converged: Some(false),
             lle_window_s: Some(0.9),
+            valid: Some(true),
+            max_joint_displacement_ratio: Some(0.01),
         }
     }
 
@@ -314,6 +347,12 @@ mod tests {
             judge_motion(Motion::Chaotic, &none).verdict,
             Verdict::NotDecidable
         );
+        // Outside the model's validity nothing is decided, not even by a positive λ₁.
+        let mut outside = evidence(Some("chaotic"), Some(0.95), Some(2.8));
+        outside.valid = Some(false);
+        let j = judge_motion(Motion::Chaotic, &outside);
+        assert_eq!(j.verdict, Verdict::NotDecidable);
+        assert!(j.reason.contains("validity"), "{}", j.reason);
     }
 
     #[test]
