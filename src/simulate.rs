@@ -7,10 +7,10 @@ use crate::duffing::DuffingSystem;
 use crate::fem::system::MechanismSystem;
 use crate::mechanism::trajectory::KinematicsCache;
 use crate::solve::factor::SymbolicCache;
+pub use crate::solve::newmark::Riders;
 use crate::solve::newmark::{self, NewmarkSettings, Observer, Outcome, Workspace};
 use crate::solve::stats::IntegrationStats;
 use crate::solve::system::System;
-use crate::solve::tangent::Tangents;
 use crate::study::params::Initial;
 use crate::study::{Case, ModelKind};
 use std::sync::Arc;
@@ -83,35 +83,16 @@ pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
     shared: &Shared,
     observer: &mut O,
 ) -> CaseRun {
-    run_case_with_tangents(case, workspace, shared, observer, None)
+    run_case_with_tangents(case, workspace, shared, observer, Riders::default())
 }
 
-/// One integration: from `given` (q, q̇) or the settings' initial state, with tangents
-/// propagated alongside when asked.
-fn integrate_any<S: System, O: Observer<S>>(
-    system: &mut S,
-    settings: &NewmarkSettings,
-    ws: &mut Workspace,
-    observer: &mut O,
-    given: Option<(&[f64], &[f64])>,
-    tangents: Option<&mut Tangents>,
-) -> (Outcome, IntegrationStats) {
-    match (tangents, given) {
-        (Some(t), given) => {
-            newmark::integrate_with_tangents(system, settings, ws, observer, given, t)
-        }
-        (None, Some((q0, v0))) => newmark::integrate_from(system, settings, ws, observer, q0, v0),
-        (None, None) => newmark::integrate(system, settings, ws, observer),
-    }
-}
-
-/// Integrates one case, propagating `tangents` (MODEL.md §9) when given.
+/// Integrates one case, with the tangent vectors and the twin (MODEL.md §9) when given.
 pub fn run_case_with_tangents<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
     case: &Case,
     workspace: &mut Option<Workspace>,
     shared: &Shared,
     observer: &mut O,
-    tangents: Option<&mut Tangents>,
+    riders: Riders,
 ) -> CaseRun {
     let settings = NewmarkSettings::from_simulation(&case.params.simulation);
     match case.params.model {
@@ -125,8 +106,14 @@ pub fn run_case_with_tangents<O: Observer<MechanismSystem> + Observer<DuffingSys
             // "rest" for the Duffing model is its given state (x(0), x'(0)), default 0.
             let (x0, v0) = ([p.initial_displacement], [p.initial_velocity]);
             let given = (settings.initial == Initial::Rest).then_some((&x0[..], &v0[..]));
-            let (outcome, stats) =
-                integrate_any(&mut system, &settings, ws, observer, given, tangents);
+            let (outcome, stats) = newmark::integrate_with_indicators(
+                &mut system,
+                &settings,
+                ws,
+                observer,
+                given,
+                riders,
+            );
             CaseRun {
                 outcome,
                 stats,
@@ -145,8 +132,14 @@ pub fn run_case_with_tangents<O: Observer<MechanismSystem> + Observer<DuffingSys
                         .get(&system.model.trajectory, settings.dt, settings.steps);
                 system.model.jets = Some(table);
                 let ws = workspace_for(&system, &settings, workspace, &shared.symbolic);
-                let (outcome, stats) =
-                    integrate_any(&mut system, &settings, ws, observer, None, tangents);
+                let (outcome, stats) = newmark::integrate_with_indicators(
+                    &mut system,
+                    &settings,
+                    ws,
+                    observer,
+                    None,
+                    riders,
+                );
                 CaseRun {
                     outcome,
                     stats,

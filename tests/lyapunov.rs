@@ -305,3 +305,81 @@ fn all_exponents_of_a_small_system_sum_to_the_log_determinant_of_the_step_map() 
         "fast pair {fast}"
     );
 }
+
+#[test]
+fn the_twin_trajectory_agrees_with_the_tangent_method_on_chaotic_and_periodic_duffing() {
+    use kedsweep::solve::twin::{Twin, TwinSettings};
+    // Both estimates ride the same integration (3000 periods of x'' + 0.2x' − x + x³ =
+    // F cos t, h = 2π/200). The issue asks for 3 % on the chaotic F = 0.3. For the
+    // periodic F = 0.1 both are −c/2m = −0.1 (a stable orbit): 1 %.
+    let h = 2.0 * std::f64::consts::PI / 200.0;
+    let transient = 100.0 * 2.0 * std::f64::consts::PI;
+    for (forcing, tolerance) in [(0.3, 0.03), (0.1, 0.01)] {
+        let settings = NewmarkSettings {
+            dt: h,
+            steps: 200 * 3000,
+            steps_per_unit: 1,
+            gamma: 0.5,
+            beta: 0.25,
+            initial: Initial::Rest,
+            solver: Solver::Sparse,
+        };
+        let mut system = DuffingSystem {
+            params: DuffingParams {
+                forcing_amplitude: forcing,
+                ..DuffingParams::default()
+            },
+            nonlinear: true,
+        };
+        let mut ws = Workspace::new(
+            Arc::new(newmark::pattern_of(&system)),
+            Solver::Sparse,
+            &SymbolicCache::default(),
+        );
+        let mut tangents = Tangents::new(
+            1,
+            1,
+            TangentSettings {
+                renorm_steps: 10,
+                transient,
+                seed: 7,
+            },
+        );
+        let mut twin = Twin::new(
+            1,
+            TwinSettings {
+                renorm_steps: 10,
+                transient,
+                d0: 1e-8,
+                seed: 7,
+            },
+        );
+        let (outcome, _) = newmark::integrate_with_indicators(
+            &mut system,
+            &settings,
+            &mut ws,
+            &mut NoObserver,
+            Some((&[1.0], &[0.0])),
+            newmark::Riders {
+                tangents: Some(&mut tangents),
+                twin: Some(&mut twin),
+            },
+        );
+        assert_eq!(outcome, Outcome::Completed);
+        assert_eq!(twin.failed, None);
+        let (tangent, twin_lle) = (tangents.estimate().unwrap(), twin.estimate().unwrap());
+        println!(
+            "F = {forcing}: tangent {tangent:.5}, twin {twin_lle:.5} 1/s over {:.0} s (Newton ≤ {} solves)",
+            twin.window(),
+            twin.max_solves
+        );
+        assert!(
+            (twin_lle / tangent - 1.0).abs() < tolerance,
+            "F = {forcing}: twin {twin_lle} vs tangent {tangent}"
+        );
+        assert!(
+            twin.window() > 0.8 * tangents.window(),
+            "counted most of the run"
+        );
+    }
+}

@@ -22,6 +22,17 @@ pub enum Direction {
     Both,
 }
 
+impl Direction {
+    /// The study file's word for it.
+    pub fn word(self) -> &'static str {
+        match self {
+            Direction::Up => "up",
+            Direction::Down => "down",
+            Direction::Both => "both",
+        }
+    }
+}
+
 /// The cubic Hermite on [t0, t1]: value and derivative at t.
 fn hermite(t0: f64, t1: f64, x0: f64, v0: f64, x1: f64, v1: f64, t: f64) -> (f64, f64) {
     let h = t1 - t0;

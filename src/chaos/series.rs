@@ -31,13 +31,48 @@ fn half_range(x: &[f64]) -> f64 {
     0.5 * (hi - lo)
 }
 
-/// Indicators of `x(t)`; `v` its velocity if known (else central differences).
+/// Which exponent the label's "chaotic" rule may use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LabelExponent {
+    /// Rosenstein's estimate from this series (`analyze`: the series is all there is).
+    Series,
+    /// A given one — the sweep's tangent-method λ₁ when it converged, else none (MODEL.md
+    /// §9: labels use λ₁ only when `lle_converged`).
+    Given(Option<f64>),
+}
+
+/// How to analyse a series.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeriesOptions {
+    pub seed: u64,
+    /// Random c values of the 0–1 test (`indicators.zero_one.c_count`, 100).
+    pub c_count: usize,
+    pub exponent: LabelExponent,
+}
+
+/// Indicators of `x(t)`; `v` its velocity if known (else central differences), with the
+/// defaults of `analyze` (100 c values, Rosenstein's exponent in the label).
 /// Errors name what is wrong with the series.
 pub fn analyze_series(
     t: ArrayView1<f64>,
     x: ArrayView1<f64>,
     v: Option<ArrayView1<f64>>,
     seed: u64,
+) -> Result<SeriesIndicators, String> {
+    let options = SeriesOptions {
+        seed,
+        c_count: 100,
+        exponent: LabelExponent::Series,
+    };
+    analyze_series_with(t, x, v, &options)
+}
+
+/// Indicators of `x(t)` with explicit options.
+pub fn analyze_series_with(
+    t: ArrayView1<f64>,
+    x: ArrayView1<f64>,
+    v: Option<ArrayView1<f64>>,
+    options: &SeriesOptions,
 ) -> Result<SeriesIndicators, String> {
     let n = t.len();
     if n < 16 || x.len() != n {
@@ -72,7 +107,7 @@ pub fn analyze_series(
     let k01 = mean_frequency(x, dt).and_then(|f| {
         let stride = ((1.0 / f / 8.0) / dt).round().max(1.0) as usize;
         let down: Array1<f64> = x.iter().step_by(stride).copied().collect();
-        zero_one_k(down.view(), 100, seed)
+        zero_one_k(down.view(), options.c_count, options.seed)
     });
     let lle = rosenstein(x, dt, 5);
     let values: Vec<f64> = x.to_vec();
@@ -84,7 +119,10 @@ pub fn analyze_series(
         section_values: &section,
         range,
         k01,
-        lle_per_s: lle.as_ref().map(|r| r.lle_per_s),
+        lle_per_s: match options.exponent {
+            LabelExponent::Series => lle.as_ref().map(|r| r.lle_per_s),
+            LabelExponent::Given(l) => l,
+        },
     };
     Ok(SeriesIndicators {
         samples,

@@ -7,7 +7,7 @@ use toml::{Table, Value as Toml};
 
 use crate::study::Study;
 use crate::study::case::applicable;
-use crate::study::settings::{Direction, SectionSpec};
+use crate::study::settings::SectionSpec;
 use crate::study::value::Value;
 
 fn to_toml_value(path: &str, v: Value) -> Toml {
@@ -102,12 +102,7 @@ pub fn to_toml(study: &Study) -> String {
                 t.insert("kind".into(), Toml::String("hyperplane".into()));
                 t.insert("coordinate".into(), Toml::String(coordinate.clone()));
                 t.insert("level".into(), Toml::Float(*level));
-                let d = match direction {
-                    Direction::Up => "up",
-                    Direction::Down => "down",
-                    Direction::Both => "both",
-                };
-                t.insert("direction".into(), Toml::String(d.into()));
+                t.insert("direction".into(), Toml::String(direction.word().into()));
             }
             SectionSpec::Stroboscopic { period } => {
                 t.insert("kind".into(), Toml::String("stroboscopic".into()));

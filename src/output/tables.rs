@@ -22,7 +22,7 @@ use crate::study::value::Value;
 use crate::sweep::result::{CaseResult, Status};
 
 /// Version of the table layouts; bumped when a column changes.
-pub const SCHEMA_VERSION: &str = "2";
+pub const SCHEMA_VERSION: &str = "3";
 
 /// Provenance written into every file (Arrow schema and Parquet key-value metadata).
 pub fn metadata(table: &str, study_hash: &str, study_name: &str) -> HashMap<String, String> {
@@ -177,6 +177,7 @@ fn case_fields() -> Vec<Field> {
     f.push(f64_field("lle_per_s", true));
     f.push(Field::new("lle_converged", DataType::Boolean, true));
     f.push(f64_field("lle_window_s", true));
+    f.push(f64_field("lle_twin_per_s", true));
     f.push(f64_field("lle_series_per_s", true));
     for axis in ["x", "y", "z"] {
         f.push(f64_field(&format!("k01_{axis}"), true));
@@ -263,6 +264,7 @@ pub fn cases_batch(
             lya.filter(|l| l.window_s > 0.0)
                 .map(|l| Value::Real(l.window_s)),
         );
+        values.push(lya.and_then(|l| l.twin_per_s).map(Value::Real));
         let series_lle = r
             .coordinates
             .iter()
@@ -287,7 +289,8 @@ pub fn cases_batch(
     t.finish(metadata)
 }
 
-/// The sections table: the velocity-zero section points of x, y, z per case.
+/// The sections table: the points of the study's Poincaré sections per case (default: the
+/// velocity-zero sections of x, y, z; the Duffing model: its stroboscopic section).
 pub fn sections_batch(
     rows: &[(&Case, &CaseResult)],
     metadata: HashMap<String, String>,
@@ -302,11 +305,11 @@ pub fn sections_batch(
     ];
     let mut t = Table::new(fields);
     for (case, r) in rows {
-        for c in &r.coordinates {
-            for (k, p) in c.section.iter().enumerate() {
+        for section in &r.sections {
+            for (k, p) in section.points.iter().enumerate() {
                 let values = [
                     Value::Text(case.case_id.clone()),
-                    Value::Text(format!("velocity-zero {}", c.name)),
+                    Value::Text(section.name.clone()),
                     Value::Integer(k as i64),
                     Value::Real(p.t),
                     Value::Real(p.x),

@@ -7,3 +7,4 @@ pub mod newmark;
 pub mod stats;
 pub mod system;
 pub mod tangent;
+pub mod twin;

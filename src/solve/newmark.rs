@@ -244,7 +244,17 @@ pub fn integrate<S: System, O: Observer<S>>(
     ws: &mut Workspace,
     observer: &mut O,
 ) -> (Outcome, IntegrationStats) {
-    timed(|stats| run(system, settings, ws, observer, stats, None, None))
+    timed(|stats| {
+        run(
+            system,
+            settings,
+            ws,
+            observer,
+            stats,
+            None,
+            Riders::default(),
+        )
+    })
 }
 
 /// Runs an integration, recording its wall time in its statistics.
@@ -265,7 +275,31 @@ pub fn integrate_with_tangents<S: System, O: Observer<S>>(
     given: Option<(&[f64], &[f64])>,
     tangents: &mut super::tangent::Tangents,
 ) -> (Outcome, IntegrationStats) {
-    timed(|stats| run(system, settings, ws, observer, stats, given, Some(tangents)))
+    let riders = Riders {
+        tangents: Some(tangents),
+        twin: None,
+    };
+    timed(|stats| run(system, settings, ws, observer, stats, given, riders))
+}
+
+/// What rides along an integration besides its observer (MODEL.md §9): tangent vectors
+/// (linearised steps) and a twin (two nonlinear copies), both on the unit's factorisation.
+#[derive(Default)]
+pub struct Riders<'a> {
+    pub tangents: Option<&'a mut super::tangent::Tangents>,
+    pub twin: Option<&'a mut super::twin::Twin>,
+}
+
+/// Integrates `system` with its riders, from `given` (q, q̇) or the settings' initial state.
+pub fn integrate_with_indicators<S: System, O: Observer<S>>(
+    system: &mut S,
+    settings: &NewmarkSettings,
+    ws: &mut Workspace,
+    observer: &mut O,
+    given: Option<(&[f64], &[f64])>,
+    riders: Riders,
+) -> (Outcome, IntegrationStats) {
+    timed(|stats| run(system, settings, ws, observer, stats, given, riders))
 }
 
 /// Integrates `system` from the given (q, q̇) at t = 0 instead of `settings.initial`
@@ -278,7 +312,17 @@ pub fn integrate_from<S: System, O: Observer<S>>(
     q0: &[f64],
     v0: &[f64],
 ) -> (Outcome, IntegrationStats) {
-    timed(|stats| run(system, settings, ws, observer, stats, Some((q0, v0)), None))
+    timed(|stats| {
+        run(
+            system,
+            settings,
+            ws,
+            observer,
+            stats,
+            Some((q0, v0)),
+            Riders::default(),
+        )
+    })
 }
 
 /// Freezes the unit at t and builds M, K_L, C = a_M M + a_K K_L, D = a0 M + a1 C and
@@ -313,8 +357,12 @@ fn run<S: System, O: Observer<S>>(
     observer: &mut O,
     stats: &mut IntegrationStats,
     given: Option<(&[f64], &[f64])>,
-    mut tangents: Option<&mut super::tangent::Tangents>,
+    riders: Riders,
 ) -> Outcome {
+    let Riders {
+        mut tangents,
+        mut twin,
+    } = riders;
     let n = system.n_dof();
     let k = NewmarkConstants::new(settings.dt, settings.gamma, settings.beta);
     let a = k.a;
@@ -414,6 +462,9 @@ fn run<S: System, O: Observer<S>>(
         };
         update_kinematics(ws, &a);
         if let Some(t) = tangents.as_deref_mut() {
+            t.step(system, ws, &k, step + 1, t_next);
+        }
+        if let Some(t) = twin.as_deref_mut() {
             t.step(system, ws, &k, step + 1, t_next);
         }
         stats.steps += 1;

@@ -41,12 +41,7 @@ pub enum SectionSpec {
     Stroboscopic { period: Option<f64> },
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Direction {
-    Up,
-    Down,
-    Both,
-}
+pub use crate::chaos::sections::Direction;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Indicators {

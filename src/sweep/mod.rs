@@ -6,6 +6,7 @@
 pub mod progress;
 pub mod record;
 pub mod result;
+pub mod sections;
 
 use std::path::PathBuf;
 use std::sync::mpsc;
@@ -14,7 +15,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use crate::chaos::sections::velocity_zero;
-use crate::chaos::series::analyze_series;
+use crate::chaos::series::{LabelExponent, SeriesOptions, analyze_series_with};
 use crate::fem::modal;
 use crate::fem::model::MechanismModel;
 use crate::output::layout::{LayoutError, OutDir};
@@ -22,6 +23,7 @@ use crate::output::{parquet, tables};
 use crate::simulate;
 use crate::solve::newmark::Workspace;
 use crate::solve::tangent::{TangentSettings, Tangents};
+use crate::solve::twin::{Twin, TwinSettings};
 use crate::study::{Case, ModelKind, Study};
 use progress::Progress;
 use record::Recorder;
@@ -119,9 +121,26 @@ fn tangents_for(case: &Case, study: &Study, n_dof: usize) -> Option<Tangents> {
     })
 }
 
+/// The twin of a case when `lyapunov.twin` asks for it, seeded like the tangents.
+fn twin_for(case: &Case, study: &Study, n_dof: usize) -> Option<Twin> {
+    let l = &study.indicators.lyapunov;
+    (l.enabled && l.twin).then(|| {
+        let seed = u64::from_str_radix(&case.case_id, 16).unwrap_or(0);
+        Twin::new(
+            n_dof,
+            TwinSettings {
+                renorm_steps: l.renorm_steps as u64,
+                transient: l.transient,
+                d0: l.d0,
+                seed,
+            },
+        )
+    })
+}
+
 /// λ₁ and whether it settled: it moved less than max(5 % of |λ₁|, 0.05 1/s) over the last
 /// quarter of the window (MODEL.md §9).
-fn lyapunov_of(t: &Tangents) -> Lyapunov {
+fn lyapunov_of(t: &Tangents, twin: Option<&Twin>) -> Lyapunov {
     let lle = t.estimate();
     let converged = lle.and_then(|l| {
         let (t_end, _) = *t.running.last()?;
@@ -134,11 +153,27 @@ fn lyapunov_of(t: &Tangents) -> Lyapunov {
         converged,
         window_s: t.window(),
         running: t.running.clone(),
+        twin_per_s: twin.and_then(Twin::estimate),
     }
 }
 
-/// Series indicators and sections of the platform coordinates from the recorded series.
-fn coordinates_of(record: &Recorder, mechanism: bool, seed: u64) -> Vec<Coordinate> {
+/// Series indicators and velocity-zero sections of the platform coordinates from the
+/// recorded series; the labels use the tangent λ₁ only when it converged.
+fn coordinates_of(
+    record: &Recorder,
+    mechanism: bool,
+    study: &Study,
+    seed: u64,
+    lyapunov: Option<&Lyapunov>,
+) -> Vec<Coordinate> {
+    let exponent = lyapunov
+        .filter(|l| l.converged == Some(true))
+        .and_then(|l| l.lle_per_s);
+    let options = SeriesOptions {
+        seed,
+        c_count: study.indicators.zero_one_c_count,
+        exponent: LabelExponent::Given(exponent),
+    };
     let series = record.series();
     let names: &[(&str, usize, usize)] = if mechanism {
         &[("x", 1, 7), ("y", 2, 8), ("z", 3, 9)]
@@ -151,7 +186,7 @@ fn coordinates_of(record: &Recorder, mechanism: bool, seed: u64) -> Vec<Coordina
             let (t, x, v) = (series.column(0), series.column(xc), series.column(vc));
             Coordinate {
                 name,
-                indicators: analyze_series(t, x, Some(v), seed).ok(),
+                indicators: analyze_series_with(t, x, Some(v), &options).ok(),
                 section: velocity_zero(t, x, v),
             }
         })
@@ -177,26 +212,38 @@ pub fn run_one(
         });
         let n_dof = model.as_ref().map_or(1, |m| m.n_dof());
         let mut tangents = tangents_for(case, study, n_dof);
+        let mut twin = twin_for(case, study, n_dof);
         let mut recorder = Recorder::new(study.output.every);
         let run = simulate::run_case_with_tangents(
             case,
             workspace,
             shared,
             &mut recorder,
-            tangents.as_mut(),
+            simulate::Riders {
+                tangents: tangents.as_mut(),
+                twin: twin.as_mut(),
+            },
         );
         (
             run,
             frequencies_hz,
             recorder,
-            tangents.as_ref().map(lyapunov_of),
+            tangents.as_ref().map(|t| lyapunov_of(t, twin.as_ref())),
         )
     }));
     let seed = u64::from_str_radix(&case.case_id, 16).unwrap_or(0);
     match attempt {
         Ok((run, frequencies_hz, record, lyapunov)) => {
             let (status, message) = CaseResult::status_of(&run.outcome);
-            let coordinates = coordinates_of(&record, mechanism, seed);
+            let coordinates = coordinates_of(&record, mechanism, study, seed, lyapunov.as_ref());
+            let forcing_period = (!mechanism)
+                .then(|| 2.0 * std::f64::consts::PI / case.params.duffing.forcing_frequency);
+            let sections = sections::configured(
+                &record,
+                &study.indicators.sections,
+                case.params.model,
+                forcing_period,
+            );
             CaseResult {
                 index: case.index,
                 status,
@@ -207,6 +254,7 @@ pub fn run_one(
                 wall_time_s: started.elapsed().as_secs_f64(),
                 lyapunov,
                 coordinates,
+                sections,
             }
         }
         Err(panic) => {
@@ -225,6 +273,7 @@ pub fn run_one(
                 wall_time_s: started.elapsed().as_secs_f64(),
                 lyapunov: None,
                 coordinates: Vec::new(),
+                sections: Vec::new(),
             }
         }
     }

@@ -33,6 +33,8 @@ pub struct Lyapunov {
     pub window_s: f64,
     /// (t, running λ₁).
     pub running: Vec<(f64, f64)>,
+    /// The twin-trajectory λ₁, 1/s, when asked for and it ran through.
+    pub twin_per_s: Option<f64>,
 }
 
 /// The series indicators and velocity-zero section of one platform coordinate.
@@ -59,6 +61,8 @@ pub struct CaseResult {
     pub lyapunov: Option<Lyapunov>,
     /// x, y, z (the Duffing model: x).
     pub coordinates: Vec<Coordinate>,
+    /// The study's Poincaré sections (`[indicators] sections`).
+    pub sections: Vec<super::sections::Section>,
 }
 
 impl CaseResult {
