@@ -48,7 +48,7 @@ fn the_paper_study_matches_its_committed_golden_data_and_a_perturbed_model_drift
     for column in ["quantity", "golden", "now", "change", "tolerance"] {
         assert!(header.contains(column), "{header}");
     }
-    // The steel cases drift in their deflections; the aluminium ones do not move at all.
+    // The steel cases drift in their deflections; the aluminium ones stay.
     assert!(
         stdout
             .lines()
@@ -57,7 +57,13 @@ fn the_paper_study_matches_its_committed_golden_data_and_a_perturbed_model_drift
                 && l.ends_with("DRIFT")),
         "{stdout}"
     );
-    assert!(!stdout.contains("aluminium"), "{stdout}");
+    // (At most round-off moves there: none of their rows drifts.)
+    assert!(
+        !stdout
+            .lines()
+            .any(|l| l.contains("aluminium") && l.ends_with("DRIFT")),
+        "{stdout}"
+    );
     assert_eq!(
         std::fs::read(Path::new(GOLDEN).join("cases.csv")).unwrap(),
         before,

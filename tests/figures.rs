@@ -5,7 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::kedsweep;
+use common::{kedsweep, run_study};
 
 /// studies/paper.toml (or another paper study) shortened to `duration` s, written to `dir`.
 fn short_study(dir: &Path, source: &str, duration: f64) -> PathBuf {
@@ -50,14 +50,7 @@ fn figures_draws_the_nine_paper_figures_with_both_variants_and_the_report() {
     // 0.05 s: enough for a phase curve in every panel; the figures need the 18 cases.
     let study = short_study(dir.path(), "studies/paper.toml", 0.05);
     let out = dir.path().join("out");
-    let (code, _, err) = kedsweep(&[
-        "run",
-        study.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(code, 0, "{err}");
+    run_study(&study, &out);
     let (code, stdout, err) = kedsweep(&["figures", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     for n in 3..=11 {
@@ -146,14 +139,7 @@ fn figures_refuses_a_run_without_the_paper_cases_and_a_directory_that_is_no_run(
     )
     .unwrap();
     let out = dir.path().join("out");
-    let (code, _, err) = kedsweep(&[
-        "run",
-        study.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(code, 0, "{err}");
+    run_study(&study, &out);
     let (code, _, err) = kedsweep(&["figures", out.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(

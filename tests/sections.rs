@@ -6,20 +6,14 @@ mod common;
 
 use std::path::Path;
 
-use common::kedsweep;
+use common::run_study;
+use kedsweep::chaos::label::distinct;
 use kedsweep::chaos::zero_one::zero_one_k;
 use kedsweep::output::read::{Table, read_table};
 use ndarray::Array1;
 
 fn run(study: &Path, out: &Path) -> (Table, Table) {
-    let (code, _, err) = kedsweep(&[
-        "run",
-        study.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(code, 0, "{err}");
+    run_study(study, out);
     (
         read_table(&out.join("cases")).unwrap(),
         read_table(&out.join("sections")).unwrap(),
@@ -42,20 +36,6 @@ fn points(cases: &Table, sections: &Table, label: &str, section: &str) -> Vec<(f
         .filter(|&i| names[i] == section)
         .map(|i| (x[i], v[i], t[i]))
         .collect()
-}
-
-fn distinct(values: &[f64], tolerance: f64) -> usize {
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let mut count = 0;
-    let mut last = f64::NEG_INFINITY;
-    for v in sorted {
-        if v - last > tolerance {
-            count += 1;
-            last = v;
-        }
-    }
-    count
 }
 
 #[test]

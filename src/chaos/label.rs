@@ -53,7 +53,8 @@ pub struct Evidence<'a> {
     pub lle_per_s: Option<f64>,
 }
 
-fn distinct(values: &[f64], tolerance: f64) -> usize {
+/// How many values differ from their sorted predecessor by more than `tolerance`.
+pub fn distinct(values: &[f64], tolerance: f64) -> usize {
     let mut sorted: Vec<f64> = values.to_vec();
     sorted.sort_by(f64::total_cmp);
     let mut count = 0;

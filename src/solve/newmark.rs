@@ -53,6 +53,16 @@ impl NewmarkConstants {
             damping[i] = a[1] * q[i] + a[4] * v[i] + a[5] * acc[i];
         }
     }
+
+    /// Step 7 for one component: from (q, q̇, q̈) and the new q', the new (q̇', q̈'):
+    /// q̈' = a0 (q' − q) − a2 q̇ − a3 q̈,  q̇' = q̇ + a6 q̈ + a7 q̈' — for states and tangent
+    /// vectors alike.
+    #[inline]
+    pub fn step7(&self, q: f64, v: f64, acc: f64, q_new: f64) -> (f64, f64) {
+        let a = &self.a;
+        let acc_new = a[0] * (q_new - q) - a[2] * v - a[3] * acc;
+        (v + a[6] * acc + a[7] * acc_new, acc_new)
+    }
 }
 
 /// What the integrator needs from a case's settings.
@@ -365,7 +375,6 @@ fn run<S: System, O: Observer<S>>(
     } = riders;
     let n = system.n_dof();
     let k = NewmarkConstants::new(settings.dt, settings.gamma, settings.beta);
-    let a = k.a;
     for s in [&mut ws.state, &mut ws.next] {
         s.q.fill(0.0);
         s.v.fill(0.0);
@@ -460,7 +469,7 @@ fn run<S: System, O: Observer<S>>(
             }
             1
         };
-        update_kinematics(ws, &a);
+        update_kinematics(ws, &k);
         if let Some(t) = tangents.as_deref_mut() {
             t.step(system, ws, &k, step + 1, t_next);
         }
@@ -476,12 +485,11 @@ fn run<S: System, O: Observer<S>>(
     Outcome::Completed
 }
 
-/// q̈' = a0 (q' − q) − a2 q̇ − a3 q̈;  q̇' = q̇ + a6 q̈ + a7 q̈' (Step 7).
-fn update_kinematics(ws: &mut Workspace, a: &[f64; 8]) {
+/// Step 7 on the converged step: q̇', q̈' of `ws.next` from `ws.state` and q'.
+fn update_kinematics(ws: &mut Workspace, k: &NewmarkConstants) {
     let (s, x) = (&ws.state, &mut ws.next);
     for i in 0..s.q.len() {
-        x.a[i] = a[0] * (x.q[i] - s.q[i]) - a[2] * s.v[i] - a[3] * s.a[i];
-        x.v[i] = s.v[i] + a[6] * s.a[i] + a[7] * x.a[i];
+        (x.v[i], x.a[i]) = k.step7(s.q[i], s.v[i], s.a[i], x.q[i]);
     }
 }
 

@@ -199,7 +199,6 @@ impl Tangents {
         k: &NewmarkConstants,
         v: usize,
     ) {
-        let a = &k.a;
         let n = self.rhs.len();
         let (dq, dv, da) = (&mut self.dq[v], &mut self.dv[v], &mut self.da[v]);
         k.step5(dq, dv, da, &mut self.work, &mut self.work2);
@@ -235,9 +234,7 @@ impl Tangents {
         }
         self.max_refinements = self.max_refinements.max(refinements);
         for i in 0..n {
-            let da_new = a[0] * (self.x[i] - dq[i]) - a[2] * dv[i] - a[3] * da[i];
-            dv[i] += a[6] * da[i] + a[7] * da_new;
-            da[i] = da_new;
+            (dv[i], da[i]) = k.step7(dq[i], dv[i], da[i], self.x[i]);
             dq[i] = self.x[i];
         }
     }

@@ -253,11 +253,8 @@ impl Twin {
             }
         }
         self.max_solves = self.max_solves.max(solves);
-        let a = &k.a;
         for (i, &q_new) in next.iter().enumerate() {
-            let a_new = a[0] * (q_new - copy.q[i]) - a[2] * copy.v[i] - a[3] * copy.a[i];
-            copy.v[i] += a[6] * copy.a[i] + a[7] * a_new;
-            copy.a[i] = a_new;
+            (copy.v[i], copy.a[i]) = k.step7(copy.q[i], copy.v[i], copy.a[i], q_new);
         }
         std::mem::swap(&mut copy.q, next);
         Ok(())

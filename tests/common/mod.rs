@@ -14,3 +14,16 @@ pub fn kedsweep(args: &[&str]) -> (i32, String, String) {
         String::from_utf8(out.stderr).expect("UTF-8 stderr"),
     )
 }
+
+/// Runs `kedsweep run STUDY --out OUT --quiet` and asserts that every case ended ok.
+#[allow(dead_code)] // not every test binary that includes this module runs studies
+pub fn run_study(study: &std::path::Path, out: &std::path::Path) {
+    let (code, _, stderr) = kedsweep(&[
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+}
