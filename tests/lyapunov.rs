@@ -310,11 +310,13 @@ fn all_exponents_of_a_small_system_sum_to_the_log_determinant_of_the_step_map() 
 fn the_twin_trajectory_agrees_with_the_tangent_method_on_chaotic_and_periodic_duffing() {
     use kedsweep::solve::twin::{Twin, TwinSettings};
     // Both estimates ride the same integration (3000 periods of x'' + 0.2x' − x + x³ =
-    // F cos t, h = 2π/200). The issue asks for 3 % on the chaotic F = 0.3. For the
-    // periodic F = 0.1 both are −c/2m = −0.1 (a stable orbit): 1 %.
+    // F cos t, h = 2π/200) over the same window, the twin re-based on the nominal state at
+    // every renormalisation: they differ only by the twin's finite d0 (1e−8) and its Newton
+    // tolerance, so they agree far inside the 3 % the issue asks: 1e−3 asserted
+    // (measured: 1e−5 or better).
     let h = 2.0 * std::f64::consts::PI / 200.0;
     let transient = 100.0 * 2.0 * std::f64::consts::PI;
-    for (forcing, tolerance) in [(0.3, 0.03), (0.1, 0.01)] {
+    for (forcing, tolerance) in [(0.3, 1e-3), (0.1, 1e-3)] {
         let settings = NewmarkSettings {
             dt: h,
             steps: 200 * 3000,
@@ -377,9 +379,6 @@ fn the_twin_trajectory_agrees_with_the_tangent_method_on_chaotic_and_periodic_du
             (twin_lle / tangent - 1.0).abs() < tolerance,
             "F = {forcing}: twin {twin_lle} vs tangent {tangent}"
         );
-        assert!(
-            twin.window() > 0.8 * tangents.window(),
-            "counted most of the run"
-        );
+        assert_eq!(twin.window(), tangents.window(), "the same window");
     }
 }

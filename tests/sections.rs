@@ -81,14 +81,14 @@ fn duffing_stroboscopic_section_is_a_strange_set_when_chaotic_and_one_point_when
     assert!(k_periodic.abs() < 0.1, "{k_periodic}");
 
     // The study asks for the twin trajectory too: its column is filled and agrees with the
-    // tangent method within the 3 % the issue asks (the same integration, 900 periods).
+    // tangent method (the same integration and window: 1e−3, far inside the 3 % the issue asks).
     let (tangent, twin) = (
         cases.numbers("lle_per_s").unwrap(),
         cases.numbers("lle_twin_per_s").unwrap(),
     );
     for row in 0..cases.rows {
         assert!(
-            (twin[row] / tangent[row] - 1.0).abs() < 0.03,
+            (twin[row] / tangent[row] - 1.0).abs() < 1e-3,
             "twin {} vs tangent {}",
             twin[row],
             tangent[row]

@@ -1,12 +1,14 @@
 //! The twin-trajectory estimate of λ₁ (MODEL.md §9, the cross-check of the tangent
 //! method): two copies of the full nonlinear case stepped in lockstep with the nominal
 //! integration on its time unit's factorisation — a reference copy and one perturbed by
-//! `d0` (relative to the state's energy norm at the end of the transient) — whose
-//! separation is measured and renormalised every `renorm_steps` steps in the unit's energy
-//! norm; the logarithms count after one more `transient`, the time the random separation
-//! needs to turn into the most unstable direction. Both copies solve their Newton iterations far below d0 (the nominal run's own
-//! tolerance, 1e−9 of the load, would be noise at d0 = 1e−8), so the separation is that of
-//! two exact trajectories of the same Newmark map.
+//! `d0` times the state's energy norm — whose separation is measured every `renorm_steps`
+//! steps in the unit's energy norm, scaled back to d0 and re-based on the nominal state (so
+//! the twin measures growth along the same trajectory as the tangent vectors). Like the
+//! tangent vectors it starts at the first renormalisation (once the state is not at rest),
+//! aligns during the transient, and counts from the end of the transient, where d0 is
+//! re-taken relative to the state's norm. Both copies solve their Newton iterations far
+//! below d0 (the nominal run's own tolerance, 1e−9 of the load, would be noise at
+//! d0 = 1e−8), so the separation is that of two exact trajectories of the same Newmark map.
 
 use super::newmark::{NewmarkConstants, State, Workspace};
 use super::system::System;
@@ -33,10 +35,9 @@ const MAX_SOLVES: u32 = 30;
 pub struct Twin {
     settings: TwinSettings,
     started: bool,
-    /// The logarithms count from here: one more `transient` after the start, for the
-    /// random separation to turn into the most unstable direction (as the tangent vector
-    /// does during its transient).
-    count_from: f64,
+    /// Past the transient: the logarithms count (the window starts at the first
+    /// renormalisation after it, as the tangent vectors' does).
+    counting: bool,
     /// Why the twin stopped (a copy's Newton iterations did not converge).
     pub failed: Option<String>,
     reference: State,
@@ -68,7 +69,7 @@ impl Twin {
         Twin {
             settings,
             started: false,
-            count_from: f64::INFINITY,
+            counting: false,
             failed: None,
             reference: State::zeros(n),
             perturbed: State::zeros(n),
@@ -111,27 +112,22 @@ impl Twin {
 
     /// Starts both copies at the nominal state in `ws.next`; the perturbed one displaced
     /// along a seeded random direction (q and q̇) by d0 times the state's energy norm.
-    fn start<S: System>(&mut self, system: &S, ws: &Workspace, t: f64) {
+    fn start<S: System>(&mut self, system: &S, ws: &Workspace) -> bool {
         let n = self.work.len();
         self.reference.q.copy_from_slice(&ws.next.q);
         self.reference.v.copy_from_slice(&ws.next.v);
         self.reference.a.copy_from_slice(&ws.next.a);
-        let state_norm = system
-            .lyapunov_inner(
-                (&ws.next.q, &ws.next.v),
-                (&ws.next.q, &ws.next.v),
-                &ws.linear,
-                &ws.mass,
-                &mut self.work,
-            )
-            .sqrt();
+        let state_norm = self.state_norm(system, ws);
+        if state_norm.is_nan() || state_norm <= 0.0 {
+            return false; // still at rest: nothing to be relative to
+        }
         let mut rng = SplitMix64::new(self.settings.seed ^ 0x7457_494e); // "tWIN"
         let dq: Vec<f64> = (0..n).map(|_| 2.0 * rng.next_f64() - 1.0).collect();
         let dv: Vec<f64> = (0..n).map(|_| 2.0 * rng.next_f64() - 1.0).collect();
         let size = system
             .lyapunov_inner((&dq, &dv), (&dq, &dv), &ws.linear, &ws.mass, &mut self.work)
             .sqrt();
-        self.d0_abs = self.settings.d0 * state_norm.max(f64::MIN_POSITIVE);
+        self.d0_abs = self.settings.d0 * state_norm;
         let scale = self.d0_abs / size;
         self.perturbed = self.reference.clone();
         for i in 0..n {
@@ -139,7 +135,21 @@ impl Twin {
             self.perturbed.v[i] += scale * dv[i];
         }
         self.started = true;
-        self.count_from = t + self.settings.transient;
+        true
+    }
+
+    /// The energy norm of the nominal state in `ws.next`.
+    fn state_norm<S: System>(&mut self, system: &S, ws: &Workspace) -> f64 {
+        let s = &ws.next;
+        system
+            .lyapunov_inner(
+                (&s.q, &s.v),
+                (&s.q, &s.v),
+                &ws.linear,
+                &ws.mass,
+                &mut self.work,
+            )
+            .sqrt()
     }
 
     /// After the nominal step `step` converged to `ws.next` at time t (load Q(t) in
@@ -157,8 +167,8 @@ impl Twin {
         }
         let renormalise = step % self.settings.renorm_steps == 0;
         if !self.started {
-            if renormalise && t >= self.settings.transient {
-                self.start(system, ws, t);
+            if renormalise {
+                self.start(system, ws);
             }
             return;
         }
@@ -174,18 +184,33 @@ impl Twin {
                 self.failed = Some(format!("twin at t = {t} s: separation {d}"));
                 return;
             }
-            if t > self.count_from {
+            if self.counting {
                 self.log_sum += (d / self.d0_abs).ln();
                 self.counted_time += self.settings.renorm_steps as f64 * (t / step as f64);
                 self.running.push((t, self.log_sum / self.counted_time));
+            } else if t >= self.settings.transient {
+                // The window starts here, with d0 relative to the state's norm now
+                // (MODEL.md §9); the transient aligned the separation.
+                self.counting = true;
+                let norm = self.state_norm(system, ws);
+                if norm > 0.0 {
+                    self.d0_abs = self.settings.d0 * norm;
+                }
             }
+            // Re-base both copies on the nominal state: the reference copy would otherwise
+            // drift away from the nominal trajectory (its Newton errors differ; in a chaotic
+            // case round-off grows), and the twin would sample another finite-time exponent
+            // than the tangent vectors riding the nominal run.
             let scale = self.d0_abs / d;
-            let (p, r) = (&mut self.perturbed, &self.reference);
+            let (p, r, nominal) = (&mut self.perturbed, &mut self.reference, &ws.next);
             for i in 0..p.q.len() {
-                p.q[i] = r.q[i] + scale * (p.q[i] - r.q[i]);
-                p.v[i] = r.v[i] + scale * (p.v[i] - r.v[i]);
-                p.a[i] = r.a[i] + scale * (p.a[i] - r.a[i]);
+                p.q[i] = nominal.q[i] + scale * (p.q[i] - r.q[i]);
+                p.v[i] = nominal.v[i] + scale * (p.v[i] - r.v[i]);
+                p.a[i] = nominal.a[i] + scale * (p.a[i] - r.a[i]);
             }
+            r.q.copy_from_slice(&nominal.q);
+            r.v.copy_from_slice(&nominal.v);
+            r.a.copy_from_slice(&nominal.a);
         }
     }
 
