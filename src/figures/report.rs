@@ -419,7 +419,10 @@ gravity loads impose (the dominant frequencies near 1 Hz and below are that defl
 a vibration). This slow drift also keeps the 0–1 test (sampled at 1/8 of the mean period)
 from having enough samples for most coordinates, and makes Rosenstein's estimate (from the
 platform series, largest over x, y, z) meaningless here: it measures the divergence of a
-non-stationary series, and no verdict uses it.
+non-stationary series, and no verdict uses it. From the quasi-static start the vibration
+is so small that the time unit's frozen matrices show: the velocities carry a 1000 Hz
+ripple (60 % of ẋ's RMS on the baseline; docs/MODEL.md, time-unit convergence), visible as
+a fringe on the static figures.
 
 Cases outside the model's validity (MODEL.md's joint constraint is linear: it holds for
 joint displacements up to `validity_limit` of the shortest limb and platform rotations up to
