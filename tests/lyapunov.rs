@@ -6,8 +6,29 @@ use std::sync::Arc;
 use kedsweep::duffing::DuffingSystem;
 use kedsweep::solve::factor::SymbolicCache;
 use kedsweep::solve::newmark::{self, NewmarkSettings, NoObserver, Outcome, Workspace};
+use kedsweep::solve::system::System;
 use kedsweep::solve::tangent::{TangentSettings, Tangents};
 use kedsweep::study::params::{DuffingParams, Initial, Solver};
+
+/// Newmark settings with the trapezoidal rule, one step per time unit, from `Initial::Rest`
+/// (the tests pass their own initial state), and a sparse workspace for `system`.
+fn one_step_units(system: &impl System, h: f64, steps: u64) -> (NewmarkSettings, Workspace) {
+    let settings = NewmarkSettings {
+        dt: h,
+        steps,
+        steps_per_unit: 1,
+        gamma: 0.5,
+        beta: 0.25,
+        initial: Initial::Rest,
+        solver: Solver::Sparse,
+    };
+    let ws = Workspace::new(
+        Arc::new(newmark::pattern_of(system)),
+        Solver::Sparse,
+        &SymbolicCache::default(),
+    );
+    (settings, ws)
+}
 
 /// Mean and standard error of the rate from blocks of the growth logarithms.
 fn rate_with_error(logs: &[f64], interval: f64, blocks: usize) -> (f64, f64) {
@@ -26,24 +47,11 @@ fn chaotic_duffing_gives_the_published_exponent_within_two_percent() {
     // Newmark map at this h; 0.158 ± 2 % asked).
     let h = 2.0 * std::f64::consts::PI / 200.0;
     let periods = 15_000u64;
-    let settings = NewmarkSettings {
-        dt: h,
-        steps: 200 * periods,
-        steps_per_unit: 1,
-        gamma: 0.5,
-        beta: 0.25,
-        initial: Initial::Rest,
-        solver: Solver::Sparse,
-    };
     let mut system = DuffingSystem {
         params: DuffingParams::default(),
         nonlinear: true,
     };
-    let mut ws = Workspace::new(
-        Arc::new(newmark::pattern_of(&system)),
-        Solver::Sparse,
-        &SymbolicCache::default(),
-    );
+    let (settings, mut ws) = one_step_units(&system, h, 200 * periods);
     let transient = 100.0 * 2.0 * std::f64::consts::PI;
     let mut tangents = Tangents::new(
         1,
@@ -225,20 +233,7 @@ fn all_exponents_of_a_small_system_sum_to_the_log_determinant_of_the_step_map() 
     let h = 0.01;
     // The vectors settle into the modes' planes at the gap between the pairs (≈ 0.14
     // 1/s per exponent here): a transient of 150 s leaves e^−21 of the other plane.
-    let settings = NewmarkSettings {
-        dt: h,
-        steps: 20_000,
-        steps_per_unit: 1,
-        gamma: 0.5,
-        beta: 0.25,
-        initial: Initial::Rest,
-        solver: Solver::Sparse,
-    };
-    let mut ws = Workspace::new(
-        Arc::new(newmark::pattern_of(&system)),
-        Solver::Sparse,
-        &SymbolicCache::default(),
-    );
+    let (settings, mut ws) = one_step_units(&system, h, 20_000);
     let mut tangents = Tangents::new(
         2,
         4,
@@ -317,15 +312,6 @@ fn the_twin_trajectory_agrees_with_the_tangent_method_on_chaotic_and_periodic_du
     let h = 2.0 * std::f64::consts::PI / 200.0;
     let transient = 100.0 * 2.0 * std::f64::consts::PI;
     for (forcing, tolerance) in [(0.3, 1e-3), (0.1, 1e-3)] {
-        let settings = NewmarkSettings {
-            dt: h,
-            steps: 200 * 3000,
-            steps_per_unit: 1,
-            gamma: 0.5,
-            beta: 0.25,
-            initial: Initial::Rest,
-            solver: Solver::Sparse,
-        };
         let mut system = DuffingSystem {
             params: DuffingParams {
                 forcing_amplitude: forcing,
@@ -333,11 +319,7 @@ fn the_twin_trajectory_agrees_with_the_tangent_method_on_chaotic_and_periodic_du
             },
             nonlinear: true,
         };
-        let mut ws = Workspace::new(
-            Arc::new(newmark::pattern_of(&system)),
-            Solver::Sparse,
-            &SymbolicCache::default(),
-        );
+        let (settings, mut ws) = one_step_units(&system, h, 200 * 3000);
         let mut tangents = Tangents::new(
             1,
             1,
