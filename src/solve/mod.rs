@@ -1,6 +1,7 @@
 //! Time integration: symmetric matrices on a fixed structure, the cached factorisation
 //! of the effective stiffness, the `System` interface, and Newmark with modified Newton.
 
+pub mod constants;
 pub mod factor;
 pub mod matrix;
 pub mod newmark;

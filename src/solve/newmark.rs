@@ -7,63 +7,12 @@
 use std::sync::Arc;
 use std::time::Instant;
 
+pub use super::constants::NewmarkConstants;
 use super::factor::{FactorKind, Factorisation, SymbolicCache};
 use super::matrix::{Pattern, SymMatrix};
 use super::stats::IntegrationStats;
 use super::system::System;
 use crate::study::params::{Initial, SimulationParams, Solver};
-
-/// The integration constants a0…a7 of Step 3, for step dt and γ = λ1, β = λ2.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct NewmarkConstants {
-    pub a: [f64; 8],
-}
-
-impl NewmarkConstants {
-    pub fn new(dt: f64, gamma: f64, beta: f64) -> Self {
-        NewmarkConstants {
-            a: [
-                1.0 / (beta * dt * dt),
-                gamma / (beta * dt),
-                1.0 / (beta * dt),
-                1.0 / (2.0 * beta) - 1.0,
-                gamma / beta - 1.0,
-                dt * (gamma / (2.0 * beta) - 1.0),
-                dt * (1.0 - gamma),
-                gamma * dt,
-            ],
-        }
-    }
-}
-
-impl NewmarkConstants {
-    /// Step 5's combinations: `inertia = a0 q + a2 q̇ + a3 q̈` (multiplied by M) and
-    /// `damping = a1 q + a4 q̇ + a5 q̈` (multiplied by C), for states and tangent vectors.
-    pub fn step5(
-        &self,
-        q: &[f64],
-        v: &[f64],
-        acc: &[f64],
-        inertia: &mut [f64],
-        damping: &mut [f64],
-    ) {
-        let a = &self.a;
-        for i in 0..q.len() {
-            inertia[i] = a[0] * q[i] + a[2] * v[i] + a[3] * acc[i];
-            damping[i] = a[1] * q[i] + a[4] * v[i] + a[5] * acc[i];
-        }
-    }
-
-    /// Step 7 for one component: from (q, q̇, q̈) and the new q', the new (q̇', q̈'):
-    /// q̈' = a0 (q' − q) − a2 q̇ − a3 q̈,  q̇' = q̇ + a6 q̈ + a7 q̈' — for states and tangent
-    /// vectors alike.
-    #[inline]
-    pub fn step7(&self, q: f64, v: f64, acc: f64, q_new: f64) -> (f64, f64) {
-        let a = &self.a;
-        let acc_new = a[0] * (q_new - q) - a[2] * v - a[3] * acc;
-        (v + a[6] * acc + a[7] * acc_new, acc_new)
-    }
-}
 
 /// What the integrator needs from a case's settings.
 #[derive(Debug, Clone, PartialEq)]
