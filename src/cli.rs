@@ -140,14 +140,17 @@ pub enum Command {
 /// Bad input: the exit code of a study that cannot be used.
 pub const EXIT_BAD_INPUT: i32 = 2;
 
+/// Prints `error: …` and gives the bad-input exit code.
+fn bad_input(e: impl std::fmt::Display) -> i32 {
+    eprintln!("error: {e}");
+    EXIT_BAD_INPUT
+}
+
 fn load(path: &std::path::Path, max_cases: Option<u64>) -> Result<Study, i32> {
     let options = LoadOptions {
         max_cases: max_cases.unwrap_or(LoadOptions::default().max_cases),
     };
-    Study::load(path, &options).map_err(|e| {
-        eprintln!("error: {e}");
-        EXIT_BAD_INPUT
-    })
+    Study::load(path, &options).map_err(bad_input)
 }
 
 /// Runs one command; prints errors to stderr and returns the process exit code.
@@ -179,10 +182,7 @@ pub fn run(cli: Cli) -> i32 {
             }
             let report = crate::modes::select(&study, case.as_deref())
                 .and_then(|case| crate::modes::compute(case, time, count, preloaded))
-                .map_err(|e| {
-                    eprintln!("error: {e}");
-                    EXIT_BAD_INPUT
-                })?;
+                .map_err(bad_input)?;
             if json {
                 println!("{}", crate::modes::to_json(&report));
             } else {
@@ -214,10 +214,7 @@ pub fn run(cli: Cli) -> i32 {
                     }
                     Ok(())
                 }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    Err(EXIT_BAD_INPUT)
-                }
+                Err(e) => Err(bad_input(e)),
             }
         }
         Command::Figures {
@@ -247,10 +244,7 @@ pub fn run(cli: Cli) -> i32 {
                     }
                     Ok(())
                 }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    Err(EXIT_BAD_INPUT)
-                }
+                Err(e) => Err(bad_input(e)),
             }
         }
         Command::Check {
@@ -280,10 +274,7 @@ pub fn run(cli: Cli) -> i32 {
                         code => Err(code),
                     }
                 }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    Err(EXIT_BAD_INPUT)
-                }
+                Err(e) => Err(bad_input(e)),
             }
         }),
         Command::Status { out, shards, json } => match crate::status::read(&out, shards) {
@@ -295,10 +286,7 @@ pub fn run(cli: Cli) -> i32 {
                 }
                 Ok(())
             }
-            Err(e) => {
-                eprintln!("error: {e}");
-                Err(EXIT_BAD_INPUT)
-            }
+            Err(e) => Err(bad_input(e)),
         },
     };
     result.err().unwrap_or(0)
@@ -341,18 +329,14 @@ fn run_sweep(study: &Study, flags: RunFlags) -> Result<(), i32> {
         quiet,
         batch_cases,
     } = flags;
-    let bad = |e: String| {
-        eprintln!("error: {e}");
-        EXIT_BAD_INPUT
-    };
     let shard = shard
         .as_deref()
         .map(crate::sweep::Shard::parse)
         .transpose()
-        .map_err(bad)?
+        .map_err(bad_input)?
         .unwrap_or(crate::sweep::Shard::ALL);
     if threads == Some(0) {
-        return Err(bad("--threads 0: give at least 1".into()));
+        return Err(bad_input("--threads 0: give at least 1"));
     }
     let out = out.unwrap_or_else(|| PathBuf::from("results").join(&study.name));
     let options = crate::sweep::RunOptions {
@@ -365,7 +349,7 @@ fn run_sweep(study: &Study, flags: RunFlags) -> Result<(), i32> {
         batch_cases: batch_cases.max(1),
         batch_interval: std::time::Duration::from_secs(10),
     };
-    let summary = crate::sweep::run(study, &options).map_err(|e| bad(e.to_string()))?;
+    let summary = crate::sweep::run(study, &options).map_err(bad_input)?;
     eprintln!(
         "kedsweep: {} ok, {} diverged, {} failed{} in {:.1} s → {}",
         summary.ok,
