@@ -201,13 +201,4 @@ impl Table {
             (0..v.len()).filter(|&i| v[i] == value).collect()
         })
     }
-
-    /// Cell `row` of `column` as display text (numbers in shortest round-trip form).
-    pub fn cell(&self, column: &str, row: usize) -> Option<String> {
-        Some(match self.columns.get(column)? {
-            Column::Number(v) => format!("{}", v[row]),
-            Column::Text(v) => v[row].clone(),
-            Column::Bool(v) => v[row].map_or_else(String::new, |b| b.to_string()),
-        })
-    }
 }
