@@ -203,17 +203,7 @@ pub fn integrate<S: System, O: Observer<S>>(
     ws: &mut Workspace,
     observer: &mut O,
 ) -> (Outcome, IntegrationStats) {
-    timed(|stats| {
-        run(
-            system,
-            settings,
-            ws,
-            observer,
-            stats,
-            None,
-            Riders::default(),
-        )
-    })
+    integrate_with_indicators(system, settings, ws, observer, None, Riders::default())
 }
 
 /// Runs an integration, recording its wall time in its statistics.
@@ -238,7 +228,7 @@ pub fn integrate_with_tangents<S: System, O: Observer<S>>(
         tangents: Some(tangents),
         twin: None,
     };
-    timed(|stats| run(system, settings, ws, observer, stats, given, riders))
+    integrate_with_indicators(system, settings, ws, observer, given, riders)
 }
 
 /// What rides along an integration besides its observer (MODEL.md §9): tangent vectors
@@ -262,7 +252,7 @@ pub fn integrate_with_indicators<S: System, O: Observer<S>>(
 }
 
 /// Integrates `system` from the given (q, q̇) at t = 0 instead of `settings.initial`
-/// (q̈(0) follows from the equation of motion): free vibration, perturbed twins.
+/// (q̈(0) follows from the equation of motion): free vibration.
 pub fn integrate_from<S: System, O: Observer<S>>(
     system: &mut S,
     settings: &NewmarkSettings,
@@ -271,17 +261,8 @@ pub fn integrate_from<S: System, O: Observer<S>>(
     q0: &[f64],
     v0: &[f64],
 ) -> (Outcome, IntegrationStats) {
-    timed(|stats| {
-        run(
-            system,
-            settings,
-            ws,
-            observer,
-            stats,
-            Some((q0, v0)),
-            Riders::default(),
-        )
-    })
+    let given = Some((q0, v0));
+    integrate_with_indicators(system, settings, ws, observer, given, Riders::default())
 }
 
 /// Freezes the unit at t and builds M, K_L, C = a_M M + a_K K_L, D = a0 M + a1 C and
