@@ -12,6 +12,7 @@ use std::path::PathBuf;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
+use ndarray::ArrayView2;
 use rayon::prelude::*;
 
 use crate::chaos::sections::velocity_zero;
@@ -160,8 +161,8 @@ fn lyapunov_of(t: &Tangents, twin: Option<&Twin>) -> Lyapunov {
 /// Series indicators and velocity-zero sections of the platform coordinates from the
 /// recorded series; the labels use the tangent λ₁ only when it converged.
 fn coordinates_of(
-    record: &Recorder,
-    mechanism: bool,
+    series: ArrayView2<f64>,
+    model: ModelKind,
     study: &Study,
     seed: u64,
     lyapunov: Option<&Lyapunov>,
@@ -174,15 +175,14 @@ fn coordinates_of(
         c_count: study.indicators.zero_one_c_count,
         exponent: LabelExponent::Given(exponent),
     };
-    let series = record.series();
-    let names: &[(&str, usize, usize)] = if mechanism {
-        &[("x", 1, 7), ("y", 2, 8), ("z", 3, 9)]
-    } else {
-        &[("x", 1, 7)]
+    let names: &[&'static str] = match model {
+        ModelKind::Mechanism => &["x", "y", "z"],
+        ModelKind::Duffing => &["x"],
     };
     names
         .iter()
-        .map(|&(name, xc, vc)| {
+        .map(|&name| {
+            let (xc, vc) = sections::columns(model, name).expect("a model coordinate");
             let (t, x, v) = (series.column(0), series.column(xc), series.column(vc));
             Coordinate {
                 name,
@@ -235,13 +235,15 @@ pub fn run_one(
     match attempt {
         Ok((run, frequencies_hz, record, lyapunov)) => {
             let (status, message) = CaseResult::status_of(&run.outcome);
-            let coordinates = coordinates_of(&record, mechanism, study, seed, lyapunov.as_ref());
+            let series = record.series();
+            let model = case.params.model;
+            let coordinates = coordinates_of(series.view(), model, study, seed, lyapunov.as_ref());
             let forcing_period = (!mechanism)
                 .then(|| 2.0 * std::f64::consts::PI / case.params.duffing.forcing_frequency);
             let sections = sections::configured(
-                &record,
+                series.view(),
                 &study.indicators.sections,
-                case.params.model,
+                model,
                 forcing_period,
             );
             CaseResult {

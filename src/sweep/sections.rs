@@ -1,12 +1,13 @@
 //! The study's Poincaré sections (`[indicators] sections`) of one case, computed from its
-//! recorded series with the Hermite interpolation of `chaos::sections`: velocity-zero and
-//! hyperplane sections of one coordinate, stroboscopic sections of every coordinate.
+//! recorded series (columns: t, the coordinates, their velocities) with the Hermite
+//! interpolation of `chaos::sections`: velocity-zero and hyperplane sections of one
+//! coordinate, stroboscopic sections of every coordinate.
 
 use crate::chaos::sections::{self, Crossing};
 use crate::study::params::ModelKind;
 use crate::study::settings::{SectionSpec, coordinates};
 
-use super::record::Recorder;
+use ndarray::ArrayView2;
 
 /// One section's points, named as the sections table writes it.
 #[derive(Debug, Clone, PartialEq)]
@@ -17,7 +18,7 @@ pub struct Section {
 }
 
 /// The series columns of a coordinate: (displacement, velocity), after the time column.
-fn columns(model: ModelKind, coordinate: &str) -> Option<(usize, usize)> {
+pub(super) fn columns(model: ModelKind, coordinate: &str) -> Option<(usize, usize)> {
     let names = coordinates(model);
     let i = names.iter().position(|c| *c == coordinate)?;
     Some((1 + i, 7 + i))
@@ -26,12 +27,11 @@ fn columns(model: ModelKind, coordinate: &str) -> Option<(usize, usize)> {
 /// Every configured section of a case; `forcing_period` is the Duffing model's 2π/Ω, the
 /// default stroboscopic period.
 pub fn configured(
-    record: &Recorder,
+    series: ArrayView2<f64>,
     specs: &[SectionSpec],
     model: ModelKind,
     forcing_period: Option<f64>,
 ) -> Vec<Section> {
-    let series = record.series();
     if series.nrows() < 2 {
         return Vec::new();
     }
