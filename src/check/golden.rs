@@ -65,8 +65,7 @@ pub enum GoldenError {
 impl GoldenSet {
     /// The golden set of a finished run.
     pub fn of_run(run: &Run, numbers: &[&str]) -> Result<GoldenSet, String> {
-        let series =
-            crate::output::read::read_table(&run.root.join("series")).map_err(|e| e.to_string())?;
+        let series = run.series();
         let mut cases = Vec::new();
         for row in 0..run.cases.rows {
             let id = run.case_ids()[row].clone();

@@ -87,6 +87,11 @@ impl Run {
         Ok(run)
     }
 
+    /// The series table (every case, long format).
+    pub fn series(&self) -> &Table {
+        &self.series
+    }
+
     pub fn case_ids(&self) -> &[String] {
         self.cases.texts("case_id").unwrap_or(&[])
     }
