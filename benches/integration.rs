@@ -15,6 +15,7 @@ use kedsweep::solve::factor::{Factorisation, MAX_RHS, SymbolicCache};
 use kedsweep::solve::matrix::{Pattern, SymMatrix};
 use kedsweep::solve::newmark::NoObserver;
 use kedsweep::solve::system::System;
+use kedsweep::solve::tangent::{TangentSettings, Tangents};
 use kedsweep::study::{Case, LoadOptions, Study};
 
 fn main() {
@@ -45,6 +46,30 @@ fn baseline_one_second(bencher: Bencher, variant: &str) {
     let shared = simulate::Shared::default();
     let mut ws = None;
     bencher.bench_local(|| simulate::run_case(&c, &mut ws, &shared, &mut NoObserver));
+}
+
+/// The tangent λ₁ (MODEL.md §9, one vector, the default) against the plain nonlinear
+/// run of the same 1 s baseline: issue 6's target is "with" ≤ 1.5 × "without".
+#[divan::bench(args = ["without", "with"], sample_count = 3, sample_size = 1)]
+fn lyapunov_one_second(bencher: Bencher, variant: &str) {
+    let c = case("");
+    let shared = simulate::Shared::default();
+    let mut ws = None;
+    bencher.bench_local(|| {
+        let mut tangents = (variant == "with").then(|| {
+            let settings = TangentSettings {
+                renorm_steps: 10,
+                transient: 0.1,
+                seed: 1,
+            };
+            Tangents::new(180, 1, settings)
+        });
+        let riders = simulate::Riders {
+            tangents: tangents.as_mut(),
+            twin: None,
+        };
+        simulate::run_case_with_tangents(&c, &mut ws, &shared, &mut NoObserver, riders)
+    });
 }
 
 /// 0.02 s (200 steps) at a growing mesh: divide by 200 for µs per step.
@@ -98,4 +123,25 @@ fn solve<const DENSE: bool>(bencher: Bencher, rhs: usize) {
     f.factorize(&e).expect("SPD");
     let mut b = faer::Mat::<f64>::from_fn(pattern.n, rhs, |i, j| ((i + j) as f64).sin());
     bencher.bench_local(|| f.solve_mat(b.as_mut()));
+}
+
+/// The per-step kernels of the baseline at t = 0.5 s: a sparse symmetric product
+/// (K*, lower-triangle storage), the internal force, the matrix-free tangent product and
+/// the load of one step.
+#[divan::bench(args = ["mul", "mul_two", "internal_force", "tangent_mul", "load"])]
+fn kernel(bencher: Bencher, what: &str) {
+    let c = case("");
+    let mut system = MechanismSystem::new(&c).expect("baseline");
+    system.begin_unit(0.5);
+    let n = system.n_dof();
+    let (_, e) = effective(false);
+    let x: Vec<f64> = (0..n).map(|i| 1e-5 * (i as f64).sin()).collect();
+    let (mut y, mut z) = (vec![0.0; n], vec![0.0; n]);
+    match what {
+        "mul" => bencher.bench_local(|| e.mul(&x, &mut y)),
+        "mul_two" => bencher.bench_local(|| e.mul_two(&x, &e, &x, &mut y, &mut z)),
+        "internal_force" => bencher.bench_local(|| system.internal_force(&x, &mut y)),
+        "tangent_mul" => bencher.bench_local(|| system.tangent_mul(&x, &x, &mut y)),
+        _ => bencher.bench_local(|| system.load(0.5005, &mut y)),
+    }
 }

@@ -10,6 +10,7 @@ use kedsweep::fem::modal;
 use kedsweep::fem::model::{Frozen, MechanismModel};
 use kedsweep::fem::statics;
 use kedsweep::rng::SplitMix64;
+use kedsweep::solve::system::Dynamic;
 use kedsweep::study::{Case, LoadOptions, Study};
 use kedsweep::vec3::{self, V3};
 
@@ -134,6 +135,83 @@ fn system_internal_force_and_tangent_match_finite_differences() {
                 );
             }
         }
+    }
+}
+
+/// `max |a − b| ≤ tol · max |b|`, reported with the name and the worst index.
+fn assert_close(name: &str, a: &[f64], b: &[f64], tol: f64) {
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (worst, diff) = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .enumerate()
+        .fold((0, 0.0), |w, (i, d)| if d > w.1 { (i, d) } else { w });
+    assert!(
+        diff <= tol * scale,
+        "{name}: |Δ| = {diff:e} at {worst}, scale {scale:e}"
+    );
+}
+
+/// The per-step element passes (each node gathered once in the limb frame; D applied
+/// element by element, fused with f_int or K_T) against the element maps A_e and the
+/// assembled M and K_L. The same terms summed in another order: equal to 1e−12 of the
+/// largest component (the sums have ≲ 100 terms of mixed sign, so round-off ≈ 1e−14).
+#[test]
+fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
+    for nonlinear in [true, false] {
+        let c = case(&format!("[simulation]\nnonlinear = {nonlinear}\n"));
+        let model = MechanismModel::new(&c).unwrap();
+        let frozen = model.freeze(&model.pose(0.7));
+        let n = model.n_dof();
+        let mut rng = SplitMix64::new(9);
+        let mut random = |scale: f64| -> Vec<f64> {
+            (0..n)
+                .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
+                .collect()
+        };
+        let (q, x) = (random(2e-3), random(1.0));
+        // References element by element through A_e.
+        let (mut f_ref, mut kx_ref) = (vec![0.0; n], vec![0.0; n]);
+        for e in frozen.elements() {
+            let (d, y) = (e.map.local(&q), e.map.local(&x));
+            e.map
+                .scatter_force(&e.matrices.internal_force(&d, nonlinear).0, &mut f_ref);
+            e.map
+                .scatter_force(&e.matrices.tangent_mul(&d, &y, nonlinear), &mut kx_ref);
+        }
+        let (mut f, mut kx) = (vec![0.0; n], vec![0.0; n]);
+        model.internal_force(&frozen, &q, &mut f);
+        model.tangent_mul(&frozen, &q, &x, &mut kx);
+        assert_close("f_int", &f, &f_ref, 1e-12);
+        assert_close("K_T x", &kx, &kx_ref, 1e-12);
+        // D = d_m M + d_k K_L from the assembled matrices.
+        let (m, k) = dense(&model, &frozen);
+        let d = Dynamic::new(4e8, 2e4, (0.8, 2e-5));
+        let apply_d = |v: &[f64]| -> Vec<f64> {
+            (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| (d.d_m * m[(i, j)] + d.d_k * k[(i, j)]) * v[j])
+                        .sum()
+                })
+                .collect()
+        };
+        let (dq, dx) = (apply_d(&q), apply_d(&x));
+        let restoring_ref: Vec<f64> = (0..n).map(|i| f_ref[i] + dq[i]).collect();
+        let effective_ref: Vec<f64> = (0..n).map(|i| kx_ref[i] + dx[i]).collect();
+        let (mut r, mut e) = (vec![0.0; n], vec![0.0; n]);
+        model.restoring_force(&frozen, &q, d, &mut r);
+        model.effective_mul(&frozen, &q, &x, d, &mut e);
+        assert_close("f_int + D q", &r, &restoring_ref, 1e-12);
+        assert_close("(K_T + D) x", &e, &effective_ref, 1e-12);
+        // Axial forces from the node gathers against A_e.
+        let axial: Vec<f64> = model.axial_forces(&frozen, &q).concat();
+        let axial_ref: Vec<f64> = frozen
+            .elements()
+            .map(|e| e.matrices.axial_force(&e.map.local(&q), nonlinear))
+            .collect();
+        assert_close("N", &axial, &axial_ref, 1e-12);
     }
 }
 

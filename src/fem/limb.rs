@@ -3,7 +3,8 @@
 //! element the map `A = Λ R_i` from the system DOFs it touches to its local DOFs.
 
 use super::dofs::{DofLayout, NodeDofs};
-use super::element::{BeamElement, Coupling, ElementMatrices, Mat12, Section};
+use super::element::{BeamElement, Coupling, ElementMatrices, Mat12, Section, Vec12};
+use super::pass::{self, LocalNode};
 use crate::mechanism::kinematics::LimbMotion;
 pub use crate::solve::matrix::Accumulate;
 use crate::study::presets::Material;
@@ -126,6 +127,8 @@ pub struct FrozenLimb {
     /// Limb frame T_i (x_i, y_i, z_i in {A}).
     pub frame: [V3; 3],
     pub elements: Vec<FrozenElement>,
+    /// Node by node, the limb-local DOFs from the system vector (the per-step passes).
+    pub nodes: Vec<LocalNode>,
     /// The hidden piston's lumped mass ρ A_p h_i, kg, at node n_c.
     pub hidden_mass: f64,
     /// Its three translational system DOFs.
@@ -135,6 +138,30 @@ pub struct FrozenLimb {
     /// The limb length l_i and platform joint offset s_i = R p_i at the unit's start.
     pub length: f64,
     pub joint_offset: V3,
+}
+
+impl FrozenLimb {
+    /// `out += Σ_e A_eᵀ kernel(e, A_e x_1, …)` over the limb's elements ([`pass`]).
+    pub fn element_pass<const K: usize>(
+        &self,
+        inputs: [&[f64]; K],
+        out: &mut [f64],
+        kernel: impl FnMut(&FrozenElement, &[Vec12; K]) -> Vec12,
+    ) {
+        pass::element_pass(
+            &self.frame,
+            &self.nodes,
+            &self.elements,
+            inputs,
+            out,
+            kernel,
+        );
+    }
+
+    /// `visit(e, A_e q)` for each element in order ([`pass`]).
+    pub fn visit_locals(&self, q: &[f64], visit: impl FnMut(&FrozenElement, &Vec12)) {
+        pass::visit_locals(&self.frame, &self.nodes, &self.elements, q, visit);
+    }
 }
 
 /// The global DOFs (u, θ in {A}) of one node as `r · q[cols]`.
@@ -267,6 +294,14 @@ pub fn freeze(
     let maps: Vec<NodeMap> = (0..=n_c + n_p)
         .map(|k| node_map(layout, limb, k, &frame, motion.joint_offset))
         .collect();
+    let nodes = maps
+        .iter()
+        .enumerate()
+        .map(|(k, nm)| match layout.limbs[limb].nodes[k] {
+            NodeDofs::Free => LocalNode::Free { start: nm.cols[0] },
+            _ => LocalNode::joint(&nm.cols[..nm.n], &nm.r, &frame),
+        })
+        .collect();
     let m = &sections.material;
     let elements = (0..n_c + n_p)
         .map(|k| {
@@ -296,6 +331,7 @@ pub fn freeze(
     FrozenLimb {
         frame,
         elements,
+        nodes,
         hidden_mass: m.density * sections.piston.area * hidden,
         hidden_dofs: [start, start + 1, start + 2],
         hidden_position: l_c,

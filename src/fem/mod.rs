@@ -10,5 +10,6 @@ pub mod element;
 pub mod limb;
 pub mod modal;
 pub mod model;
+pub mod pass;
 pub mod statics;
 pub mod system;

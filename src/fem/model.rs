@@ -6,11 +6,12 @@
 use std::sync::Arc;
 
 use super::dofs::DofLayout;
-use super::element::{Coupling, Section};
+use super::element::{Coupling, GROUPS, Section, Vec12, group_mul};
 use super::limb::{self, Accumulate, FrozenLimb, LimbSections, Part};
 use crate::mechanism::geometry::{Geometry, LIMBS};
 use crate::mechanism::kinematics::{self, Pose};
 use crate::mechanism::trajectory::{JetTable, Trajectory};
+use crate::solve::system::Dynamic;
 use crate::study::Case;
 use crate::vec3::{self, M3, V3, cross, mat_vec, sub};
 
@@ -150,20 +151,70 @@ impl MechanismModel {
     /// `out = f_int(q)`.
     pub fn internal_force(&self, frozen: &Frozen, q: &[f64], out: &mut [f64]) {
         out.fill(0.0);
-        for e in frozen.elements() {
-            let (f, _) = e.matrices.internal_force(&e.map.local(q), self.nonlinear);
-            e.map.scatter_force(&f, out);
+        for limb in &frozen.limbs {
+            limb.element_pass([q], out, |e, [d]| {
+                e.matrices.internal_force(d, self.nonlinear).0
+            });
         }
     }
 
     /// `out = K_T(q) x`, element by element, without assembling K_T.
     pub fn tangent_mul(&self, frozen: &Frozen, q: &[f64], x: &[f64], out: &mut [f64]) {
         out.fill(0.0);
-        for e in frozen.elements() {
-            let y = e
-                .matrices
-                .tangent_mul(&e.map.local(q), &e.map.local(x), self.nonlinear);
-            e.map.scatter_force(&y, out);
+        for limb in &frozen.limbs {
+            limb.element_pass([q, x], out, |e, [d, y]| {
+                e.matrices.tangent_mul(d, y, self.nonlinear)
+            });
+        }
+    }
+
+    /// `out = f_int(q) + D q` with D = d_m M + d_k K_L, in one element pass (the Newton
+    /// residual of MODEL.md §8 without an assembled product).
+    pub fn restoring_force(&self, frozen: &Frozen, q: &[f64], d: Dynamic, out: &mut [f64]) {
+        out.fill(0.0);
+        for limb in &frozen.limbs {
+            limb.element_pass([q], out, |e, [delta]| {
+                let (mut f, _) = e.matrices.internal_force(delta, self.nonlinear);
+                add_dynamic(e, d, delta, &mut f);
+                f
+            });
+        }
+        self.lumped_mass_mul(frozen, d.d_m, q, out);
+    }
+
+    /// `out = (K_T(q) + D) x` = K*_exact x (MODEL.md §9), in one element pass.
+    pub fn effective_mul(
+        &self,
+        frozen: &Frozen,
+        q: &[f64],
+        x: &[f64],
+        d: Dynamic,
+        out: &mut [f64],
+    ) {
+        out.fill(0.0);
+        for limb in &frozen.limbs {
+            limb.element_pass([q, x], out, |e, [delta, y]| {
+                let mut f = e.matrices.tangent_mul(delta, y, self.nonlinear);
+                add_dynamic(e, d, y, &mut f);
+                f
+            });
+        }
+        self.lumped_mass_mul(frozen, d.d_m, x, out);
+    }
+
+    /// `out += scale · M_lumped x`: the hidden piston masses and the platform's mass and
+    /// inertia, the part of M outside the elements.
+    fn lumped_mass_mul(&self, frozen: &Frozen, scale: f64, x: &[f64], out: &mut [f64]) {
+        for limb in &frozen.limbs {
+            for &h in &limb.hidden_dofs {
+                out[h] += scale * limb.hidden_mass * x[h];
+            }
+        }
+        let p = self.layout.platform().start;
+        for k in 0..3 {
+            out[p + k] += scale * self.platform_mass * x[p + k];
+            let i = &frozen.platform_inertia[k];
+            out[p + 3 + k] += scale * (i[0] * x[p + 3] + i[1] * x[p + 4] + i[2] * x[p + 5]);
         }
     }
 
@@ -173,10 +224,11 @@ impl MechanismModel {
             .limbs
             .iter()
             .map(|l| {
-                l.elements
-                    .iter()
-                    .map(|e| e.matrices.axial_force(&e.map.local(q), self.nonlinear))
-                    .collect()
+                let mut forces = Vec::with_capacity(l.elements.len());
+                l.visit_locals(q, |e, d| {
+                    forces.push(e.matrices.axial_force(d, self.nonlinear))
+                });
+                forces
             })
             .collect()
     }
@@ -190,7 +242,7 @@ impl MechanismModel {
             let [x, y, z] = limb.frame;
             let local = |v: V3| [vec3::dot(x, v), vec3::dot(y, v), vec3::dot(z, v)];
             let alpha = local(vec3::scale(-1.0, motion.angular_acceleration));
-            for e in &limb.elements {
+            limb.element_pass([], out, |e, []| {
                 let mut w = [0.0; 12];
                 for (node, &s) in e.node_positions.iter().enumerate() {
                     let a = match e.part {
@@ -200,9 +252,8 @@ impl MechanismModel {
                     w[6 * node..6 * node + 3].copy_from_slice(&local(sub(g, a)));
                     w[6 * node + 3..6 * node + 6].copy_from_slice(&alpha);
                 }
-                let f = super::element::group_mul(&e.mass, &super::element::GROUPS, &w);
-                e.map.scatter_force(&f, out);
-            }
+                group_mul(&e.mass, &GROUPS, &w)
+            });
             let a = motion.piston_acceleration(limb.hidden_position);
             for (k, &d) in limb.hidden_dofs.iter().enumerate() {
                 out[d] += limb.hidden_mass * (g[k] - a[k]);
@@ -233,5 +284,14 @@ pub struct Frozen {
 impl Frozen {
     pub fn elements(&self) -> impl Iterator<Item = &limb::FrozenElement> {
         self.limbs.iter().flat_map(|l| l.elements.iter())
+    }
+}
+
+/// `f += (d_m M_e + d_k K_L) y` for one element.
+fn add_dynamic(e: &limb::FrozenElement, d: Dynamic, y: &Vec12, f: &mut Vec12) {
+    let m = group_mul(&e.mass, &GROUPS, y);
+    let k = group_mul(&e.matrices.k_l, &GROUPS, y);
+    for i in 0..12 {
+        f[i] += d.d_m * m[i] + d.d_k * k[i];
     }
 }

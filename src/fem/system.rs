@@ -4,7 +4,7 @@
 use super::damping::{self, DampingError};
 use super::model::{Frozen, MechanismModel, ModelError};
 use crate::solve::matrix::SymMatrix;
-use crate::solve::system::System;
+use crate::solve::system::{Dynamic, System};
 use crate::study::Case;
 
 /// Why a mechanism case cannot be set up.
@@ -93,6 +93,29 @@ impl System for MechanismSystem {
 
     fn tangent_mul(&self, q: &[f64], x: &[f64], out: &mut [f64]) {
         self.model.tangent_mul(&self.frozen, q, x, out);
+    }
+
+    fn restoring_force(
+        &self,
+        q: &[f64],
+        _: &SymMatrix,
+        d: Dynamic,
+        out: &mut [f64],
+        _: &mut [f64],
+    ) {
+        self.model.restoring_force(&self.frozen, q, d, out);
+    }
+
+    fn effective_mul(
+        &self,
+        q: &[f64],
+        x: &[f64],
+        _: &SymMatrix,
+        d: Dynamic,
+        out: &mut [f64],
+        _: &mut [f64],
+    ) {
+        self.model.effective_mul(&self.frozen, q, x, d, out);
     }
 
     fn load(&mut self, t: f64, out: &mut [f64]) {

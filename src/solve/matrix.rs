@@ -81,6 +81,13 @@ impl Pattern {
         rows.binary_search(&row).ok().map(|k| self.col_ptr[col] + k)
     }
 
+    /// Column j's entries below the diagonal: (rows, their value positions). The
+    /// diagonal is every column's first entry (rows sorted, i ≥ j, always present).
+    fn below_diagonal(&self, j: usize) -> (&[usize], std::ops::Range<usize>) {
+        let range = self.col_ptr[j] + 1..self.col_ptr[j + 1];
+        (&self.row_idx[range.clone()], range)
+    }
+
     pub fn symbolic(&self) -> SymbolicSparseColMatRef<'_, usize> {
         SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx)
     }
@@ -142,9 +149,9 @@ impl SymMatrix {
 
     /// `y = A x`.
     pub fn mul(&self, x: &[f64], y: &mut [f64]) {
-        y.fill(0.0);
         match self {
             SymMatrix::Dense(m) => {
+                y.fill(0.0);
                 for j in 0..m.ncols() {
                     let xj = x[j];
                     if xj != 0.0 {
@@ -156,14 +163,14 @@ impl SymMatrix {
             }
             SymMatrix::Sparse(s) => {
                 let p = &s.pattern;
+                y.fill(0.0);
                 for j in 0..p.n {
-                    let (xj, mut acc) = (x[j], 0.0);
-                    for k in p.col_ptr[j]..p.col_ptr[j + 1] {
-                        let (i, v) = (p.row_idx[k], s.values[k]);
+                    let xj = x[j];
+                    let mut acc = s.values[p.col_ptr[j]] * xj;
+                    let (rows, range) = p.below_diagonal(j);
+                    for (&i, &v) in rows.iter().zip(&s.values[range]) {
                         y[i] += v * xj;
-                        if i != j {
-                            acc += v * x[i];
-                        }
+                        acc += v * x[i];
                     }
                     y[j] += acc;
                 }
@@ -178,20 +185,19 @@ impl SymMatrix {
             other.mul(z, y2);
             return;
         };
+        let p = &s.pattern;
         y1.fill(0.0);
         y2.fill(0.0);
-        let p = &s.pattern;
         for j in 0..p.n {
-            let (xj, zj) = (x[j], z[j]);
-            let (mut acc1, mut acc2) = (0.0, 0.0);
-            for k in p.col_ptr[j]..p.col_ptr[j + 1] {
-                let (i, a, b) = (p.row_idx[k], s.values[k], o.values[k]);
+            let (xj, zj, d) = (x[j], z[j], p.col_ptr[j]);
+            let (mut acc1, mut acc2) = (s.values[d] * xj, o.values[d] * zj);
+            let (rows, range) = p.below_diagonal(j);
+            let values = s.values[range.clone()].iter().zip(&o.values[range]);
+            for (&i, (&a, &b)) in rows.iter().zip(values) {
                 y1[i] += a * xj;
                 y2[i] += b * zj;
-                if i != j {
-                    acc1 += a * x[i];
-                    acc2 += b * z[i];
-                }
+                acc1 += a * x[i];
+                acc2 += b * z[i];
             }
             y1[j] += acc1;
             y2[j] += acc2;

@@ -11,7 +11,7 @@ pub use super::constants::NewmarkConstants;
 use super::factor::{FactorKind, Factorisation, SymbolicCache};
 use super::matrix::{Pattern, SymMatrix};
 use super::stats::IntegrationStats;
-use super::system::System;
+use super::system::{Dynamic, System};
 use crate::study::params::{Initial, SimulationParams, Solver};
 
 /// What the integrator needs from a case's settings.
@@ -98,6 +98,8 @@ pub struct Workspace {
     pub(super) damping: SymMatrix,
     /// D = a0 M + a1 C, so that K* = K_T + D.
     pub(super) dynamic: SymMatrix,
+    /// D's coefficients, for systems that apply D element by element.
+    pub(super) coefficients: Dynamic,
     pub(super) tangent: SymMatrix,
     pub(super) effective: SymMatrix,
     pub(super) factor: Factorisation,
@@ -127,6 +129,7 @@ impl Workspace {
             linear: matrix(),
             damping: matrix(),
             dynamic: matrix(),
+            coefficients: Dynamic::default(),
             tangent: matrix(),
             effective: matrix(),
             factor,
@@ -276,6 +279,7 @@ fn assemble_unit<S: System>(system: &mut S, ws: &mut Workspace, t: f64, k: &Newm
     let (a_m, a_k) = system.rayleigh();
     ws.damping.assign_sum(a_m, &ws.mass, a_k, &ws.linear);
     ws.dynamic.assign_sum(k.a[0], &ws.mass, k.a[1], &ws.damping);
+    ws.coefficients = Dynamic::new(k.a[0], k.a[1], (a_m, a_k));
     refresh_effective(system, ws);
 }
 
@@ -437,10 +441,10 @@ fn newton<S: System>(
     let n = ws.state.q.len();
     let mut solves = 0u32;
     loop {
-        system.internal_force(&ws.next.q, &mut ws.force);
-        ws.dynamic.mul(&ws.next.q, &mut ws.work);
+        let d = ws.coefficients;
+        system.restoring_force(&ws.next.q, &ws.dynamic, d, &mut ws.force, &mut ws.work);
         for i in 0..n {
-            ws.residual[i] = ws.effective_load[i] - ws.work[i] - ws.force[i];
+            ws.residual[i] = ws.effective_load[i] - ws.force[i];
         }
         let r = norm(&ws.residual);
         if !r.is_finite() {

@@ -5,6 +5,23 @@
 
 use super::matrix::SymMatrix;
 
+/// The q-independent part of K* = K_T + D: D = a0 M + a1 C = d_m M + d_k K_L for the
+/// Rayleigh damping C = a_M M + a_K K_L (Step 3's a0, a1).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Dynamic {
+    pub d_m: f64,
+    pub d_k: f64,
+}
+
+impl Dynamic {
+    pub fn new(a0: f64, a1: f64, (a_m, a_k): (f64, f64)) -> Self {
+        Dynamic {
+            d_m: a0 + a1 * a_m,
+            d_k: a1 * a_k,
+        }
+    }
+}
+
 pub trait System {
     fn n_dof(&self) -> usize;
     /// Every structurally non-zero entry (i, j) of M, C and K_T (either triangle).
@@ -28,6 +45,41 @@ pub trait System {
     fn load(&mut self, t: f64, out: &mut [f64]);
     /// `out = K_T(q) x` without assembling K_T (tangent vectors, MODEL.md §9).
     fn tangent_mul(&self, q: &[f64], x: &[f64], out: &mut [f64]);
+    /// `out = f_int(q) + D q`, the q-dependent part of the Newton residual
+    /// r = Q* − D q − f_int(q). By default the assembled D (`dynamic`) times q; a system
+    /// may apply D = d_m M + d_k K_L in its own element pass instead (same values, one
+    /// pass). `work`: scratch of n.
+    fn restoring_force(
+        &self,
+        q: &[f64],
+        dynamic: &SymMatrix,
+        _d: Dynamic,
+        out: &mut [f64],
+        work: &mut [f64],
+    ) {
+        self.internal_force(q, out);
+        dynamic.mul(q, work);
+        for (o, w) in out.iter_mut().zip(work.iter()) {
+            *o += w;
+        }
+    }
+    /// `out = (K_T(q) + D) x`, the exact effective stiffness at q applied to x (tangent
+    /// refinement, MODEL.md §9); the default and the override as for `restoring_force`.
+    fn effective_mul(
+        &self,
+        q: &[f64],
+        x: &[f64],
+        dynamic: &SymMatrix,
+        _d: Dynamic,
+        out: &mut [f64],
+        work: &mut [f64],
+    ) {
+        self.tangent_mul(q, x, out);
+        dynamic.mul(x, work);
+        for (o, w) in out.iter_mut().zip(work.iter()) {
+            *o += w;
+        }
+    }
     /// The inner product of two tangent vectors (uq, uv), (wq, wv) for the Lyapunov
     /// renormalisation: by default the energy product uqᵀ K_L wq + uvᵀ M wv with the
     /// unit's matrices.

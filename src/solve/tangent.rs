@@ -218,10 +218,10 @@ impl Tangents {
         let target = REFINEMENT_TOLERANCE * norm(&self.rhs);
         let mut refinements = 0;
         while refinements < MAX_REFINEMENTS {
-            system.tangent_mul(&ws.next.q, &self.x, &mut self.work);
-            ws.dynamic.mul(&self.x, &mut self.work2);
+            let (q, d) = (&ws.next.q, ws.coefficients);
+            system.effective_mul(q, &self.x, &ws.dynamic, d, &mut self.work, &mut self.work2);
             for i in 0..n {
-                self.r[i] = self.rhs[i] - self.work[i] - self.work2[i];
+                self.r[i] = self.rhs[i] - self.work[i];
             }
             if norm(&self.r) <= target {
                 break;

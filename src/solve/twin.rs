@@ -248,10 +248,15 @@ impl Twin {
         let mut solves = 0;
         let mut previous = f64::INFINITY;
         loop {
-            system.internal_force(next, &mut self.work);
-            ws.dynamic.mul(next, &mut self.work2);
+            system.restoring_force(
+                next,
+                &ws.dynamic,
+                ws.coefficients,
+                &mut self.work,
+                &mut self.work2,
+            );
             for i in 0..n {
-                self.residual[i] = self.effective_load[i] - self.work[i] - self.work2[i];
+                self.residual[i] = self.effective_load[i] - self.work[i];
             }
             ws.factor.solve(&mut self.residual);
             solves += 1;

@@ -151,8 +151,8 @@ impl Recorder {
         for (limb, extremes) in frozen.limbs.iter().zip(&mut self.limbs) {
             // Euler load of the whole limb, pinned–pinned, with the weaker section.
             let p_cr = std::f64::consts::PI.powi(2) * ei / (limb.length * limb.length);
-            for e in &limb.elements {
-                let n = e.matrices.axial_force(&e.map.local(&s.q), nonlinear);
+            limb.visit_locals(&s.q, |e, d| {
+                let n = e.matrices.axial_force(d, nonlinear);
                 if n > extremes.max_tension_n {
                     (extremes.max_tension_n, extremes.max_tension_time_s) = (n, t);
                 }
@@ -165,7 +165,7 @@ impl Recorder {
                         extremes.min_buckling_margin_time_s,
                     ) = (p_cr / -n, t);
                 }
-            }
+            });
         }
     }
 }
