@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use faer::{Mat, Side};
+use kedsweep::fem::element::Coupling;
 use kedsweep::fem::limb::Part;
 use kedsweep::fem::modal;
 use kedsweep::fem::model::{Frozen, MechanismModel};
@@ -212,6 +213,70 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
             .map(|e| e.matrices.axial_force(&e.map.local(&q), nonlinear))
             .collect();
         assert_close("N", &axial, &axial_ref, 1e-12);
+    }
+}
+
+/// The per-unit assembly (interior elements by frame outer products, the others through
+/// A_e) against A_eᵀ K_e A_e for every element: M, K_L and K_T at a deflected state,
+/// equal to 1e−12 of the largest entry (the same products in another order).
+#[test]
+fn assembly_by_frame_products_matches_the_element_maps() {
+    let model = MechanismModel::new(&case("")).unwrap();
+    let frozen = model.freeze(&model.pose(0.55));
+    let n = model.n_dof();
+    let mut rng = SplitMix64::new(3);
+    let q: Vec<f64> = (0..n)
+        .map(|_| 2e-3 * (2.0 * rng.next_f64() - 1.0))
+        .collect();
+    let interior = frozen.elements().filter(|e| e.interior).count();
+    assert_eq!(
+        interior,
+        5 * 4,
+        "3 + 3 elements: four interior ones per limb"
+    );
+    let zeros = || Mat::<f64>::zeros(n, n);
+    let (mut m, mut k, mut kt) = (zeros(), zeros(), zeros());
+    model.mass(&frozen, &mut m);
+    model.linear_stiffness(&frozen, &mut k);
+    model.tangent(&frozen, &q, &mut kt);
+    let (mut m_ref, mut k_ref, mut kt_ref) = (zeros(), zeros(), zeros());
+    for e in frozen.elements() {
+        e.map.scatter_matrix(&e.mass, Coupling::Groups, &mut m_ref);
+        e.map
+            .scatter_matrix(&e.matrices.k_l, Coupling::Groups, &mut k_ref);
+        let t = e.matrices.tangent(&e.map.local(&q), true);
+        e.map.scatter_matrix(&t, Coupling::Tangent, &mut kt_ref);
+    }
+    // M outside the elements: the hidden pistons and the platform (MODEL.md §5).
+    for limb in &frozen.limbs {
+        for &d in &limb.hidden_dofs {
+            m_ref[(d, d)] += limb.hidden_mass;
+        }
+    }
+    let p = model.layout.platform().start;
+    for i in 0..3 {
+        m_ref[(p + i, p + i)] += model.platform_mass;
+        for j in 0..3 {
+            m_ref[(p + 3 + i, p + 3 + j)] += frozen.platform_inertia[i][j];
+        }
+    }
+    for (name, a, b) in [
+        ("M", &m, &m_ref),
+        ("K_L", &k, &k_ref),
+        ("K_T", &kt, &kt_ref),
+    ] {
+        let flat = |x: &Mat<f64>| -> Vec<f64> {
+            (0..n)
+                .flat_map(|j| (0..n).map(move |i| (i, j)))
+                .map(|(i, j)| x[(i, j)])
+                .collect()
+        };
+        assert_close(name, &flat(a), &flat(b), 1e-12);
+        for i in 0..n {
+            for j in 0..i {
+                assert_eq!(a[(i, j)], a[(j, i)], "{name} symmetric at ({i}, {j})");
+            }
+        }
     }
 }
 

@@ -265,6 +265,22 @@ impl ElementMatrices {
         out
     }
 
+    /// K_T(δ) split as (K_b + N G, (EA/L, b)) with b = s_ax + Gδ, so that
+    /// K_T = K_b + N G + (EA/L) b bᵀ; the first part is group-structured. Linear: (K_L, none).
+    pub fn tangent_parts(&self, delta: &Vec12, nonlinear: bool) -> (Mat12, Option<(f64, Vec12)>) {
+        if !nonlinear {
+            return (self.k_l, None);
+        }
+        let gd = group_mul(&self.g, &GROUPS[2..], delta);
+        let n = self.axial_force(delta, true);
+        let k = std::array::from_fn(|i| std::array::from_fn(|j| self.k_b[i][j] + n * self.g[i][j]));
+        let b = std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]);
+        (
+            k,
+            Some((self.element.axial_rigidity() / self.element.length, b)),
+        )
+    }
+
     /// K_T(δ) = K_b + (EA/L)(s_ax + Gδ)(s_ax + Gδ)ᵀ + N G (nonlinear) or K_L (linear).
     pub fn tangent(&self, delta: &Vec12, nonlinear: bool) -> Mat12 {
         let ea_l = self.element.axial_rigidity() / self.element.length;

@@ -4,6 +4,7 @@
 
 use super::dofs::{DofLayout, NodeDofs};
 use super::element::{BeamElement, Coupling, ElementMatrices, Mat12, Section, Vec12};
+use super::interior::{self, FrameProducts};
 use super::pass::{self, LocalNode};
 use crate::mechanism::kinematics::LimbMotion;
 pub use crate::solve::matrix::Accumulate;
@@ -119,6 +120,34 @@ pub struct FrozenElement {
     pub matrices: ElementMatrices,
     pub mass: Mat12,
     pub map: ElementMap,
+    /// Both nodes free: `A` is the limb frame on each 3-vector ([`interior`]).
+    pub interior: bool,
+}
+
+impl FrozenElement {
+    /// `sink += A_eᵀ (k + scale · b bᵀ) A_e` for a group-structured `k` (M_e, K_L,
+    /// K_b + N G) and the tangent's rank-one part, if any: an interior element by frame
+    /// outer products, the others through their map.
+    pub fn scatter_matrix<A: Accumulate + ?Sized>(
+        &self,
+        products: &FrameProducts,
+        k: &Mat12,
+        rank_one: Option<(f64, &Vec12)>,
+        sink: &mut A,
+    ) {
+        if self.interior {
+            interior::scatter(products, k, rank_one, &self.map.cols[..12], sink);
+            return;
+        }
+        match rank_one {
+            None => self.map.scatter_matrix(k, Coupling::Groups, sink),
+            Some((scale, b)) => {
+                let full =
+                    std::array::from_fn(|i| std::array::from_fn(|j| k[i][j] + scale * b[i] * b[j]));
+                self.map.scatter_matrix(&full, Coupling::Tangent, sink);
+            }
+        }
+    }
 }
 
 /// A limb frozen at a time unit's start.
@@ -129,6 +158,8 @@ pub struct FrozenLimb {
     pub elements: Vec<FrozenElement>,
     /// Node by node, the limb-local DOFs from the system vector (the per-step passes).
     pub nodes: Vec<LocalNode>,
+    /// The frame's products for the interior elements' assembly.
+    pub products: FrameProducts,
     /// The hidden piston's lumped mass ρ A_p h_i, kg, at node n_c.
     pub hidden_mass: f64,
     /// Its three translational system DOFs.
@@ -323,6 +354,9 @@ pub fn freeze(
                 matrices: ElementMatrices::new(element),
                 mass: element.mass(),
                 map: element_map(&maps[k], &maps[k + 1], &frame),
+                interior: [k, k + 1]
+                    .iter()
+                    .all(|&node| layout.limbs[limb].nodes[node] == NodeDofs::Free),
             }
         })
         .collect();
@@ -332,6 +366,7 @@ pub fn freeze(
         frame,
         elements,
         nodes,
+        products: FrameProducts::new(&frame),
         hidden_mass: m.density * sections.piston.area * hidden,
         hidden_dofs: [start, start + 1, start + 2],
         hidden_position: l_c,

@@ -7,6 +7,7 @@
 pub mod damping;
 pub mod dofs;
 pub mod element;
+pub mod interior;
 pub mod limb;
 pub mod modal;
 pub mod model;

@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use super::dofs::DofLayout;
-use super::element::{Coupling, GROUPS, Section, Vec12, group_mul};
+use super::element::{GROUPS, Section, Vec12, group_mul};
 use super::limb::{self, Accumulate, FrozenLimb, LimbSections, Part};
 use crate::mechanism::geometry::{Geometry, LIMBS};
 use crate::mechanism::kinematics::{self, Pose};
@@ -112,7 +112,7 @@ impl MechanismModel {
     pub fn mass<A: Accumulate + ?Sized>(&self, frozen: &Frozen, sink: &mut A) {
         for limb in &frozen.limbs {
             for e in &limb.elements {
-                e.map.scatter_matrix(&e.mass, Coupling::Groups, sink);
+                e.scatter_matrix(&limb.products, &e.mass, None, sink);
             }
             for &d in &limb.hidden_dofs {
                 sink.add(d, d, limb.hidden_mass);
@@ -129,22 +129,21 @@ impl MechanismModel {
 
     /// `sink += K_L`.
     pub fn linear_stiffness<A: Accumulate + ?Sized>(&self, frozen: &Frozen, sink: &mut A) {
-        for e in frozen.elements() {
-            e.map
-                .scatter_matrix(&e.matrices.k_l, Coupling::Groups, sink);
+        for limb in &frozen.limbs {
+            for e in &limb.elements {
+                e.scatter_matrix(&limb.products, &e.matrices.k_l, None, sink);
+            }
         }
     }
 
     /// `sink += K_T(q)` (K_L when the case is linear).
     pub fn tangent<A: Accumulate + ?Sized>(&self, frozen: &Frozen, q: &[f64], sink: &mut A) {
-        for e in frozen.elements() {
-            let k = e.matrices.tangent(&e.map.local(q), self.nonlinear);
-            let coupling = if self.nonlinear {
-                Coupling::Tangent
-            } else {
-                Coupling::Groups
-            };
-            e.map.scatter_matrix(&k, coupling, sink);
+        for limb in &frozen.limbs {
+            limb.visit_locals(q, |e, d| {
+                let (k, rank_one) = e.matrices.tangent_parts(d, self.nonlinear);
+                let rank_one = rank_one.as_ref().map(|(s, b)| (*s, b));
+                e.scatter_matrix(&limb.products, &k, rank_one, sink);
+            });
         }
     }
 
