@@ -10,8 +10,10 @@ use kedsweep::fem::limb::Part;
 use kedsweep::fem::modal;
 use kedsweep::fem::model::{Frozen, MechanismModel};
 use kedsweep::fem::statics;
+use kedsweep::fem::system::MechanismSystem;
 use kedsweep::rng::SplitMix64;
-use kedsweep::solve::system::Dynamic;
+use kedsweep::solve::matrix::SymMatrix;
+use kedsweep::solve::system::{Dynamic, System};
 use kedsweep::study::{Case, LoadOptions, Study};
 use kedsweep::vec3::{self, V3};
 
@@ -213,6 +215,40 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
             .map(|e| e.matrices.axial_force(&e.map.local(&q), nonlinear))
             .collect();
         assert_close("N", &axial, &axial_ref, 1e-12);
+    }
+}
+
+/// K*_exact through the system's cache (H = K_b + d_k K_L + d_m M_e per unit, N and b per
+/// state) against the model's plain product, as the cache is reused (same q, other x),
+/// refreshed (new q) and invalidated (new time unit): equal to 1e−12 of the largest
+/// component (the same terms grouped differently).
+#[test]
+fn cached_effective_stiffness_product_matches_the_plain_one() {
+    for nonlinear in [true, false] {
+        let c = case(&format!("[simulation]\nnonlinear = {nonlinear}\n"));
+        let mut system = MechanismSystem::new(&c).unwrap();
+        let n = system.n_dof();
+        let mut rng = SplitMix64::new(21);
+        let mut random = |scale: f64| -> Vec<f64> {
+            (0..n)
+                .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
+                .collect()
+        };
+        let d = Dynamic::new(4e8, 2e4, (0.8, 2e-5));
+        let unused = SymMatrix::Dense(Mat::zeros(0, 0));
+        let (mut cached, mut plain, mut work) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (q1, q2) = (random(2e-3), random(2e-3));
+        for (unit, q) in [(0.2, &q1), (0.2, &q1), (0.2, &q2), (0.9, &q2)] {
+            if system.frozen.time != unit {
+                system.begin_unit(unit);
+            }
+            let x = random(1.0);
+            system.effective_mul(q, &x, &unused, d, &mut cached, &mut work);
+            system
+                .model
+                .effective_mul(&system.frozen, q, &x, d, &mut plain);
+            assert_close("cached (K_T + D) x", &cached, &plain, 1e-12);
+        }
     }
 }
 

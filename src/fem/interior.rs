@@ -94,10 +94,7 @@ pub fn scatter<A: Accumulate + ?Sized>(
         for j in 0..=i {
             let v = global[i][j];
             if v != 0.0 {
-                sink.add(cols[i], cols[j], v);
-                if i != j {
-                    sink.add(cols[j], cols[i], v);
-                }
+                sink.add_symmetric(cols[i], cols[j], v);
             }
         }
     }

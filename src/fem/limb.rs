@@ -101,10 +101,7 @@ impl ElementMap {
             for b in a..n {
                 let v: f64 = self.column(a).iter().map(|&(r, w)| w * ka[b][r]).sum();
                 if v != 0.0 {
-                    sink.add(self.cols[a], self.cols[b], v);
-                    if a != b {
-                        sink.add(self.cols[b], self.cols[a], v);
-                    }
+                    sink.add_symmetric(self.cols[a], self.cols[b], v);
                 }
             }
         }
@@ -311,6 +308,31 @@ pub fn freeze(
     motion: &LimbMotion,
     sections: &LimbSections,
 ) -> FrozenLimb {
+    let mut frozen = FrozenLimb {
+        frame: motion.frame,
+        elements: Vec::new(),
+        nodes: Vec::new(),
+        products: FrameProducts::new(&motion.frame),
+        hidden_mass: 0.0,
+        hidden_dofs: [0; 3],
+        hidden_position: 0.0,
+        length: 0.0,
+        joint_offset: [0.0; 3],
+    };
+    refreeze(&mut frozen, layout, limb, motion, sections);
+    frozen
+}
+
+/// Re-freezes `frozen` (limb `limb`, frozen before) at `motion`, in place: frames and
+/// maps anew, element matrices only where the element's length changed (the cylinder's
+/// never does), no allocation after the first time.
+pub fn refreeze(
+    frozen: &mut FrozenLimb,
+    layout: &DofLayout,
+    limb: usize,
+    motion: &LimbMotion,
+    sections: &LimbSections,
+) {
     let (n_c, n_p) = (layout.cylinder_elements, layout.piston_elements);
     let l_c = sections.cylinder_length;
     let exposed = motion.length - l_c;
@@ -322,55 +344,59 @@ pub fn freeze(
         }
     };
     let frame = motion.frame;
+    let kinds = &layout.limbs[limb].nodes;
     let maps: Vec<NodeMap> = (0..=n_c + n_p)
         .map(|k| node_map(layout, limb, k, &frame, motion.joint_offset))
         .collect();
-    let nodes = maps
-        .iter()
-        .enumerate()
-        .map(|(k, nm)| match layout.limbs[limb].nodes[k] {
+    frozen.nodes.clear();
+    frozen
+        .nodes
+        .extend(maps.iter().zip(kinds).map(|(nm, kind)| match kind {
             NodeDofs::Free => LocalNode::Free { start: nm.cols[0] },
             _ => LocalNode::joint(&nm.cols[..nm.n], &nm.r, &frame),
-        })
-        .collect();
+        }));
     let m = &sections.material;
-    let elements = (0..n_c + n_p)
-        .map(|k| {
-            let (part, section) = if k < n_c {
-                (Part::Cylinder, sections.cylinder)
-            } else {
-                (Part::Piston, sections.piston)
-            };
-            let element = BeamElement {
-                length: position(k + 1) - position(k),
-                youngs_modulus: m.youngs_modulus,
-                shear_modulus: m.shear_modulus,
-                density: m.density,
-                section,
-            };
-            FrozenElement {
+    frozen.elements.truncate(n_c + n_p);
+    for k in 0..n_c + n_p {
+        let (part, section) = if k < n_c {
+            (Part::Cylinder, sections.cylinder)
+        } else {
+            (Part::Piston, sections.piston)
+        };
+        let element = BeamElement {
+            length: position(k + 1) - position(k),
+            youngs_modulus: m.youngs_modulus,
+            shear_modulus: m.shear_modulus,
+            density: m.density,
+            section,
+        };
+        let node_positions = [position(k), position(k + 1)];
+        let map = element_map(&maps[k], &maps[k + 1], &frame);
+        match frozen.elements.get_mut(k) {
+            Some(e) => {
+                if e.matrices.element != element {
+                    e.matrices = ElementMatrices::new(element);
+                    e.mass = element.mass();
+                }
+                (e.part, e.node_positions, e.map) = (part, node_positions, map);
+            }
+            None => frozen.elements.push(FrozenElement {
                 part,
-                node_positions: [position(k), position(k + 1)],
+                node_positions,
                 matrices: ElementMatrices::new(element),
                 mass: element.mass(),
-                map: element_map(&maps[k], &maps[k + 1], &frame),
-                interior: [k, k + 1]
-                    .iter()
-                    .all(|&node| layout.limbs[limb].nodes[node] == NodeDofs::Free),
-            }
-        })
-        .collect();
+                map,
+                interior: kinds[k] == NodeDofs::Free && kinds[k + 1] == NodeDofs::Free,
+            }),
+        }
+    }
     let hidden = sections.piston_length - exposed;
     let start = layout.limbs[limb].node_start[n_c];
-    FrozenLimb {
-        frame,
-        elements,
-        nodes,
-        products: FrameProducts::new(&frame),
-        hidden_mass: m.density * sections.piston.area * hidden,
-        hidden_dofs: [start, start + 1, start + 2],
-        hidden_position: l_c,
-        length: motion.length,
-        joint_offset: motion.joint_offset,
-    }
+    frozen.frame = frame;
+    frozen.products = FrameProducts::new(&frame);
+    frozen.hidden_mass = m.density * sections.piston.area * hidden;
+    frozen.hidden_dofs = [start, start + 1, start + 2];
+    frozen.hidden_position = l_c;
+    frozen.length = motion.length;
+    frozen.joint_offset = motion.joint_offset;
 }

@@ -6,6 +6,7 @@
 
 pub mod damping;
 pub mod dofs;
+pub mod effective;
 pub mod element;
 pub mod interior;
 pub mod limb;

@@ -93,19 +93,31 @@ impl MechanismModel {
     pub fn freeze(&self, pose: &Pose) -> Frozen {
         let limbs =
             std::array::from_fn(|i| limb::freeze(&self.layout, i, &pose.limbs[i], &self.sections));
+        Frozen {
+            time: pose.time,
+            limbs,
+            platform_inertia: self.platform_inertia(pose),
+        }
+    }
+
+    /// I_A = R I_B Rᵀ at `pose`.
+    fn platform_inertia(&self, pose: &Pose) -> M3 {
         let r = &pose.platform.rotation;
         let rotated = vec3::mat_mul(
             &vec3::mat_mul(r, &self.platform_inertia_body),
             &vec3::transpose(r),
         );
         // Exactly symmetric, as I_A is (the products round the two triangles apart).
-        let inertia =
-            std::array::from_fn(|i| std::array::from_fn(|j| 0.5 * (rotated[i][j] + rotated[j][i])));
-        Frozen {
-            time: pose.time,
-            limbs,
-            platform_inertia: inertia,
+        std::array::from_fn(|i| std::array::from_fn(|j| 0.5 * (rotated[i][j] + rotated[j][i])))
+    }
+
+    /// Re-freezes `frozen` at `pose` in place (the same result as [`Self::freeze`]).
+    pub fn refreeze(&self, frozen: &mut Frozen, pose: &Pose) {
+        for (i, limb) in frozen.limbs.iter_mut().enumerate() {
+            limb::refreeze(limb, &self.layout, i, &pose.limbs[i], &self.sections);
         }
+        frozen.time = pose.time;
+        frozen.platform_inertia = self.platform_inertia(pose);
     }
 
     /// `sink += M` (limb elements, hidden piston masses, platform).
@@ -203,7 +215,7 @@ impl MechanismModel {
 
     /// `out += scale · M_lumped x`: the hidden piston masses and the platform's mass and
     /// inertia, the part of M outside the elements.
-    fn lumped_mass_mul(&self, frozen: &Frozen, scale: f64, x: &[f64], out: &mut [f64]) {
+    pub(super) fn lumped_mass_mul(&self, frozen: &Frozen, scale: f64, x: &[f64], out: &mut [f64]) {
         for limb in &frozen.limbs {
             for &h in &limb.hidden_dofs {
                 out[h] += scale * limb.hidden_mass * x[h];

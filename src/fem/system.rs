@@ -1,7 +1,11 @@
 //! The 4-UPS-UPU mechanism as a [`System`] for the integrator: the model, the
-//! configuration of the current time unit, and its Rayleigh coefficients.
+//! configuration of the current time unit, its Rayleigh coefficients, and K*_exact cached
+//! at the last state the tangent refinement applied it at.
+
+use std::cell::RefCell;
 
 use super::damping::{self, DampingError};
+use super::effective::EffectiveCache;
 use super::model::{Frozen, MechanismModel, ModelError};
 use crate::solve::matrix::SymMatrix;
 use crate::solve::system::{Dynamic, System};
@@ -19,6 +23,8 @@ pub enum SetupError {
 pub struct MechanismSystem {
     pub model: MechanismModel,
     pub frozen: Frozen,
+    /// K*_exact at the last state it was applied at (the tangent refinement's products).
+    effective: RefCell<EffectiveCache>,
     /// a_M (1/s) and a_K (s) of C = a_M M + a_K K_L.
     pub a_m: f64,
     pub a_k: f64,
@@ -32,6 +38,7 @@ impl MechanismSystem {
         Ok(MechanismSystem {
             model,
             frozen,
+            effective: RefCell::default(),
             a_m,
             a_k,
         })
@@ -68,7 +75,9 @@ impl System for MechanismSystem {
     }
 
     fn begin_unit(&mut self, t: f64) {
-        self.frozen = self.model.freeze(&self.model.pose(t));
+        let pose = self.model.pose(t);
+        self.model.refreeze(&mut self.frozen, &pose);
+        self.effective.get_mut().invalidate();
     }
 
     fn mass(&self, sink: &mut SymMatrix) {
@@ -115,7 +124,8 @@ impl System for MechanismSystem {
         out: &mut [f64],
         _: &mut [f64],
     ) {
-        self.model.effective_mul(&self.frozen, q, x, d, out);
+        let mut cache = self.effective.borrow_mut();
+        cache.mul(&self.model, &self.frozen, q, x, d, out);
     }
 
     fn load(&mut self, t: f64, out: &mut [f64]) {

@@ -11,6 +11,14 @@ use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 /// (j, i); lower-triangle storage keeps the one with i ≥ j.
 pub trait Accumulate {
     fn add(&mut self, row: usize, col: usize, value: f64);
+    /// Adds `value` at (row, col) and, off the diagonal, at (col, row): what a symmetric
+    /// assembler adds; lower-triangle storage then looks up one position, not two.
+    fn add_symmetric(&mut self, row: usize, col: usize, value: f64) {
+        self.add(row, col, value);
+        if row != col {
+            self.add(col, row, value);
+        }
+    }
 }
 
 impl Accumulate for Mat<f64> {
@@ -112,6 +120,10 @@ impl SparseSymmetric {
 }
 
 impl Accumulate for SparseSymmetric {
+    fn add_symmetric(&mut self, row: usize, col: usize, value: f64) {
+        self.add(row.max(col), row.min(col), value);
+    }
+
     fn add(&mut self, row: usize, col: usize, value: f64) {
         if row < col {
             return; // the mirror (col, row) carries it
@@ -277,6 +289,13 @@ impl Accumulate for SymMatrix {
         match self {
             SymMatrix::Dense(m) => m.add(row, col, value),
             SymMatrix::Sparse(s) => s.add(row, col, value),
+        }
+    }
+
+    fn add_symmetric(&mut self, row: usize, col: usize, value: f64) {
+        match self {
+            SymMatrix::Dense(m) => m.add_symmetric(row, col, value),
+            SymMatrix::Sparse(s) => s.add_symmetric(row, col, value),
         }
     }
 }
