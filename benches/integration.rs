@@ -1,9 +1,9 @@
 //! Integration cost (docs/PERFORMANCE.md): µs per Newmark step of the baseline case
 //! (eq21, steel, d = 20 mm, 36.64 kg, dt = 1e−4 s, 1 s simulated), linear and nonlinear,
-//! sparse and dense; the factorisation and solve of K* at 180 DOF; and the cost per step
-//! as the mesh grows (3+3, 6+6, 12+12 elements per limb). One core (`--threads` does not
-//! apply: a case runs on one thread). Quick smoke run: `cargo bench --bench integration
-//! -- factor`.
+//! sparse and dense; the tangent λ₁'s cost against the plain run; the factorisation and
+//! solve of K* at 180 DOF and the per-step kernels; and the cost per step as the mesh
+//! grows (3+3, 6+6, 12+12 elements per limb). One core (`--threads` does not apply: a
+//! case runs on one thread). Quick smoke run: `cargo bench --bench integration -- factor`.
 
 use std::path::Path;
 use std::sync::Arc;
