@@ -252,6 +252,35 @@ fn cached_effective_stiffness_product_matches_the_plain_one() {
     }
 }
 
+/// A unit frozen in place over an earlier one (the integrator's path) is the unit frozen
+/// afresh: M, K_L and f_int bitwise equal (the same arithmetic; the element matrices kept
+/// where the length did not change are the ones a fresh freeze computes).
+#[test]
+fn refreeze_in_place_equals_a_fresh_freeze() {
+    let model = MechanismModel::new(&case("")).unwrap();
+    let n = model.n_dof();
+    let q: Vec<f64> = (0..n).map(|i| 1e-4 * (i as f64).cos()).collect();
+    let fresh = model.freeze(&model.pose(0.85));
+    let mut reused = model.freeze(&model.pose(0.1));
+    model.refreeze(&mut reused, &model.pose(0.85));
+    let zeros = || Mat::<f64>::zeros(n, n);
+    for frozen in [&fresh, &reused] {
+        assert_eq!(frozen.time, 0.85);
+    }
+    let (mut a, mut b) = (zeros(), zeros());
+    model.mass(&fresh, &mut a);
+    model.mass(&reused, &mut b);
+    assert!(a == b, "M differs after refreeze");
+    let (mut a, mut b) = (zeros(), zeros());
+    model.linear_stiffness(&fresh, &mut a);
+    model.linear_stiffness(&reused, &mut b);
+    assert!(a == b, "K_L differs after refreeze");
+    let (mut f, mut g) = (vec![0.0; n], vec![0.0; n]);
+    model.internal_force(&fresh, &q, &mut f);
+    model.internal_force(&reused, &q, &mut g);
+    assert_eq!(f, g);
+}
+
 /// The per-unit assembly (interior elements by frame outer products, the others through
 /// A_e) against A_eᵀ K_e A_e for every element: M, K_L and K_T at a deflected state,
 /// equal to 1e−12 of the largest entry (the same products in another order).
