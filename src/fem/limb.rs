@@ -265,14 +265,12 @@ fn node_map(layout: &DofLayout, limb: usize, node: usize, frame: &[V3; 3], offse
 }
 
 /// The element map A = Λ [R_k; R_k+1] of the element between nodes k and k + 1.
-fn element_map(first: &NodeMap, second: &NodeMap, frame: &[V3; 3]) -> ElementMap {
-    let mut map = ElementMap {
-        cols: [0; MAX_ELEMENT_COLS],
-        n: 0,
-        a: [[0.0; MAX_ELEMENT_COLS]; 12],
-        entries: [[(0, 0.0); MAX_COLUMN_ENTRIES]; MAX_ELEMENT_COLS],
-        counts: [0; MAX_ELEMENT_COLS],
-    };
+/// (Filled in place: the map is 3.5 kB, and a unit re-freezes every element's.)
+fn fill_element_map(map: &mut ElementMap, first: &NodeMap, second: &NodeMap, frame: &[V3; 3]) {
+    map.n = 0;
+    for row in map.a.iter_mut() {
+        row.fill(0.0);
+    }
     for (node, nm) in [first, second].into_iter().enumerate() {
         for c in 0..nm.n {
             let col = map.n;
@@ -288,7 +286,18 @@ fn element_map(first: &NodeMap, second: &NodeMap, frame: &[V3; 3]) -> ElementMap
         }
     }
     map.index_columns();
-    map
+}
+
+impl ElementMap {
+    fn empty() -> Self {
+        ElementMap {
+            cols: [0; MAX_ELEMENT_COLS],
+            n: 0,
+            a: [[0.0; MAX_ELEMENT_COLS]; 12],
+            entries: [[(0, 0.0); MAX_COLUMN_ENTRIES]; MAX_ELEMENT_COLS],
+            counts: [0; MAX_ELEMENT_COLS],
+        }
+    }
 }
 
 /// The limb's section and material for its two parts.
@@ -371,24 +380,23 @@ pub fn refreeze(
             section,
         };
         let node_positions = [position(k), position(k + 1)];
-        let map = element_map(&maps[k], &maps[k + 1], &frame);
-        match frozen.elements.get_mut(k) {
-            Some(e) => {
-                if e.matrices.element != element {
-                    e.matrices = ElementMatrices::new(element);
-                    e.mass = element.mass();
-                }
-                (e.part, e.node_positions, e.map) = (part, node_positions, map);
-            }
-            None => frozen.elements.push(FrozenElement {
+        if frozen.elements.len() == k {
+            frozen.elements.push(FrozenElement {
                 part,
                 node_positions,
                 matrices: ElementMatrices::new(element),
                 mass: element.mass(),
-                map,
+                map: ElementMap::empty(),
                 interior: kinds[k] == NodeDofs::Free && kinds[k + 1] == NodeDofs::Free,
-            }),
+            });
         }
+        let e = &mut frozen.elements[k];
+        if e.matrices.element != element {
+            e.matrices = ElementMatrices::new(element);
+            e.mass = element.mass();
+        }
+        (e.part, e.node_positions) = (part, node_positions);
+        fill_element_map(&mut e.map, &maps[k], &maps[k + 1], &frame);
     }
     let hidden = sections.piston_length - exposed;
     let start = layout.limbs[limb].node_start[n_c];

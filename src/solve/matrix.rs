@@ -36,6 +36,8 @@ pub struct Pattern {
     /// Position of (row, col) in the values, `row·n + col`, for n ≤ [`DIRECT_INDEX_MAX`]
     /// (assembly adds thousands of entries per time unit; a lookup table beats a search).
     direct: Option<Vec<u32>>,
+    /// `row_idx` as u32, for the products (a sixth less memory traffic per entry).
+    rows_u32: Vec<u32>,
 }
 
 /// The largest n with a direct position table (n² entries of 4 bytes: 16 MiB).
@@ -67,11 +69,16 @@ impl Pattern {
             }
             table
         });
+        let rows_u32 = row_idx
+            .iter()
+            .map(|&r| u32::try_from(r).expect("fewer than 2³² DOFs"))
+            .collect();
         Pattern {
             n,
             col_ptr,
             row_idx,
             direct,
+            rows_u32,
         }
     }
 
@@ -91,9 +98,9 @@ impl Pattern {
 
     /// Column j's entries below the diagonal: (rows, their value positions). The
     /// diagonal is every column's first entry (rows sorted, i ≥ j, always present).
-    fn below_diagonal(&self, j: usize) -> (&[usize], std::ops::Range<usize>) {
+    fn below_diagonal(&self, j: usize) -> (&[u32], std::ops::Range<usize>) {
         let range = self.col_ptr[j] + 1..self.col_ptr[j + 1];
-        (&self.row_idx[range.clone()], range)
+        (&self.rows_u32[range.clone()], range)
     }
 
     pub fn symbolic(&self) -> SymbolicSparseColMatRef<'_, usize> {
@@ -181,6 +188,7 @@ impl SymMatrix {
                     let mut acc = s.values[p.col_ptr[j]] * xj;
                     let (rows, range) = p.below_diagonal(j);
                     for (&i, &v) in rows.iter().zip(&s.values[range]) {
+                        let i = i as usize;
                         y[i] += v * xj;
                         acc += v * x[i];
                     }
@@ -206,6 +214,7 @@ impl SymMatrix {
             let (rows, range) = p.below_diagonal(j);
             let values = s.values[range.clone()].iter().zip(&o.values[range]);
             for (&i, (&a, &b)) in rows.iter().zip(values) {
+                let i = i as usize;
                 y1[i] += a * xj;
                 y2[i] += b * zj;
                 acc1 += a * x[i];
