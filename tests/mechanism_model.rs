@@ -81,6 +81,13 @@ fn each_limb_carries_rho_a_times_cylinder_plus_piston_length() {
     }
 }
 
+/// n values uniform in (−scale, scale).
+fn uniform(rng: &mut SplitMix64, n: usize, scale: f64) -> Vec<f64> {
+    (0..n)
+        .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
+        .collect()
+}
+
 fn total_energy(model: &MechanismModel, frozen: &Frozen, q: &[f64]) -> f64 {
     frozen
         .elements()
@@ -100,9 +107,7 @@ fn system_internal_force_and_tangent_match_finite_differences() {
         let frozen = model.freeze(&model.pose(0.4));
         let n = model.n_dof();
         let mut rng = SplitMix64::new(5);
-        let q: Vec<f64> = (0..n)
-            .map(|_| 2e-3 * (2.0 * rng.next_f64() - 1.0))
-            .collect();
+        let q = uniform(&mut rng, n, 2e-3);
         let mut f = vec![0.0; n];
         model.internal_force(&frozen, &q, &mut f);
         let kt = statics::dense_tangent(&model, &frozen, &q);
@@ -168,11 +173,7 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
         let frozen = model.freeze(&model.pose(0.7));
         let n = model.n_dof();
         let mut rng = SplitMix64::new(9);
-        let mut random = |scale: f64| -> Vec<f64> {
-            (0..n)
-                .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
-                .collect()
-        };
+        let mut random = |scale: f64| uniform(&mut rng, n, scale);
         let (q, x) = (random(2e-3), random(1.0));
         // References element by element through A_e.
         let (mut f_ref, mut kx_ref) = (vec![0.0; n], vec![0.0; n]);
@@ -229,11 +230,7 @@ fn cached_effective_stiffness_product_matches_the_plain_one() {
         let mut system = MechanismSystem::new(&c).unwrap();
         let n = system.n_dof();
         let mut rng = SplitMix64::new(21);
-        let mut random = |scale: f64| -> Vec<f64> {
-            (0..n)
-                .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
-                .collect()
-        };
+        let mut random = |scale: f64| uniform(&mut rng, n, scale);
         let d = Dynamic::new(4e8, 2e4, (0.8, 2e-5));
         let unused = SymMatrix::Dense(Mat::zeros(0, 0));
         let (mut cached, mut plain, mut work) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -290,9 +287,7 @@ fn assembly_by_frame_products_matches_the_element_maps() {
     let frozen = model.freeze(&model.pose(0.55));
     let n = model.n_dof();
     let mut rng = SplitMix64::new(3);
-    let q: Vec<f64> = (0..n)
-        .map(|_| 2e-3 * (2.0 * rng.next_f64() - 1.0))
-        .collect();
+    let q = uniform(&mut rng, n, 2e-3);
     let interior = frozen.elements().filter(|e| e.interior).count();
     assert_eq!(
         interior,
