@@ -354,19 +354,23 @@ pub fn refreeze(
     };
     let frame = motion.frame;
     let kinds = &layout.limbs[limb].nodes;
-    let maps: Vec<NodeMap> = (0..=n_c + n_p)
-        .map(|k| node_map(layout, limb, k, &frame, motion.joint_offset))
-        .collect();
-    frozen.nodes.clear();
-    frozen
-        .nodes
-        .extend(maps.iter().zip(kinds).map(|(nm, kind)| match kind {
+    // Node maps one at a time: element k needs nodes k and k + 1 (no list of them).
+    let map_of = |k: usize| {
+        let nm = node_map(layout, limb, k, &frame, motion.joint_offset);
+        let local = match kinds[k] {
             NodeDofs::Free => LocalNode::Free { start: nm.cols[0] },
             _ => LocalNode::joint(&nm.cols[..nm.n], &nm.r, &frame),
-        }));
+        };
+        (nm, local)
+    };
+    frozen.nodes.clear();
+    let (mut first, local) = map_of(0);
+    frozen.nodes.push(local);
     let m = &sections.material;
     frozen.elements.truncate(n_c + n_p);
     for k in 0..n_c + n_p {
+        let (second, local) = map_of(k + 1);
+        frozen.nodes.push(local);
         let (part, section) = if k < n_c {
             (Part::Cylinder, sections.cylinder)
         } else {
@@ -396,7 +400,8 @@ pub fn refreeze(
             e.mass = element.mass();
         }
         (e.part, e.node_positions) = (part, node_positions);
-        fill_element_map(&mut e.map, &maps[k], &maps[k + 1], &frame);
+        fill_element_map(&mut e.map, &first, &second, &frame);
+        first = second;
     }
     let hidden = sections.piston_length - exposed;
     let start = layout.limbs[limb].node_start[n_c];
