@@ -283,20 +283,12 @@ impl ElementMatrices {
 
     /// K_T(δ) = K_b + (EA/L)(s_ax + Gδ)(s_ax + Gδ)ᵀ + N G (nonlinear) or K_L (linear).
     pub fn tangent(&self, delta: &Vec12, nonlinear: bool) -> Mat12 {
-        let ea_l = self.element.axial_rigidity() / self.element.length;
-        let mut k = self.k_b;
-        let (b, n) = if nonlinear {
-            let gd = mat_vec(&self.g, delta);
-            (
-                std::array::from_fn::<f64, 12, _>(|i| AXIAL_SELECTOR[i] + gd[i]),
-                self.axial_force(delta, true),
-            )
-        } else {
-            (AXIAL_SELECTOR, 0.0)
-        };
-        for i in 0..12 {
-            for j in 0..12 {
-                k[i][j] += ea_l * b[i] * b[j] + n * self.g[i][j];
+        let (mut k, rank_one) = self.tangent_parts(delta, nonlinear);
+        if let Some((ea_l, b)) = rank_one {
+            for i in 0..12 {
+                for j in 0..12 {
+                    k[i][j] += ea_l * b[i] * b[j];
+                }
             }
         }
         k
