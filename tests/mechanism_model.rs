@@ -162,7 +162,7 @@ fn assert_close(name: &str, a: &[f64], b: &[f64], tol: f64) {
 }
 
 /// The per-step element passes (each node gathered once in the limb frame; D applied
-/// element by element, fused with f_int or K_T) against the element maps A_e and the
+/// element by element, fused with f_int) against the element maps A_e and the
 /// assembled M and K_L. The same terms summed in another order: equal to 1e−12 of the
 /// largest component (the sums have ≲ 100 terms of mixed sign, so round-off ≈ 1e−14).
 #[test]
@@ -201,14 +201,12 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
                 })
                 .collect()
         };
-        let (dq, dx) = (apply_d(&q), apply_d(&x));
+        let dq = apply_d(&q);
         let restoring_ref: Vec<f64> = (0..n).map(|i| f_ref[i] + dq[i]).collect();
-        let effective_ref: Vec<f64> = (0..n).map(|i| kx_ref[i] + dx[i]).collect();
-        let (mut r, mut e) = (vec![0.0; n], vec![0.0; n]);
+        let mut r = vec![0.0; n];
         model.restoring_force(&frozen, &q, d, &mut r);
-        model.effective_mul(&frozen, &q, &x, d, &mut e);
         assert_close("f_int + D q", &r, &restoring_ref, 1e-12);
-        assert_close("(K_T + D) x", &e, &effective_ref, 1e-12);
+
         // Axial forces from the node gathers against A_e.
         let axial: Vec<f64> = model.axial_forces(&frozen, &q).concat();
         let axial_ref: Vec<f64> = frozen
@@ -219,12 +217,37 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
     }
 }
 
+/// (K_T(q) + D) x element by element through A_e, with D = d_m M + d_k K_L assembled dense.
+fn effective_reference(
+    model: &MechanismModel,
+    frozen: &Frozen,
+    q: &[f64],
+    x: &[f64],
+    d: Dynamic,
+) -> Vec<f64> {
+    let n = model.n_dof();
+    let mut out = vec![0.0; n];
+    for e in frozen.elements() {
+        let y = e
+            .matrices
+            .tangent_mul(&e.map.local(q), &e.map.local(x), model.nonlinear);
+        e.map.scatter_force(&y, &mut out);
+    }
+    let (m, k) = dense(model, frozen);
+    for i in 0..n {
+        out[i] += (0..n)
+            .map(|j| (d.d_m * m[(i, j)] + d.d_k * k[(i, j)]) * x[j])
+            .sum::<f64>();
+    }
+    out
+}
+
 /// K*_exact through the system's cache (H = K_b + d_k K_L + d_m M_e per unit, N and b per
-/// state) against the model's plain product, as the cache is reused (same q, other x),
-/// refreshed (new q) and invalidated (new time unit): equal to 1e−12 of the largest
-/// component (the same terms grouped differently).
+/// state) against A_eᵀ K_T,e A_e x plus the assembled D x, as the cache is reused (same q,
+/// other x), refreshed (new q) and invalidated (new time unit): equal to 1e−12 of the
+/// largest component (the same terms grouped differently).
 #[test]
-fn cached_effective_stiffness_product_matches_the_plain_one() {
+fn cached_effective_stiffness_product_matches_the_element_maps() {
     for nonlinear in [true, false] {
         let c = case(&format!("[simulation]\nnonlinear = {nonlinear}\n"));
         let mut system = MechanismSystem::new(&c).unwrap();
@@ -233,7 +256,7 @@ fn cached_effective_stiffness_product_matches_the_plain_one() {
         let mut random = |scale: f64| uniform(&mut rng, n, scale);
         let d = Dynamic::new(4e8, 2e4, (0.8, 2e-5));
         let unused = SymMatrix::Dense(Mat::zeros(0, 0));
-        let (mut cached, mut plain, mut work) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut cached, mut work) = (vec![0.0; n], vec![0.0; n]);
         let (q1, q2) = (random(2e-3), random(2e-3));
         for (unit, q) in [(0.2, &q1), (0.2, &q1), (0.2, &q2), (0.9, &q2)] {
             if system.frozen.time != unit {
@@ -241,10 +264,8 @@ fn cached_effective_stiffness_product_matches_the_plain_one() {
             }
             let x = random(1.0);
             system.effective_mul(q, &x, &unused, d, &mut cached, &mut work);
-            system
-                .model
-                .effective_mul(&system.frozen, q, &x, d, &mut plain);
-            assert_close("cached (K_T + D) x", &cached, &plain, 1e-12);
+            let reference = effective_reference(&system.model, &system.frozen, q, &x, d);
+            assert_close("cached (K_T + D) x", &cached, &reference, 1e-12);
         }
     }
 }

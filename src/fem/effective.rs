@@ -53,16 +53,15 @@ impl EffectiveCache {
             self.unit = Some((frozen.time, d));
             self.q.clear();
         }
-        if self.q != q {
+        // Linear: N = 0 and b = s_ax at every state, as set above.
+        if model.nonlinear && self.q != q {
             let mut k = 0;
             for limb in &frozen.limbs {
                 limb.visit_locals(q, |e, delta| {
                     let entry = &mut self.elements[k];
-                    if model.nonlinear {
-                        let gd = group_mul(&e.matrices.g, &GROUPS[2..], delta);
-                        entry.n = e.matrices.axial_force(delta, true);
-                        entry.b = std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]);
-                    }
+                    let gd = group_mul(&e.matrices.g, &GROUPS[2..], delta);
+                    entry.n = e.matrices.axial_force(delta, true);
+                    entry.b = std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]);
                     k += 1;
                 });
             }

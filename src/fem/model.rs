@@ -193,26 +193,6 @@ impl MechanismModel {
         self.lumped_mass_mul(frozen, d.d_m, q, out);
     }
 
-    /// `out = (K_T(q) + D) x` = K*_exact x (MODEL.md §9), in one element pass.
-    pub fn effective_mul(
-        &self,
-        frozen: &Frozen,
-        q: &[f64],
-        x: &[f64],
-        d: Dynamic,
-        out: &mut [f64],
-    ) {
-        out.fill(0.0);
-        for limb in &frozen.limbs {
-            limb.element_pass([q, x], out, |e, [delta, y]| {
-                let mut f = e.matrices.tangent_mul(delta, y, self.nonlinear);
-                add_dynamic(e, d, y, &mut f);
-                f
-            });
-        }
-        self.lumped_mass_mul(frozen, d.d_m, x, out);
-    }
-
     /// `out += scale · M_lumped x`: the hidden piston masses and the platform's mass and
     /// inertia, the part of M outside the elements.
     pub(super) fn lumped_mass_mul(&self, frozen: &Frozen, scale: f64, x: &[f64], out: &mut [f64]) {
