@@ -100,6 +100,8 @@ pub struct Workspace {
     pub(super) dynamic: SymMatrix,
     /// D's coefficients, for systems that apply D element by element.
     pub(super) coefficients: Dynamic,
+    /// The Rayleigh coefficients (a_M, a_K) of C, for the linear step.
+    pub(super) rayleigh: (f64, f64),
     pub(super) tangent: SymMatrix,
     pub(super) effective: SymMatrix,
     pub(super) factor: Factorisation,
@@ -130,6 +132,7 @@ impl Workspace {
             damping: matrix(),
             dynamic: matrix(),
             coefficients: Dynamic::default(),
+            rayleigh: (0.0, 0.0),
             tangent: matrix(),
             effective: matrix(),
             factor,
@@ -280,6 +283,7 @@ fn assemble_unit<S: System>(system: &mut S, ws: &mut Workspace, t: f64, k: &Newm
     ws.damping.assign_sum(a_m, &ws.mass, a_k, &ws.linear);
     ws.dynamic.assign_sum(k.a[0], &ws.mass, k.a[1], &ws.damping);
     ws.coefficients = Dynamic::new(k.a[0], k.a[1], (a_m, a_k));
+    ws.rayleigh = (a_m, a_k);
     refresh_effective(system, ws);
 }
 
@@ -364,36 +368,13 @@ fn run<S: System, O: Observer<S>>(
             stats.time_units += 1;
         }
         system.load(t_next, &mut ws.load);
-        // Q* = Q + M(a0 q + a2 q̇ + a3 q̈) + C(a1 q + a4 q̇ + a5 q̈) (Step 5).
-        let (q, v, acc) = (&ws.state.q, &ws.state.v, &ws.state.a);
-        k.step5(q, v, acc, &mut ws.work, &mut ws.work2);
-        ws.mass.mul_two(
-            &ws.work,
-            &ws.damping,
-            &ws.work2,
-            &mut ws.residual,
-            &mut ws.force,
-        );
-        for i in 0..n {
-            ws.effective_load[i] = ws.load[i] + ws.residual[i] + ws.force[i];
-        }
-        // The floor of the residual test: ‖Q‖, ‖a0 M q‖ (taken as the inertia part of
-        // Q*, M(a0 q + a2 q̇ + a3 q̈), which is a0 M q to O(dt)) and 1 N.
-        let floor = norm(&ws.load).max(norm(&ws.residual)).max(1.0);
         let solves = if nonlinear {
-            // Predictor q + dt q̇ + ½dt² q̈.
-            let h = settings.dt;
-            for i in 0..n {
-                ws.next.q[i] = q[i] + h * v[i] + 0.5 * h * h * acc[i];
-            }
-            match newton(system, ws, floor, stats, t_next) {
+            match nonlinear_step(system, ws, &k, settings.dt, stats, t_next) {
                 Ok(solves) => solves,
                 Err(outcome) => return outcome,
             }
         } else {
-            // K* q' = Q* (Step 6).
-            ws.next.q.copy_from_slice(&ws.effective_load);
-            ws.factor.solve(&mut ws.next.q);
+            linear_step(ws, &k);
             if !ws.next.q.iter().all(|x| x.is_finite()) {
                 return Outcome::Diverged {
                     time: t_next,
@@ -417,6 +398,64 @@ fn run<S: System, O: Observer<S>>(
         observer.step(step + 1, t_next, &ws.state, system);
     }
     Outcome::Completed
+}
+
+/// Steps 5–6 of a nonlinear step: Q* = Q + M(a0 q + a2 q̇ + a3 q̈) + C(a1 q + a4 q̇ + a5 q̈),
+/// then modified Newton from the predictor q + dt q̇ + ½dt² q̈; returns the solves taken.
+fn nonlinear_step<S: System>(
+    system: &S,
+    ws: &mut Workspace,
+    k: &NewmarkConstants,
+    h: f64,
+    stats: &mut IntegrationStats,
+    t: f64,
+) -> Result<u32, Outcome> {
+    let n = ws.state.q.len();
+    let (q, v, acc) = (&ws.state.q, &ws.state.v, &ws.state.a);
+    k.step5(q, v, acc, &mut ws.work, &mut ws.work2);
+    ws.mass.mul_two(
+        &ws.work,
+        &ws.damping,
+        &ws.work2,
+        &mut ws.residual,
+        &mut ws.force,
+    );
+    for i in 0..n {
+        ws.effective_load[i] = ws.load[i] + ws.residual[i] + ws.force[i];
+    }
+    // The floor of the residual test: ‖Q‖, ‖a0 M q‖ (taken as the inertia part of
+    // Q*, M(a0 q + a2 q̇ + a3 q̈), which is a0 M q to O(dt)) and 1 N.
+    let floor = norm(&ws.load).max(norm(&ws.residual)).max(1.0);
+    for i in 0..n {
+        ws.next.q[i] = q[i] + h * v[i] + 0.5 * h * h * acc[i];
+    }
+    newton(system, ws, floor, stats, t)
+}
+
+/// Steps 5–6 of a linear step, K* q' = Q*, with one product instead of Q*'s two: with
+/// C = a_M M + a_K K_L and K* = d_m M + (1 + d_k) K_L (K_T = K_L),
+/// Q* = Q + M u + C w = Q + M (u + (a_M − s d_m) w) + s K* w for s = a_K / (1 + d_k), so
+/// q' = K*⁻¹ (Q + M u') + s w — the same equation, the K* w term solved exactly.
+/// (u = a0 q + a2 q̇ + a3 q̈, w = a1 q + a4 q̇ + a5 q̈.)
+fn linear_step(ws: &mut Workspace, k: &NewmarkConstants) {
+    let n = ws.state.q.len();
+    let (a_m, a_k) = ws.rayleigh;
+    let d = ws.coefficients;
+    let s = a_k / (1.0 + d.d_k);
+    let c = a_m - s * d.d_m;
+    let (q, v, acc) = (&ws.state.q, &ws.state.v, &ws.state.a);
+    k.step5(q, v, acc, &mut ws.work, &mut ws.work2);
+    for i in 0..n {
+        ws.work[i] += c * ws.work2[i];
+    }
+    ws.mass.mul(&ws.work, &mut ws.residual);
+    for i in 0..n {
+        ws.next.q[i] = ws.load[i] + ws.residual[i];
+    }
+    ws.factor.solve(&mut ws.next.q);
+    for i in 0..n {
+        ws.next.q[i] += s * ws.work2[i];
+    }
 }
 
 /// Step 7 on the converged step: q̇', q̈' of `ws.next` from `ws.state` and q'.
