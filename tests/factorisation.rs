@@ -1,5 +1,6 @@
-//! The sparse factorisation against the dense faer reference, on random SPD block-arrow
-//! matrices and on the real effective stiffness: ‖Ax − b‖ ≤ 1e−12 ‖b‖ n.
+//! The sparse factorisation (our row-run LLᵀ, faer's fallbacks) against the dense faer
+//! reference, on random SPD block-arrow and random sparse matrices and on the real effective
+//! stiffness: ‖Ax − b‖ ≤ 1e−12 ‖b‖ n, solutions within 1e−12 of the largest component.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -8,6 +9,7 @@ use kedsweep::fem::system::MechanismSystem;
 use kedsweep::rng::SplitMix64;
 use kedsweep::solve::factor::{FactorKind, Factorisation, SymbolicCache};
 use kedsweep::solve::matrix::{Accumulate, Pattern, SymMatrix};
+use kedsweep::solve::row_cholesky::RowCholesky;
 use kedsweep::solve::system::System;
 use kedsweep::study::{LoadOptions, Study};
 
@@ -169,4 +171,122 @@ fn an_indefinite_matrix_falls_back_to_ldlt_and_is_counted_as_such() {
     let kind = f.factorize(&a).unwrap();
     assert_ne!(kind, FactorKind::Llt);
     check_residual(&a, &mut f, &mut rng);
+}
+
+/// The pattern and K* = K_T + a0 M of the baseline at t = 0.5 s.
+fn real_effective() -> (Arc<Pattern>, SymMatrix) {
+    let study = Study::from_text(
+        Path::new("t.toml"),
+        "name = \"t\"\n".into(),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let mut system = MechanismSystem::new(&study.cases[0]).unwrap();
+    system.begin_unit(0.5);
+    let pattern = Arc::new(Pattern::from_entries(system.n_dof(), system.structure()));
+    let (mut m, mut k) = (
+        SymMatrix::zeros_like_pattern(&pattern, false),
+        SymMatrix::zeros_like_pattern(&pattern, false),
+    );
+    system.mass(&mut m);
+    system.tangent(&vec![1e-4; system.n_dof()], &mut k);
+    let mut effective = k.clone();
+    effective.assign_sum(1.0, &k, 4e8, &m);
+    (pattern, effective)
+}
+
+#[test]
+fn the_row_cholesky_order_adds_no_fill_on_block_arrow_patterns() {
+    // The chain order (each chain from its far end, the coupling DOFs last) must keep L's
+    // pattern equal to A's lower triangle, no larger than faer's AMD, and each row of L in
+    // about one run of consecutive columns (what makes its loops unit-stride).
+    let mut rng = SplitMix64::new(5);
+    let cache = SymbolicCache::default();
+    let (arrow, _) = block_arrow(&mut rng, 35);
+    let (real, _) = real_effective();
+    for pattern in [arrow, real] {
+        let symbolic = cache.get(&pattern);
+        let rows = &symbolic.rows;
+        assert_eq!(rows.nnz(), pattern.nnz(), "no fill (n = {})", pattern.n);
+        assert!(rows.nnz() <= symbolic.faer.len_val());
+        assert!(
+            rows.runs() <= pattern.n * 6 / 5,
+            "{} runs for {} rows",
+            rows.runs(),
+            pattern.n
+        );
+    }
+}
+
+#[test]
+fn the_row_cholesky_solves_random_sparse_spd_matrices_like_dense() {
+    // Patterns without chains (random, 8 % dense) go through the same code in the order
+    // with the least fill; one- and multi-column solves agree bit for bit.
+    let mut rng = SplitMix64::new(11);
+    for n in [1, 7, 60] {
+        let mut entries = Vec::new();
+        for i in 0..n {
+            for j in 0..i {
+                if rng.next_f64() < 0.08 {
+                    entries.push((i, j, 2.0 * rng.next_f64() - 1.0));
+                }
+            }
+        }
+        let mut row_sum = vec![0.0; n];
+        for &(i, j, v) in &entries {
+            row_sum[i] += f64::abs(v);
+            row_sum[j] += f64::abs(v);
+        }
+        for (i, s) in row_sum.iter().enumerate() {
+            entries.push((i, i, s + 0.5));
+        }
+        let pattern = Arc::new(Pattern::from_entries(
+            n,
+            entries.iter().map(|&(i, j, _)| (i, j)),
+        ));
+        let sparse = fill(&pattern, &entries, false);
+        let dense = fill(&pattern, &entries, true);
+        let mut fs = Factorisation::sparse(SymbolicCache::default().get(&pattern));
+        let mut fd = Factorisation::dense(n);
+        assert_eq!(fs.factorize(&sparse), Ok(FactorKind::Llt));
+        assert_eq!(fd.factorize(&dense), Ok(FactorKind::Llt));
+        check_residual(&sparse, &mut fs, &mut rng);
+        let b: Vec<f64> = (0..2 * n).map(|i| (i as f64).cos()).collect();
+        let mut columns = faer::Mat::<f64>::from_fn(n, 2, |i, j| b[j * n + i]);
+        fs.solve_mat(columns.as_mut());
+        for j in 0..2 {
+            let (mut xs, mut xd) = (
+                b[j * n..(j + 1) * n].to_vec(),
+                b[j * n..(j + 1) * n].to_vec(),
+            );
+            fs.solve(&mut xs);
+            fd.solve(&mut xd);
+            let scale = xd.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            for i in 0..n {
+                assert!(
+                    (xs[i] - xd[i]).abs() <= 1e-12 * scale,
+                    "n {n}: {} vs {}",
+                    xs[i],
+                    xd[i]
+                );
+                assert_eq!(xs[i].to_bits(), columns[(i, j)].to_bits());
+            }
+        }
+    }
+}
+
+#[test]
+fn the_row_cholesky_refuses_an_indefinite_matrix_at_its_first_bad_pivot() {
+    // Its LLᵀ must not succeed where none exists (the fallback test above relies on it).
+    let (pattern, mut a) = real_effective();
+    let symbolic = SymbolicCache::default().get(&pattern);
+    let mut l = RowCholesky::new(&symbolic.rows);
+    let SymMatrix::Sparse(m) = &mut a else {
+        unreachable!()
+    };
+    assert!(l.factorize(&symbolic.rows, &m.values).is_ok());
+    let first_diagonal = pattern.col_ptr[7];
+    m.values[first_diagonal] = -m.values[first_diagonal];
+    let err = l.factorize(&symbolic.rows, &m.values).unwrap_err();
+    assert!(err.pivot <= 0.0, "{err:?}");
 }

@@ -1,8 +1,9 @@
 //! The factorisation of the effective stiffness K*, cached for a whole time unit: sparse
 //! Cholesky on the model's fixed structure (the symbolic analysis shared by every case
 //! and thread with the same structure; the numeric factors rebuilt in place, without
-//! allocating, in a per-worker buffer) or the dense reference. If K* is not positive
-//! definite, LDLᵀ is tried, and then dense LU, each counted.
+//! allocating, in a per-worker buffer) or the dense reference. The sparse LLᵀ is our
+//! row-run factorisation ([`super::row_cholesky`]); if it finds K* not positive
+//! definite, faer's sparse LLᵀ and LDLᵀ are tried, and then dense LU, each counted.
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -16,28 +17,48 @@ use faer::sparse::linalg::cholesky::{
 use faer::{Conj, Mat, MatMut, Par, Side};
 
 use super::matrix::{Pattern, SymMatrix};
+use super::row_cholesky::{RowCholesky, RowStructure};
+
+/// The symbolic analyses of one structure: faer's (AMD; its LLᵀ/LDLᵀ are the fallbacks)
+/// and the row-run structure of the LLᵀ the sparse path uses.
+#[derive(Debug)]
+pub struct SparseSymbolic {
+    pub faer: SymbolicCholesky<usize>,
+    pub rows: RowStructure,
+}
+
+impl SparseSymbolic {
+    pub fn new(pattern: &Pattern) -> Self {
+        let faer = factorize_symbolic_cholesky(
+            pattern.symbolic(),
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            CholeskySymbolicParams::default(),
+        )
+        .expect("a symbolic Cholesky of a valid structure");
+        // faer's AMD order joins the candidates (`fwd[new] = old`).
+        let amd: Vec<Vec<u32>> = faer
+            .perm()
+            .map(|p| p.arrays().0.iter().map(|&i| i as u32).collect())
+            .into_iter()
+            .collect();
+        let rows = RowStructure::new(pattern, &amd);
+        SparseSymbolic { faer, rows }
+    }
+}
 
 /// Symbolic factorisations by structure, shared read-only across cases and threads.
 #[derive(Debug, Default)]
 pub struct SymbolicCache {
-    entries: Mutex<HashMap<Arc<Pattern>, Arc<SymbolicCholesky<usize>>>>,
+    entries: Mutex<HashMap<Arc<Pattern>, Arc<SparseSymbolic>>>,
 }
 
 impl SymbolicCache {
-    pub fn get(&self, pattern: &Arc<Pattern>) -> Arc<SymbolicCholesky<usize>> {
+    pub fn get(&self, pattern: &Arc<Pattern>) -> Arc<SparseSymbolic> {
         let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
         entries
             .entry(pattern.clone())
-            .or_insert_with(|| {
-                let symbolic = factorize_symbolic_cholesky(
-                    pattern.symbolic(),
-                    Side::Lower,
-                    SymmetricOrdering::Amd,
-                    CholeskySymbolicParams::default(),
-                )
-                .expect("a symbolic Cholesky of a valid structure");
-                Arc::new(symbolic)
-            })
+            .or_insert_with(|| Arc::new(SparseSymbolic::new(pattern)))
             .clone()
     }
 
@@ -66,7 +87,13 @@ pub struct SingularError;
 
 enum Numeric {
     Sparse {
-        symbolic: Arc<SymbolicCholesky<usize>>,
+        symbolic: Arc<SparseSymbolic>,
+        /// Our LLᵀ, used while `rows_hold` says it holds the current K*.
+        rows: RowCholesky,
+        rows_hold: bool,
+        /// One right-hand side of a multi-column solve.
+        column: Vec<f64>,
+        /// faer's factor values (the fallbacks).
         values: Vec<f64>,
         buffer: MemBuffer,
     },
@@ -94,17 +121,22 @@ pub struct Factorisation {
 pub const MAX_RHS: usize = 16;
 
 impl Factorisation {
-    pub fn sparse(symbolic: Arc<SymbolicCholesky<usize>>) -> Self {
-        let n = symbolic.nrows();
+    pub fn sparse(symbolic: Arc<SparseSymbolic>) -> Self {
+        let f = &symbolic.faer;
+        let n = f.nrows();
         let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
-            symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(MAX_RHS, Par::Seq),
+            f.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+            f.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
+            f.solve_in_place_scratch::<f64>(MAX_RHS, Par::Seq),
         ]);
-        let values = vec![0.0; symbolic.len_val()];
+        let values = vec![0.0; f.len_val()];
+        let rows = RowCholesky::new(&symbolic.rows);
         Factorisation {
             numeric: Numeric::Sparse {
                 symbolic,
+                rows,
+                rows_hold: false,
+                column: vec![0.0; n],
                 values,
                 buffer: MemBuffer::new(req),
             },
@@ -130,21 +162,32 @@ impl Factorisation {
             (
                 Numeric::Sparse {
                     symbolic,
+                    rows,
+                    rows_hold,
                     values,
                     buffer,
+                    ..
                 },
                 SymMatrix::Sparse(m),
             ) => {
+                *rows_hold = rows.factorize(&symbolic.rows, &m.values).is_ok();
+                let symbolic = &symbolic.faer;
                 let stack = MemStack::new(buffer);
-                let llt = symbolic.factorize_numeric_llt(
-                    values,
-                    m.as_ref(),
-                    Side::Lower,
-                    Default::default(),
-                    Par::Seq,
-                    stack,
-                    Default::default(),
-                );
+                let llt = if *rows_hold {
+                    Ok(())
+                } else {
+                    symbolic
+                        .factorize_numeric_llt(
+                            values,
+                            m.as_ref(),
+                            Side::Lower,
+                            Default::default(),
+                            Par::Seq,
+                            stack,
+                            Default::default(),
+                        )
+                        .map(|_| ())
+                };
                 if llt.is_ok() {
                     FactorKind::Llt
                 } else {
@@ -203,9 +246,26 @@ impl Factorisation {
         match &mut self.numeric {
             Numeric::Sparse {
                 symbolic,
+                rows,
+                rows_hold,
+                column,
                 values,
                 buffer,
             } => {
+                if *rows_hold {
+                    let mut rhs = rhs;
+                    for j in 0..rhs.ncols() {
+                        for (b, x) in column.iter_mut().zip(rhs.as_mut().col_mut(j).iter()) {
+                            *b = *x;
+                        }
+                        rows.solve(&symbolic.rows, column);
+                        for (x, b) in rhs.as_mut().col_mut(j).iter_mut().zip(column.iter()) {
+                            *x = *b;
+                        }
+                    }
+                    return;
+                }
+                let symbolic = &symbolic.faer;
                 let stack = MemStack::new(buffer);
                 match self.kind {
                     FactorKind::Ldlt => LdltRef::new(symbolic, values).solve_in_place_with_conj(
@@ -233,6 +293,16 @@ impl Factorisation {
 
     /// Solves K* x = b in place.
     pub fn solve(&mut self, rhs: &mut [f64]) {
+        if let Numeric::Sparse {
+            symbolic,
+            rows,
+            rows_hold: true,
+            ..
+        } = &mut self.numeric
+        {
+            rows.solve(&symbolic.rows, rhs);
+            return;
+        }
         let n = rhs.len();
         self.solve_mat(MatMut::from_column_major_slice_mut(rhs, n, 1));
     }

@@ -5,6 +5,7 @@ pub mod constants;
 pub mod factor;
 pub mod matrix;
 pub mod newmark;
+pub mod row_cholesky;
 pub mod stats;
 pub mod system;
 pub mod tangent;

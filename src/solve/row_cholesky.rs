@@ -1,0 +1,468 @@
+//! The sparse path's LLᵀ of K*, compiled once per structure: an elimination order that
+//! runs every chain (a limb) towards the densely coupled DOFs (the platform) and leaves
+//! those last — no fill on a block-arrow pattern — then L stored by rows, each row's
+//! off-diagonal entries in contiguous runs of columns, and a plan of the factorisation's
+//! dot products as contiguous segments. The numeric factorisation and the two triangular
+//! sweeps are then unit-stride loops without index searches (faer's general simplicial
+//! code gathers through an index per entry). faer keeps the fallbacks (LDLᵀ, LU).
+
+use super::matrix::Pattern;
+
+/// A run of consecutive columns `col..col + len` of one row of L, stored from `pos`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Run {
+    col: u32,
+    pos: u32,
+    len: u32,
+}
+
+/// A contiguous part of a factorisation dot product: `len` entries from positions `a`
+/// (row i) and `b` (row j) of L.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Segment {
+    a: u32,
+    b: u32,
+    len: u32,
+}
+
+/// The structure of L for one pattern and the plan that fills it.
+#[derive(Debug)]
+pub struct RowStructure {
+    n: usize,
+    /// `order[new] = old`: the elimination order.
+    order: Vec<u32>,
+    /// Row i of L occupies positions `row_ptr[i]..row_ptr[i + 1]`, its diagonal last.
+    row_ptr: Vec<u32>,
+    /// Column of every position.
+    cols: Vec<u32>,
+    /// Row i's off-diagonal runs: `runs[run_ptr[i]..run_ptr[i + 1]]`.
+    run_ptr: Vec<u32>,
+    runs: Vec<Run>,
+    /// Position in L of every stored entry of the pattern (lower triangle, its order).
+    a_to_l: Vec<u32>,
+    /// Off-diagonal position p's dot product: `segments[seg_ptr[p]..seg_ptr[p + 1]]`.
+    seg_ptr: Vec<u32>,
+    segments: Vec<Segment>,
+    /// The rows by level of the row dependency graph (a row after every row it reads),
+    /// the order of the factorisation and the forward sweep (the backward sweep runs it
+    /// in reverse). Rows of one level are independent, and the chains (limbs) of a level
+    /// come one after another, so the processor overlaps them instead of waiting on one
+    /// chain's latency.
+    schedule: Vec<u32>,
+}
+
+/// Per row (or column) of L, its strictly off-diagonal columns (rows), ascending.
+type RowPatterns = Vec<Vec<u32>>;
+
+/// The symbolic factorisation (strict lower column patterns of L) in a given order.
+fn column_patterns(pattern: &Pattern, position: &[u32]) -> Vec<Vec<u32>> {
+    let n = pattern.n;
+    let mut lower: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for col in 0..n {
+        for &row in &pattern.row_idx[pattern.col_ptr[col] + 1..pattern.col_ptr[col + 1]] {
+            let (a, b) = (position[row], position[col]);
+            lower[a.min(b) as usize].push(a.max(b));
+        }
+    }
+    let mut children: Vec<Vec<u32>> = vec![Vec::new(); n];
+    let mut mark = vec![u32::MAX; n];
+    let mut patterns: Vec<Vec<u32>> = Vec::with_capacity(n);
+    for j in 0..n {
+        let mut rows = Vec::new();
+        let mut add = |i: u32, rows: &mut Vec<u32>| {
+            if i as usize != j && mark[i as usize] != j as u32 {
+                mark[i as usize] = j as u32;
+                rows.push(i);
+            }
+        };
+        for &i in &lower[j] {
+            add(i, &mut rows);
+        }
+        for &c in &children[j] {
+            for &i in &patterns[c as usize] {
+                add(i, &mut rows);
+            }
+        }
+        rows.sort_unstable();
+        if let Some(&parent) = rows.first() {
+            children[parent as usize].push(j as u32);
+        }
+        patterns.push(rows);
+    }
+    patterns
+}
+
+/// Symmetric adjacency of the pattern, without the diagonal.
+fn adjacency(pattern: &Pattern) -> Vec<Vec<u32>> {
+    let mut adj: Vec<Vec<u32>> = vec![Vec::new(); pattern.n];
+    for col in 0..pattern.n {
+        for &row in &pattern.row_idx[pattern.col_ptr[col] + 1..pattern.col_ptr[col + 1]] {
+            adj[row].push(col as u32);
+            adj[col].push(row as u32);
+        }
+    }
+    adj
+}
+
+/// The order that eliminates the `dense` DOFs last and every other DOF by decreasing
+/// graph distance from them, one connected component (of the rest) after another: along
+/// a chain hanging from the dense DOFs, eliminating the far end first adds no fill.
+/// Components that do not touch a dense DOF keep their natural order.
+fn chain_order(adj: &[Vec<u32>], dense: &[bool]) -> Vec<u32> {
+    let n = adj.len();
+    let mut distance = vec![u32::MAX; n];
+    let mut queue = std::collections::VecDeque::new();
+    for v in 0..n {
+        if dense[v] {
+            for &w in &adj[v] {
+                if !dense[w as usize] && distance[w as usize] == u32::MAX {
+                    distance[w as usize] = 1;
+                    queue.push_back(w);
+                }
+            }
+        }
+    }
+    while let Some(v) = queue.pop_front() {
+        for &w in &adj[v as usize] {
+            if !dense[w as usize] && distance[w as usize] == u32::MAX {
+                distance[w as usize] = distance[v as usize] + 1;
+                queue.push_back(w);
+            }
+        }
+    }
+    let mut component = vec![u32::MAX; n];
+    let mut next = 0;
+    for start in 0..n {
+        if dense[start] || component[start] != u32::MAX {
+            continue;
+        }
+        component[start] = next;
+        let mut stack = vec![start as u32];
+        while let Some(v) = stack.pop() {
+            for &w in &adj[v as usize] {
+                if !dense[w as usize] && component[w as usize] == u32::MAX {
+                    component[w as usize] = next;
+                    stack.push(w);
+                }
+            }
+        }
+        next += 1;
+    }
+    let far_first = |v: u32| match distance[v as usize] {
+        u32::MAX => 0,
+        d => u32::MAX - d,
+    };
+    let mut order: Vec<u32> = (0..n as u32).filter(|&v| !dense[v as usize]).collect();
+    order.sort_by_key(|&v| (component[v as usize], far_first(v), v));
+    order.extend((0..n as u32).filter(|&v| dense[v as usize]));
+    order
+}
+
+/// The candidate orders: no dense DOFs (natural order) and, for each of the highest
+/// distinct degrees covering at most a quarter of the DOFs, those DOFs as the dense set.
+fn candidate_orders(adj: &[Vec<u32>]) -> Vec<Vec<u32>> {
+    let n = adj.len();
+    let mut candidates = vec![(0..n as u32).collect::<Vec<u32>>()];
+    let mut degrees: Vec<usize> = adj.iter().map(Vec::len).collect();
+    degrees.sort_unstable_by(|a, b| b.cmp(a));
+    degrees.dedup();
+    for &threshold in degrees.iter().take(6) {
+        let dense: Vec<bool> = adj.iter().map(|a| a.len() >= threshold).collect();
+        if dense.iter().filter(|&&d| d).count() * 4 > n {
+            break;
+        }
+        candidates.push(chain_order(adj, &dense));
+    }
+    candidates
+}
+
+impl RowStructure {
+    /// The structure for `pattern`, in the candidate order with the fewest entries of L
+    /// (then the fewest runs); `extra` orders (e.g. faer's AMD, `order[new] = old`) join
+    /// the candidates.
+    pub fn new(pattern: &Pattern, extra: &[Vec<u32>]) -> Self {
+        let adj = adjacency(pattern);
+        // ((entries of L, runs), order, L's row patterns) of the best order so far.
+        let mut best: Option<((usize, usize), Vec<u32>, RowPatterns)> = None;
+        for order in candidate_orders(&adj)
+            .into_iter()
+            .chain(extra.iter().cloned())
+        {
+            let position = inverse(&order);
+            let columns = column_patterns(pattern, &position);
+            let rows = rows_of(&columns);
+            let entries: usize = rows.iter().map(Vec::len).sum();
+            let runs: usize = rows.iter().map(|r| runs_of(r).count()).sum();
+            if best.as_ref().is_none_or(|b| (entries, runs) < b.0) {
+                best = Some(((entries, runs), order, rows));
+            }
+        }
+        let (_, order, rows) = best.expect("at least the natural order");
+        Self::from_rows(pattern, order, rows)
+    }
+
+    fn from_rows(pattern: &Pattern, order: Vec<u32>, rows: Vec<Vec<u32>>) -> Self {
+        let n = pattern.n;
+        let (mut row_ptr, mut cols) = (vec![0u32], Vec::new());
+        let (mut run_ptr, mut runs) = (vec![0u32], Vec::new());
+        for (i, row) in rows.iter().enumerate() {
+            let start = cols.len() as u32;
+            for (first, len, offset) in runs_of(row) {
+                runs.push(Run {
+                    col: first,
+                    pos: start + offset,
+                    len,
+                });
+            }
+            run_ptr.push(runs.len() as u32);
+            cols.extend_from_slice(row);
+            cols.push(i as u32);
+            row_ptr.push(cols.len() as u32);
+        }
+        let find = |i: u32, j: u32| -> u32 {
+            let (lo, hi) = (
+                row_ptr[i as usize] as usize,
+                row_ptr[i as usize + 1] as usize,
+            );
+            lo as u32 + cols[lo..hi].binary_search(&j).expect("an entry of L") as u32
+        };
+        let position = inverse(&order);
+        let mut a_to_l = Vec::with_capacity(pattern.nnz());
+        for col in 0..n {
+            for &row in &pattern.row_idx[pattern.col_ptr[col]..pattern.col_ptr[col + 1]] {
+                let (a, b) = (position[row], position[col]);
+                a_to_l.push(find(a.max(b), a.min(b)));
+            }
+        }
+        // Plan: L_ij (j < i) needs Σ_k L_ik L_jk over the columns k < j of both rows.
+        let (mut seg_ptr, mut segments) = (vec![0u32], Vec::new());
+        for i in 0..n {
+            let (lo, diag) = (row_ptr[i] as usize, row_ptr[i + 1] as usize - 1);
+            for p in lo..=diag {
+                if p < diag {
+                    let j = cols[p] as usize;
+                    let (jlo, jdiag) = (row_ptr[j] as usize, row_ptr[j + 1] as usize - 1);
+                    intersect(&cols, lo..p, jlo..jdiag, &mut segments);
+                }
+                seg_ptr.push(segments.len() as u32);
+            }
+        }
+        let mut level = vec![0u32; n];
+        for i in 0..n {
+            let (lo, diag) = (row_ptr[i] as usize, row_ptr[i + 1] as usize - 1);
+            level[i] = cols[lo..diag]
+                .iter()
+                .map(|&j| level[j as usize] + 1)
+                .max()
+                .unwrap_or(0);
+        }
+        let mut schedule: Vec<u32> = (0..n as u32).collect();
+        schedule.sort_by_key(|&i| (level[i as usize], i));
+        RowStructure {
+            n,
+            schedule,
+            order,
+            row_ptr,
+            cols,
+            run_ptr,
+            runs,
+            a_to_l,
+            seg_ptr,
+            segments,
+        }
+    }
+
+    /// Entries of L (the diagonal included).
+    pub fn nnz(&self) -> usize {
+        self.cols.len()
+    }
+
+    /// Contiguous column runs over all rows (fewer is faster).
+    pub fn runs(&self) -> usize {
+        self.runs.len()
+    }
+
+    pub fn n(&self) -> usize {
+        self.n
+    }
+}
+
+fn inverse(order: &[u32]) -> Vec<u32> {
+    let mut position = vec![0u32; order.len()];
+    for (new, &old) in order.iter().enumerate() {
+        position[old as usize] = new as u32;
+    }
+    position
+}
+
+/// Row patterns (strictly below the diagonal, ascending) from column patterns.
+fn rows_of(columns: &[Vec<u32>]) -> Vec<Vec<u32>> {
+    let mut rows: Vec<Vec<u32>> = vec![Vec::new(); columns.len()];
+    for (j, column) in columns.iter().enumerate() {
+        for &i in column {
+            rows[i as usize].push(j as u32);
+        }
+    }
+    rows
+}
+
+/// Maximal runs of consecutive columns of a sorted row: (first column, length, offset).
+fn runs_of(row: &[u32]) -> impl Iterator<Item = (u32, u32, u32)> + '_ {
+    let mut k = 0;
+    std::iter::from_fn(move || {
+        if k >= row.len() {
+            return None;
+        }
+        let start = k;
+        while k + 1 < row.len() && row[k + 1] == row[k] + 1 {
+            k += 1;
+        }
+        k += 1;
+        Some((row[start], (k - start) as u32, start as u32))
+    })
+}
+
+/// The common columns of positions `a` and `b` (each sorted by column) as segments
+/// contiguous in both.
+fn intersect(
+    cols: &[u32],
+    a: std::ops::Range<usize>,
+    b: std::ops::Range<usize>,
+    out: &mut Vec<Segment>,
+) {
+    let (mut p, mut q) = (a.start, b.start);
+    let mut open: Option<Segment> = None;
+    while p < a.end && q < b.end {
+        match cols[p].cmp(&cols[q]) {
+            std::cmp::Ordering::Less => p += 1,
+            std::cmp::Ordering::Greater => q += 1,
+            std::cmp::Ordering::Equal => {
+                let continues = open.is_some_and(|s| {
+                    s.a + s.len == p as u32 && s.b + s.len == q as u32 && cols[p - 1] + 1 == cols[p]
+                });
+                match &mut open {
+                    Some(s) if continues => s.len += 1,
+                    _ => {
+                        out.extend(open.take());
+                        open = Some(Segment {
+                            a: p as u32,
+                            b: q as u32,
+                            len: 1,
+                        });
+                    }
+                }
+                p += 1;
+                q += 1;
+            }
+        }
+    }
+    out.extend(open);
+}
+
+/// Σ a_k b_k in four partial sums (unit stride; the compiler vectorises it).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let split = a.len() / 4 * 4;
+    let mut acc = [0.0f64; 4];
+    for (x, y) in a[..split].chunks_exact(4).zip(b[..split].chunks_exact(4)) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in a[split..].iter().zip(&b[split..]) {
+        sum += x * y;
+    }
+    sum
+}
+
+/// K* is not positive definite: the pivot of row `row` (elimination order) was `pivot`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NotPositiveDefinite {
+    pub row: usize,
+    pub pivot: f64,
+}
+
+/// The numeric factor L on a shared [`RowStructure`], rebuilt in place.
+#[derive(Debug)]
+pub struct RowCholesky {
+    l: Vec<f64>,
+    inverse_diagonal: Vec<f64>,
+    work: Vec<f64>,
+}
+
+impl RowCholesky {
+    pub fn new(s: &RowStructure) -> Self {
+        RowCholesky {
+            l: vec![0.0; s.nnz()],
+            inverse_diagonal: vec![0.0; s.n],
+            work: vec![0.0; s.n],
+        }
+    }
+
+    /// L Lᵀ = P A Pᵀ for `values` on the pattern `s` was built from (row by row:
+    /// L_ij = (A_ij − Σ_k L_ik L_jk) / L_jj, L_ii = √(A_ii − Σ_k L_ik²)).
+    pub fn factorize(
+        &mut self,
+        s: &RowStructure,
+        values: &[f64],
+    ) -> Result<(), NotPositiveDefinite> {
+        let l = &mut self.l;
+        l.fill(0.0);
+        for (&p, &v) in s.a_to_l.iter().zip(values) {
+            l[p as usize] = v;
+        }
+        for &i in &s.schedule {
+            let i = i as usize;
+            let (lo, diag) = (s.row_ptr[i] as usize, s.row_ptr[i + 1] as usize - 1);
+            for p in lo..diag {
+                let mut sum = l[p];
+                for g in &s.segments[s.seg_ptr[p] as usize..s.seg_ptr[p + 1] as usize] {
+                    let (a, b, len) = (g.a as usize, g.b as usize, g.len as usize);
+                    sum -= dot(&l[a..a + len], &l[b..b + len]);
+                }
+                l[p] = sum * self.inverse_diagonal[s.cols[p] as usize];
+            }
+            let pivot = l[diag] - dot(&l[lo..diag], &l[lo..diag]);
+            if !(pivot > 0.0 && pivot.is_finite()) {
+                return Err(NotPositiveDefinite { row: i, pivot });
+            }
+            l[diag] = pivot.sqrt();
+            self.inverse_diagonal[i] = 1.0 / l[diag];
+        }
+        Ok(())
+    }
+
+    /// Solves A x = b in place (b in the pattern's order).
+    pub fn solve(&mut self, s: &RowStructure, b: &mut [f64]) {
+        let (l, w, inv) = (&self.l, &mut self.work, &self.inverse_diagonal);
+        for (wi, &old) in w.iter_mut().zip(&s.order) {
+            *wi = b[old as usize];
+        }
+        // L z = P b, row by row.
+        for &i in &s.schedule {
+            let i = i as usize;
+            let mut sum = w[i];
+            for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
+                let (c, p, len) = (r.col as usize, r.pos as usize, r.len as usize);
+                sum -= dot(&l[p..p + len], &w[c..c + len]);
+            }
+            w[i] = sum * inv[i];
+        }
+        // Lᵀ y = z, subtracting each solved row from the rows it reads.
+        for &i in s.schedule.iter().rev() {
+            let i = i as usize;
+            let x = w[i] * inv[i];
+            w[i] = x;
+            for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
+                let (c, p, len) = (r.col as usize, r.pos as usize, r.len as usize);
+                for (wk, lk) in w[c..c + len].iter_mut().zip(&l[p..p + len]) {
+                    *wk -= lk * x;
+                }
+            }
+        }
+        for (wi, &old) in w.iter().zip(&s.order) {
+            b[old as usize] = *wi;
+        }
+    }
+}
