@@ -116,7 +116,7 @@ fn factor<const DENSE: bool>(bencher: Bencher) {
     bencher.bench_local(|| f.factorize(&e).expect("SPD"));
 }
 
-#[divan::bench(args = [1, MAX_RHS], consts = [false, true])]
+#[divan::bench(args = [1, 2, MAX_RHS], consts = [false, true])]
 fn solve<const DENSE: bool>(bencher: Bencher, rhs: usize) {
     let (pattern, e) = effective(DENSE);
     let mut f = slot(&pattern, DENSE);

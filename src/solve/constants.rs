@@ -35,7 +35,9 @@ impl NewmarkConstants {
         damping: &mut [f64],
     ) {
         let a = &self.a;
-        for i in 0..q.len() {
+        let n = q.len();
+        let (v, acc, inertia, damping) = (&v[..n], &acc[..n], &mut inertia[..n], &mut damping[..n]);
+        for i in 0..n {
             inertia[i] = a[0] * q[i] + a[2] * v[i] + a[3] * acc[i];
             damping[i] = a[1] * q[i] + a[4] * v[i] + a[5] * acc[i];
         }

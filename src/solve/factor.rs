@@ -91,7 +91,7 @@ enum Numeric {
         /// Our LLᵀ, used while `rows_hold` says it holds the current K*.
         rows: RowCholesky,
         rows_hold: bool,
-        /// One right-hand side of a multi-column solve.
+        /// Two right-hand sides of a multi-column solve.
         column: Vec<f64>,
         /// faer's factor values (the fallbacks).
         values: Vec<f64>,
@@ -136,7 +136,7 @@ impl Factorisation {
                 symbolic,
                 rows,
                 rows_hold: false,
-                column: vec![0.0; n],
+                column: vec![0.0; 2 * n],
                 values,
                 buffer: MemBuffer::new(req),
             },
@@ -253,14 +253,33 @@ impl Factorisation {
                 buffer,
             } => {
                 if *rows_hold {
+                    // Pairs of columns together, the odd one alone.
                     let mut rhs = rhs;
-                    for j in 0..rhs.ncols() {
-                        for (b, x) in column.iter_mut().zip(rhs.as_mut().col_mut(j).iter()) {
-                            *b = *x;
+                    let (first, second) = column.split_at_mut(self.n);
+                    for j in (0..rhs.ncols()).step_by(2) {
+                        let pair = j + 1 < rhs.ncols();
+                        for (k, buffer) in [&mut *first, &mut *second].into_iter().enumerate() {
+                            if k == 0 || pair {
+                                for (b, x) in
+                                    buffer.iter_mut().zip(rhs.as_mut().col_mut(j + k).iter())
+                                {
+                                    *b = *x;
+                                }
+                            }
                         }
-                        rows.solve(&symbolic.rows, column);
-                        for (x, b) in rhs.as_mut().col_mut(j).iter_mut().zip(column.iter()) {
-                            *x = *b;
+                        if pair {
+                            rows.solve_two(&symbolic.rows, first, second);
+                        } else {
+                            rows.solve(&symbolic.rows, first);
+                        }
+                        for (k, buffer) in [&*first, &*second].into_iter().enumerate() {
+                            if k == 0 || pair {
+                                for (x, b) in
+                                    rhs.as_mut().col_mut(j + k).iter_mut().zip(buffer.iter())
+                                {
+                                    *x = *b;
+                                }
+                            }
                         }
                     }
                     return;
@@ -289,6 +308,23 @@ impl Factorisation {
                 None => panic!("solve before factorize"),
             },
         }
+    }
+
+    /// Solves K* x = a and K* y = b in place, together where that is faster (our LLᵀ:
+    /// about the time of one solve); each result equals its own [`Self::solve`] bit for bit.
+    pub fn solve_two(&mut self, a: &mut [f64], b: &mut [f64]) {
+        if let Numeric::Sparse {
+            symbolic,
+            rows,
+            rows_hold: true,
+            ..
+        } = &mut self.numeric
+        {
+            rows.solve_two(&symbolic.rows, a, b);
+            return;
+        }
+        self.solve(a);
+        self.solve(b);
     }
 
     /// Solves K* x = b in place.

@@ -10,3 +10,4 @@ pub mod stats;
 pub mod system;
 pub mod tangent;
 pub mod twin;
+pub mod vector;

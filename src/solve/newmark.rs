@@ -12,6 +12,7 @@ use super::factor::{FactorKind, Factorisation, SymbolicCache};
 use super::matrix::{Pattern, SymMatrix};
 use super::stats::IntegrationStats;
 use super::system::{Dynamic, System};
+use super::vector::norm;
 use crate::study::params::{Initial, SimulationParams, Solver};
 
 /// What the integrator needs from a case's settings.
@@ -179,10 +180,6 @@ impl Workspace {
 /// The structure of a system, as a shareable pattern.
 pub fn pattern_of(system: &impl System) -> Pattern {
     Pattern::from_entries(system.n_dof(), system.structure())
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 fn count(stats: &mut IntegrationStats, kind: FactorKind) {
@@ -368,13 +365,15 @@ fn run<S: System, O: Observer<S>>(
             stats.time_units += 1;
         }
         system.load(t_next, &mut ws.load);
+        // The tangent's first solve rides on the step's first solve (one two-column solve).
+        let mut paired = tangents.as_deref_mut().map(|t| t.prepare(ws, &k));
         let solves = if nonlinear {
-            match nonlinear_step(system, ws, &k, settings.dt, stats, t_next) {
+            match nonlinear_step(system, ws, &k, settings.dt, stats, t_next, &mut paired) {
                 Ok(solves) => solves,
                 Err(outcome) => return outcome,
             }
         } else {
-            linear_step(ws, &k);
+            linear_step(ws, &k, paired.take());
             if !ws.next.q.iter().all(|x| x.is_finite()) {
                 return Outcome::Diverged {
                     time: t_next,
@@ -384,9 +383,10 @@ fn run<S: System, O: Observer<S>>(
             }
             1
         };
+        let solved = paired.is_none(); // taken by a solve
         update_kinematics(ws, &k);
         if let Some(t) = tangents.as_deref_mut() {
-            t.step(system, ws, &k, step + 1, t_next);
+            t.step(system, ws, &k, step + 1, t_next, solved);
         }
         if let Some(t) = twin.as_deref_mut() {
             t.step(system, ws, &k, step + 1, t_next);
@@ -409,6 +409,7 @@ fn nonlinear_step<S: System>(
     h: f64,
     stats: &mut IntegrationStats,
     t: f64,
+    paired: &mut Option<&mut [f64]>,
 ) -> Result<u32, Outcome> {
     let n = ws.state.q.len();
     let (q, v, acc) = (&ws.state.q, &ws.state.v, &ws.state.a);
@@ -420,16 +421,20 @@ fn nonlinear_step<S: System>(
         &mut ws.residual,
         &mut ws.force,
     );
+    // (Slices of length n: the loops below run without bounds checks, vectorised.)
+    let (load, inertia, damping) = (&ws.load[..n], &ws.residual[..n], &ws.force[..n]);
+    let effective_load = &mut ws.effective_load[..n];
     for i in 0..n {
-        ws.effective_load[i] = ws.load[i] + ws.residual[i] + ws.force[i];
+        effective_load[i] = load[i] + inertia[i] + damping[i];
     }
     // The floor of the residual test: ‖Q‖, ‖a0 M q‖ (taken as the inertia part of
     // Q*, M(a0 q + a2 q̇ + a3 q̈), which is a0 M q to O(dt)) and 1 N.
-    let floor = norm(&ws.load).max(norm(&ws.residual)).max(1.0);
+    let floor = norm(load).max(norm(inertia)).max(1.0);
+    let (q, v, acc, predictor) = (&q[..n], &v[..n], &acc[..n], &mut ws.next.q[..n]);
     for i in 0..n {
-        ws.next.q[i] = q[i] + h * v[i] + 0.5 * h * h * acc[i];
+        predictor[i] = q[i] + h * v[i] + 0.5 * h * h * acc[i];
     }
-    newton(system, ws, floor, stats, t)
+    newton(system, ws, floor, stats, t, paired)
 }
 
 /// Steps 5–6 of a linear step, K* q' = Q*, with one product instead of Q*'s two: with
@@ -437,53 +442,63 @@ fn nonlinear_step<S: System>(
 /// Q* = Q + M u + C w = Q + M (u + (a_M − s d_m) w) + s K* w for s = a_K / (1 + d_k), so
 /// q' = K*⁻¹ (Q + M u') + s w — the same equation, the K* w term solved exactly.
 /// (u = a0 q + a2 q̇ + a3 q̈, w = a1 q + a4 q̇ + a5 q̈.)
-fn linear_step(ws: &mut Workspace, k: &NewmarkConstants) {
-    let n = ws.state.q.len();
+fn linear_step(ws: &mut Workspace, k: &NewmarkConstants, paired: Option<&mut [f64]>) {
     let (a_m, a_k) = ws.rayleigh;
     let d = ws.coefficients;
     let s = a_k / (1.0 + d.d_k);
     let c = a_m - s * d.d_m;
     let (q, v, acc) = (&ws.state.q, &ws.state.v, &ws.state.a);
     k.step5(q, v, acc, &mut ws.work, &mut ws.work2);
-    for i in 0..n {
-        ws.work[i] += c * ws.work2[i];
+    for (u, w) in ws.work.iter_mut().zip(&ws.work2) {
+        *u += c * w;
     }
     ws.mass.mul(&ws.work, &mut ws.residual);
-    for i in 0..n {
-        ws.next.q[i] = ws.load[i] + ws.residual[i];
+    for ((x, l), m) in ws.next.q.iter_mut().zip(&ws.load).zip(&ws.residual) {
+        *x = l + m;
     }
-    ws.factor.solve(&mut ws.next.q);
-    for i in 0..n {
-        ws.next.q[i] += s * ws.work2[i];
+    match paired {
+        Some(x) => ws.factor.solve_two(&mut ws.next.q, x),
+        None => ws.factor.solve(&mut ws.next.q),
+    }
+    for (x, w) in ws.next.q.iter_mut().zip(&ws.work2) {
+        *x += s * w;
     }
 }
 
 /// Step 7 on the converged step: q̇', q̈' of `ws.next` from `ws.state` and q'.
 fn update_kinematics(ws: &mut Workspace, k: &NewmarkConstants) {
-    let (s, x) = (&ws.state, &mut ws.next);
-    for i in 0..s.q.len() {
-        (x.v[i], x.a[i]) = k.step7(s.q[i], s.v[i], s.a[i], x.q[i]);
+    let n = ws.state.q.len();
+    let (q, v, a) = (&ws.state.q[..n], &ws.state.v[..n], &ws.state.a[..n]);
+    let (q1, v1, a1) = (&ws.next.q[..n], &mut ws.next.v[..n], &mut ws.next.a[..n]);
+    for i in 0..n {
+        (v1[i], a1[i]) = k.step7(q[i], v[i], a[i], q1[i]);
     }
 }
 
 /// Modified Newton from the predictor in `ws.next.q` on the residual
 /// r(q') = Q − M q̈' − C q̇' − f_int(q'), evaluated in the equal Step-5/6 form
 /// r = Q* − D q' − f_int(q') (one product per iteration). The floor of the residual test
-/// is `floor` = max(‖Q‖, ‖a0 M q‖, 1 N), computed once per step.
+/// is `floor` = max(‖Q‖, ‖a0 M q‖, 1 N), computed once per step. `paired`, if any, is
+/// solved on the unit's factorisation together with the first Newton solve (and taken).
 fn newton<S: System>(
     system: &S,
     ws: &mut Workspace,
     floor: f64,
     stats: &mut IntegrationStats,
     t: f64,
+    paired: &mut Option<&mut [f64]>,
 ) -> Result<u32, Outcome> {
-    let n = ws.state.q.len();
     let mut solves = 0u32;
     loop {
         let d = ws.coefficients;
         system.restoring_force(&ws.next.q, &ws.dynamic, d, &mut ws.force, &mut ws.work);
-        for i in 0..n {
-            ws.residual[i] = ws.effective_load[i] - ws.force[i];
+        for ((r, e), f) in ws
+            .residual
+            .iter_mut()
+            .zip(&ws.effective_load)
+            .zip(&ws.force)
+        {
+            *r = e - f;
         }
         let r = norm(&ws.residual);
         if !r.is_finite() {
@@ -518,10 +533,13 @@ fn newton<S: System>(
             }
             stats.factorizations_newton += 1;
         }
-        ws.factor.solve(&mut ws.residual);
+        match paired.take() {
+            Some(x) => ws.factor.solve_two(&mut ws.residual, x),
+            None => ws.factor.solve(&mut ws.residual),
+        }
         solves += 1;
-        for i in 0..n {
-            ws.next.q[i] += ws.residual[i];
+        for (x, d) in ws.next.q.iter_mut().zip(&ws.residual) {
+            *x += d;
         }
         if norm(&ws.residual) <= UPDATE_TOLERANCE * norm(&ws.next.q).max(1e-9) {
             return Ok(solves);

@@ -389,6 +389,8 @@ pub struct RowCholesky {
     l: Vec<f64>,
     inverse_diagonal: Vec<f64>,
     work: Vec<f64>,
+    /// Two right-hand sides interleaved, for [`RowCholesky::solve_two`].
+    pairs: Vec<[f64; 2]>,
 }
 
 impl RowCholesky {
@@ -397,6 +399,7 @@ impl RowCholesky {
             l: vec![0.0; s.nnz()],
             inverse_diagonal: vec![0.0; s.n],
             work: vec![0.0; s.n],
+            pairs: vec![[0.0; 2]; s.n],
         }
     }
 
@@ -465,4 +468,63 @@ impl RowCholesky {
             b[old as usize] = *wi;
         }
     }
+
+    /// Solves A x = b for two right-hand sides at once, in place: the same sweeps with
+    /// both columns side by side, so each entry of L is loaded once and the two columns'
+    /// arithmetic fills both lanes of a vector (about the time of one solve; the triangular
+    /// sweeps wait on latency, not on arithmetic). Each column's result is the same, bit
+    /// for bit, as from [`RowCholesky::solve`].
+    pub fn solve_two(&mut self, s: &RowStructure, b1: &mut [f64], b2: &mut [f64]) {
+        let (l, w, inv) = (&self.l, &mut self.pairs, &self.inverse_diagonal);
+        for (wi, &old) in w.iter_mut().zip(&s.order) {
+            *wi = [b1[old as usize], b2[old as usize]];
+        }
+        for &i in &s.schedule {
+            let i = i as usize;
+            let mut sum = w[i];
+            for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
+                let (c, p, len) = (r.col as usize, r.pos as usize, r.len as usize);
+                let d = dot_two(&l[p..p + len], &w[c..c + len]);
+                sum = [sum[0] - d[0], sum[1] - d[1]];
+            }
+            w[i] = [sum[0] * inv[i], sum[1] * inv[i]];
+        }
+        for &i in s.schedule.iter().rev() {
+            let i = i as usize;
+            let x = [w[i][0] * inv[i], w[i][1] * inv[i]];
+            w[i] = x;
+            for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
+                let (c, p, len) = (r.col as usize, r.pos as usize, r.len as usize);
+                for (wk, lk) in w[c..c + len].iter_mut().zip(&l[p..p + len]) {
+                    *wk = [wk[0] - lk * x[0], wk[1] - lk * x[1]];
+                }
+            }
+        }
+        for (wi, &old) in w.iter().zip(&s.order) {
+            b1[old as usize] = wi[0];
+            b2[old as usize] = wi[1];
+        }
+    }
+}
+
+/// [`dot`] of `a` with each column of the pairs `b`, in the same order of operations.
+#[inline]
+fn dot_two(a: &[f64], b: &[[f64; 2]]) -> [f64; 2] {
+    let split = a.len() / 4 * 4;
+    let mut acc = [[0.0f64; 2]; 4];
+    for (x, y) in a[..split].chunks_exact(4).zip(b[..split].chunks_exact(4)) {
+        for k in 0..4 {
+            acc[k][0] += x[k] * y[k][0];
+            acc[k][1] += x[k] * y[k][1];
+        }
+    }
+    let mut sum = [0.0; 2];
+    for c in 0..2 {
+        sum[c] = (acc[0][c] + acc[1][c]) + (acc[2][c] + acc[3][c]);
+    }
+    for (x, y) in a[split..].iter().zip(&b[split..]) {
+        sum[0] += x * y[0];
+        sum[1] += x * y[1];
+    }
+    sum
 }

@@ -13,6 +13,7 @@
 
 use super::newmark::{NewmarkConstants, Workspace};
 use super::system::System;
+use super::vector::norm;
 use crate::rng::SplitMix64;
 
 /// Tangent-method settings.
@@ -46,14 +47,13 @@ pub struct Tangents {
     pub running: Vec<(f64, f64)>,
     /// The most refinement iterations one solve needed.
     pub max_refinements: u32,
+    /// Whether the first vector's right-hand side of the coming step is in `rhs`
+    /// ([`Tangents::prepare`]), and whether `x` already holds its first solve.
+    prepared: bool,
 }
 
 const REFINEMENT_TOLERANCE: f64 = 1e-12;
 const MAX_REFINEMENTS: u32 = 50;
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
-}
 
 impl Tangents {
     /// `vectors` seeded random tangent vectors (k = 1: λ₁ only; k > 1: the first k
@@ -87,6 +87,7 @@ impl Tangents {
             growth_logs: Vec::new(),
             running: Vec::new(),
             max_refinements: 0,
+            prepared: false,
         }
     }
 
@@ -162,7 +163,39 @@ impl Tangents {
         self.orthonormalise(system, ws);
     }
 
-    /// After step `step` converged to `ws.next` at time t.
+    /// Before a step: the first vector's right-hand side (it needs only the vector and the
+    /// unit's M and C), copied into the returned buffer for the integrator to solve with
+    /// its own first solve. If the integrator does not, `step` solves it.
+    pub(super) fn prepare(&mut self, ws: &Workspace, k: &NewmarkConstants) -> &mut [f64] {
+        self.right_hand_side(ws, k, 0);
+        self.x.copy_from_slice(&self.rhs);
+        self.prepared = true;
+        &mut self.x
+    }
+
+    /// rhs = M(a0 δq + a2 δv + a3 δa) + C(a1 δq + a4 δv + a5 δa) for vector v.
+    fn right_hand_side(&mut self, ws: &Workspace, k: &NewmarkConstants, v: usize) {
+        k.step5(
+            &self.dq[v],
+            &self.dv[v],
+            &self.da[v],
+            &mut self.work,
+            &mut self.work2,
+        );
+        ws.mass.mul_two(
+            &self.work,
+            &ws.damping,
+            &self.work2,
+            &mut self.rhs,
+            &mut self.r,
+        );
+        for (b, c) in self.rhs.iter_mut().zip(&self.r) {
+            *b += c;
+        }
+    }
+
+    /// After step `step` converged to `ws.next` at time t; `solved`: whether the
+    /// integrator solved the prepared right-hand side.
     pub(super) fn step<S: System>(
         &mut self,
         system: &S,
@@ -170,8 +203,17 @@ impl Tangents {
         k: &NewmarkConstants,
         step: u64,
         t: f64,
+        solved: bool,
     ) {
         for v in 0..self.dq.len() {
+            let prepared = v == 0 && std::mem::take(&mut self.prepared);
+            if !prepared {
+                self.right_hand_side(ws, k, v);
+                self.x.copy_from_slice(&self.rhs);
+            }
+            if !(prepared && solved) {
+                ws.factor.solve(&mut self.x);
+            }
             self.propagate(system, ws, k, v);
         }
         if step % self.settings.renorm_steps == 0 {
@@ -191,7 +233,8 @@ impl Tangents {
         }
     }
 
-    /// One vector through the linearised step.
+    /// One vector through the linearised step, from its right-hand side in `rhs` and the
+    /// first solve in `x`.
     fn propagate<S: System>(
         &mut self,
         system: &S,
@@ -201,41 +244,29 @@ impl Tangents {
     ) {
         let n = self.rhs.len();
         let (dq, dv, da) = (&mut self.dq[v], &mut self.dv[v], &mut self.da[v]);
-        k.step5(dq, dv, da, &mut self.work, &mut self.work2);
-        ws.mass.mul_two(
-            &self.work,
-            &ws.damping,
-            &self.work2,
-            &mut self.rhs,
-            &mut self.r,
-        );
-        for i in 0..n {
-            self.rhs[i] += self.r[i];
-        }
         // Iterative refinement of (K_T(q') + D) x = rhs on the unit's factorisation.
-        self.x.copy_from_slice(&self.rhs);
-        ws.factor.solve(&mut self.x);
         let target = REFINEMENT_TOLERANCE * norm(&self.rhs);
         let mut refinements = 0;
         while refinements < MAX_REFINEMENTS {
             let (q, d) = (&ws.next.q, ws.coefficients);
             system.effective_mul(q, &self.x, &ws.dynamic, d, &mut self.work, &mut self.work2);
-            for i in 0..n {
-                self.r[i] = self.rhs[i] - self.work[i];
+            for ((r, b), w) in self.r.iter_mut().zip(&self.rhs).zip(&self.work) {
+                *r = b - w;
             }
             if norm(&self.r) <= target {
                 break;
             }
             ws.factor.solve(&mut self.r);
-            for i in 0..n {
-                self.x[i] += self.r[i];
+            for (x, r) in self.x.iter_mut().zip(&self.r) {
+                *x += r;
             }
             refinements += 1;
         }
         self.max_refinements = self.max_refinements.max(refinements);
+        let (dq, dv, da, x) = (&mut dq[..n], &mut dv[..n], &mut da[..n], &self.x[..n]);
         for i in 0..n {
-            (dv[i], da[i]) = k.step7(dq[i], dv[i], da[i], self.x[i]);
-            dq[i] = self.x[i];
+            (dv[i], da[i]) = k.step7(dq[i], dv[i], da[i], x[i]);
+            dq[i] = x[i];
         }
     }
 }

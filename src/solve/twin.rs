@@ -12,6 +12,7 @@
 
 use super::newmark::{NewmarkConstants, State, Workspace};
 use super::system::System;
+use super::vector::norm;
 use crate::rng::SplitMix64;
 
 /// Twin settings.
@@ -57,10 +58,6 @@ pub struct Twin {
     pub running: Vec<(f64, f64)>,
     /// The most Newton solves one copy's step needed.
     pub max_solves: u32,
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 impl Twin {
