@@ -225,6 +225,67 @@ impl SymMatrix {
         }
     }
 
+    /// [`Self::mul_two`] for two pairs of vectors at once (lane l of `y1` is self·(lane l
+    /// of `x`), of `y2` other·(lane l of `z`)): one pass over the structure and the values
+    /// for both lanes, each lane bit for bit its own `mul_two`.
+    pub fn mul_two_paired(
+        &self,
+        x: &[[f64; 2]],
+        other: &SymMatrix,
+        z: &[[f64; 2]],
+        y1: &mut [[f64; 2]],
+        y2: &mut [[f64; 2]],
+    ) {
+        let (SymMatrix::Sparse(s), SymMatrix::Sparse(o)) = (self, other) else {
+            self.mul_lanes(x, y1);
+            other.mul_lanes(z, y2);
+            return;
+        };
+        let p = &s.pattern;
+        let n = p.n;
+        let (x, z, y1, y2) = (&x[..n], &z[..n], &mut y1[..n], &mut y2[..n]);
+        y1.fill([0.0; 2]);
+        y2.fill([0.0; 2]);
+        for j in 0..n {
+            let (xj, zj, d) = (x[j], z[j], p.col_ptr[j]);
+            let (a, b) = (s.values[d], o.values[d]);
+            let (mut acc1, mut acc2) = ([a * xj[0], a * xj[1]], [b * zj[0], b * zj[1]]);
+            let (rows, range) = p.below_diagonal(j);
+            let values = s.values[range.clone()].iter().zip(&o.values[range]);
+            for (&i, (&a, &b)) in rows.iter().zip(values) {
+                let i = i as usize;
+                for l in 0..2 {
+                    y1[i][l] += a * xj[l];
+                    y2[i][l] += b * zj[l];
+                    acc1[l] += a * x[i][l];
+                    acc2[l] += b * z[i][l];
+                }
+            }
+            for l in 0..2 {
+                y1[j][l] += acc1[l];
+                y2[j][l] += acc2[l];
+            }
+        }
+    }
+
+    /// `y = A x` lane by lane, as [`Self::mul`] (the dense path of the paired product).
+    fn mul_lanes(&self, x: &[[f64; 2]], y: &mut [[f64; 2]]) {
+        let SymMatrix::Dense(m) = self else {
+            unreachable!("the sparse pair is handled by mul_two_paired");
+        };
+        y.fill([0.0; 2]);
+        for j in 0..m.ncols() {
+            for l in 0..2 {
+                let xj = x[j][l];
+                if xj != 0.0 {
+                    for (i, yi) in y.iter_mut().enumerate() {
+                        yi[l] += m[(i, j)] * xj;
+                    }
+                }
+            }
+        }
+    }
+
     /// `self = a + α b + β c` for matrices of the same kind and structure.
     pub fn combine(&mut self, a: &SymMatrix, alpha: f64, b: &SymMatrix, beta: f64, c: &SymMatrix) {
         match (self, a, b, c) {

@@ -12,6 +12,7 @@ use super::factor::{FactorKind, Factorisation, SymbolicCache};
 use super::matrix::{Pattern, SymMatrix};
 use super::stats::IntegrationStats;
 use super::system::{Dynamic, System};
+use super::tangent::Pending;
 use super::vector::norm;
 use crate::study::params::{Initial, SimulationParams, Solver};
 
@@ -115,6 +116,16 @@ pub struct Workspace {
     pub(super) effective_load: Vec<f64>,
     pub(super) work: Vec<f64>,
     pub(super) work2: Vec<f64>,
+    /// The step's and the first tangent vector's Step-5 vectors side by side.
+    pub(super) pairs: Pairs,
+}
+
+/// Two-lane buffers of the paired Q* product ([`SymMatrix::mul_two_paired`]).
+pub(super) struct Pairs {
+    u: Vec<[f64; 2]>,
+    w: Vec<[f64; 2]>,
+    m_u: Vec<[f64; 2]>,
+    c_w: Vec<[f64; 2]>,
 }
 
 impl Workspace {
@@ -145,6 +156,12 @@ impl Workspace {
             effective_load: vec![0.0; n],
             work: vec![0.0; n],
             work2: vec![0.0; n],
+            pairs: Pairs {
+                u: vec![[0.0; 2]; n],
+                w: vec![[0.0; 2]; n],
+                m_u: vec![[0.0; 2]; n],
+                c_w: vec![[0.0; 2]; n],
+            },
             pattern,
         }
     }
@@ -365,15 +382,16 @@ fn run<S: System, O: Observer<S>>(
             stats.time_units += 1;
         }
         system.load(t_next, &mut ws.load);
-        // The tangent's first solve rides on the step's first solve (one two-column solve).
-        let mut paired = tangents.as_deref_mut().map(|t| t.prepare(ws, &k));
+        // The first tangent vector's right-hand side rides on the step's Q* product and its
+        // first solve on the step's first solve (two columns each).
+        let mut pending = tangents.as_deref_mut().map(|t| t.prepare(&k));
         let solves = if nonlinear {
-            match nonlinear_step(system, ws, &k, settings.dt, stats, t_next, &mut paired) {
+            match nonlinear_step(system, ws, &k, settings.dt, stats, t_next, pending.as_mut()) {
                 Ok(solves) => solves,
                 Err(outcome) => return outcome,
             }
         } else {
-            linear_step(ws, &k, paired.take());
+            linear_step(ws, &k, pending.as_mut());
             if !ws.next.q.iter().all(|x| x.is_finite()) {
                 return Outcome::Diverged {
                     time: t_next,
@@ -383,10 +401,9 @@ fn run<S: System, O: Observer<S>>(
             }
             1
         };
-        let solved = paired.is_none(); // taken by a solve
         update_kinematics(ws, &k);
         if let Some(t) = tangents.as_deref_mut() {
-            t.step(system, ws, &k, step + 1, t_next, solved);
+            t.step(system, ws, &k, step + 1, t_next);
         }
         if let Some(t) = twin.as_deref_mut() {
             t.step(system, ws, &k, step + 1, t_next);
@@ -409,18 +426,43 @@ fn nonlinear_step<S: System>(
     h: f64,
     stats: &mut IntegrationStats,
     t: f64,
-    paired: &mut Option<&mut [f64]>,
+    mut pending: Option<&mut Pending>,
 ) -> Result<u32, Outcome> {
     let n = ws.state.q.len();
     let (q, v, acc) = (&ws.state.q, &ws.state.v, &ws.state.a);
     k.step5(q, v, acc, &mut ws.work, &mut ws.work2);
-    ws.mass.mul_two(
-        &ws.work,
-        &ws.damping,
-        &ws.work2,
-        &mut ws.residual,
-        &mut ws.force,
-    );
+    match pending.as_deref_mut() {
+        None => ws.mass.mul_two(
+            &ws.work,
+            &ws.damping,
+            &ws.work2,
+            &mut ws.residual,
+            &mut ws.force,
+        ),
+        Some(tangent) => {
+            // Lane 0 the step's M u, C w; lane 1 the tangent's.
+            let pairs = &mut ws.pairs;
+            for i in 0..n {
+                pairs.u[i] = [ws.work[i], tangent.u[i]];
+                pairs.w[i] = [ws.work2[i], tangent.w[i]];
+            }
+            ws.mass.mul_two_paired(
+                &pairs.u,
+                &ws.damping,
+                &pairs.w,
+                &mut pairs.m_u,
+                &mut pairs.c_w,
+            );
+            for i in 0..n {
+                ws.residual[i] = pairs.m_u[i][0];
+                ws.force[i] = pairs.c_w[i][0];
+            }
+            tangent.set_right_hand_side(
+                pairs.m_u.iter().map(|p| p[1]),
+                pairs.c_w.iter().map(|p| p[1]),
+            );
+        }
+    }
     // (Slices of length n: the loops below run without bounds checks, vectorised.)
     let (load, inertia, damping) = (&ws.load[..n], &ws.residual[..n], &ws.force[..n]);
     let effective_load = &mut ws.effective_load[..n];
@@ -434,7 +476,7 @@ fn nonlinear_step<S: System>(
     for i in 0..n {
         predictor[i] = q[i] + h * v[i] + 0.5 * h * h * acc[i];
     }
-    newton(system, ws, floor, stats, t, paired)
+    newton(system, ws, floor, stats, t, pending)
 }
 
 /// Steps 5–6 of a linear step, K* q' = Q*, with one product instead of Q*'s two: with
@@ -442,7 +484,7 @@ fn nonlinear_step<S: System>(
 /// Q* = Q + M u + C w = Q + M (u + (a_M − s d_m) w) + s K* w for s = a_K / (1 + d_k), so
 /// q' = K*⁻¹ (Q + M u') + s w — the same equation, the K* w term solved exactly.
 /// (u = a0 q + a2 q̇ + a3 q̈, w = a1 q + a4 q̇ + a5 q̈.)
-fn linear_step(ws: &mut Workspace, k: &NewmarkConstants, paired: Option<&mut [f64]>) {
+fn linear_step(ws: &mut Workspace, k: &NewmarkConstants, pending: Option<&mut Pending>) {
     let (a_m, a_k) = ws.rayleigh;
     let d = ws.coefficients;
     let s = a_k / (1.0 + d.d_k);
@@ -456,8 +498,20 @@ fn linear_step(ws: &mut Workspace, k: &NewmarkConstants, paired: Option<&mut [f6
     for ((x, l), m) in ws.next.q.iter_mut().zip(&ws.load).zip(&ws.residual) {
         *x = l + m;
     }
-    match paired {
-        Some(x) => ws.factor.solve_two(&mut ws.next.q, x),
+    match pending {
+        Some(tangent) => {
+            // The tangent's right-hand side by its own product (this step has only M·).
+            ws.mass.mul_two(
+                tangent.u,
+                &ws.damping,
+                tangent.w,
+                &mut ws.work,
+                &mut ws.force,
+            );
+            tangent.set_right_hand_side(ws.work.iter().copied(), ws.force.iter().copied());
+            ws.factor.solve_two(&mut ws.next.q, tangent.x);
+            tangent.solved();
+        }
         None => ws.factor.solve(&mut ws.next.q),
     }
     for (x, w) in ws.next.q.iter_mut().zip(&ws.work2) {
@@ -478,15 +532,15 @@ fn update_kinematics(ws: &mut Workspace, k: &NewmarkConstants) {
 /// Modified Newton from the predictor in `ws.next.q` on the residual
 /// r(q') = Q − M q̈' − C q̇' − f_int(q'), evaluated in the equal Step-5/6 form
 /// r = Q* − D q' − f_int(q') (one product per iteration). The floor of the residual test
-/// is `floor` = max(‖Q‖, ‖a0 M q‖, 1 N), computed once per step. `paired`, if any, is
-/// solved on the unit's factorisation together with the first Newton solve (and taken).
+/// is `floor` = max(‖Q‖, ‖a0 M q‖, 1 N), computed once per step. The tangent's `pending`
+/// right-hand side, if any, is solved together with the first Newton solve.
 fn newton<S: System>(
     system: &S,
     ws: &mut Workspace,
     floor: f64,
     stats: &mut IntegrationStats,
     t: f64,
-    paired: &mut Option<&mut [f64]>,
+    mut pending: Option<&mut Pending>,
 ) -> Result<u32, Outcome> {
     let mut solves = 0u32;
     loop {
@@ -533,8 +587,11 @@ fn newton<S: System>(
             }
             stats.factorizations_newton += 1;
         }
-        match paired.take() {
-            Some(x) => ws.factor.solve_two(&mut ws.residual, x),
+        match pending.take() {
+            Some(tangent) => {
+                ws.factor.solve_two(&mut ws.residual, tangent.x);
+                tangent.solved();
+            }
             None => ws.factor.solve(&mut ws.residual),
         }
         solves += 1;

@@ -47,9 +47,52 @@ pub struct Tangents {
     pub running: Vec<(f64, f64)>,
     /// The most refinement iterations one solve needed.
     pub max_refinements: u32,
-    /// Whether the first vector's right-hand side of the coming step is in `rhs`
-    /// ([`Tangents::prepare`]), and whether `x` already holds its first solve.
-    prepared: bool,
+    /// How far the integrator took the first vector's coming step ([`Tangents::prepare`]).
+    prepared: Prepared,
+}
+
+/// The first vector's step as far as the integrator took it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Prepared {
+    Nothing,
+    /// u, w of Step 5 in `work`, `work2`.
+    Combinations,
+    /// … and rhs = M u + C w in `rhs` (and in `x`).
+    RightHandSide,
+    /// … and `x` = K*⁻¹ rhs on the unit's factorisation.
+    Solved,
+}
+
+/// The first tangent vector's coming step, handed to the integrator: it forms
+/// `rhs = M u + C w` ([`Pending::set_right_hand_side`]) and solves `x` (a copy of rhs) with
+/// its own first solve ([`Pending::solved`]).
+pub(super) struct Pending<'a> {
+    pub u: &'a [f64],
+    pub w: &'a [f64],
+    rhs: &'a mut [f64],
+    pub x: &'a mut [f64],
+    state: &'a mut Prepared,
+}
+
+impl Pending<'_> {
+    /// rhs = m_u + c_w (the lanes of M u and C w) and x = rhs, for the solve.
+    pub fn set_right_hand_side(
+        &mut self,
+        m_u: impl Iterator<Item = f64>,
+        c_w: impl Iterator<Item = f64>,
+    ) {
+        for (((b, x), m), c) in self.rhs.iter_mut().zip(self.x.iter_mut()).zip(m_u).zip(c_w) {
+            *b = m + c;
+            *x = *b;
+        }
+        *self.state = Prepared::RightHandSide;
+    }
+
+    /// Marks `x` solved.
+    pub fn solved(&mut self) {
+        debug_assert_eq!(*self.state, Prepared::RightHandSide);
+        *self.state = Prepared::Solved;
+    }
 }
 
 const REFINEMENT_TOLERANCE: f64 = 1e-12;
@@ -87,7 +130,7 @@ impl Tangents {
             growth_logs: Vec::new(),
             running: Vec::new(),
             max_refinements: 0,
-            prepared: false,
+            prepared: Prepared::Nothing,
         }
     }
 
@@ -163,25 +206,40 @@ impl Tangents {
         self.orthonormalise(system, ws);
     }
 
-    /// Before a step: the first vector's right-hand side (it needs only the vector and the
-    /// unit's M and C), copied into the returned buffer for the integrator to solve with
-    /// its own first solve. If the integrator does not, `step` solves it.
-    pub(super) fn prepare(&mut self, ws: &Workspace, k: &NewmarkConstants) -> &mut [f64] {
-        self.right_hand_side(ws, k, 0);
-        self.x.copy_from_slice(&self.rhs);
-        self.prepared = true;
-        &mut self.x
-    }
-
-    /// rhs = M(a0 δq + a2 δv + a3 δa) + C(a1 δq + a4 δv + a5 δa) for vector v.
-    fn right_hand_side(&mut self, ws: &Workspace, k: &NewmarkConstants, v: usize) {
+    /// Before a step: the first vector's Step-5 combinations (it needs only the vector
+    /// and the unit's M and C), for the integrator to form its right-hand side
+    /// rhs = M u + C w with the step's own Q* product and to solve it with the step's
+    /// first solve ([`Pending`]). What the integrator leaves undone, `step` does.
+    pub(super) fn prepare(&mut self, k: &NewmarkConstants) -> Pending<'_> {
         k.step5(
-            &self.dq[v],
-            &self.dv[v],
-            &self.da[v],
+            &self.dq[0],
+            &self.dv[0],
+            &self.da[0],
             &mut self.work,
             &mut self.work2,
         );
+        self.prepared = Prepared::Combinations;
+        Pending {
+            u: &self.work,
+            w: &self.work2,
+            rhs: &mut self.rhs,
+            x: &mut self.x,
+            state: &mut self.prepared,
+        }
+    }
+
+    /// rhs = M(a0 δq + a2 δv + a3 δa) + C(a1 δq + a4 δv + a5 δa) for vector v (the
+    /// Step-5 combinations already in `work`, `work2` if `combined`).
+    fn right_hand_side(&mut self, ws: &Workspace, k: &NewmarkConstants, v: usize, combined: bool) {
+        if !combined {
+            k.step5(
+                &self.dq[v],
+                &self.dv[v],
+                &self.da[v],
+                &mut self.work,
+                &mut self.work2,
+            );
+        }
         ws.mass.mul_two(
             &self.work,
             &ws.damping,
@@ -194,8 +252,7 @@ impl Tangents {
         }
     }
 
-    /// After step `step` converged to `ws.next` at time t; `solved`: whether the
-    /// integrator solved the prepared right-hand side.
+    /// After step `step` converged to `ws.next` at time t.
     pub(super) fn step<S: System>(
         &mut self,
         system: &S,
@@ -203,15 +260,17 @@ impl Tangents {
         k: &NewmarkConstants,
         step: u64,
         t: f64,
-        solved: bool,
     ) {
         for v in 0..self.dq.len() {
-            let prepared = v == 0 && std::mem::take(&mut self.prepared);
-            if !prepared {
-                self.right_hand_side(ws, k, v);
+            let prepared = match v {
+                0 => std::mem::replace(&mut self.prepared, Prepared::Nothing),
+                _ => Prepared::Nothing,
+            };
+            if matches!(prepared, Prepared::Nothing | Prepared::Combinations) {
+                self.right_hand_side(ws, k, v, prepared == Prepared::Combinations);
                 self.x.copy_from_slice(&self.rhs);
             }
-            if !(prepared && solved) {
+            if prepared != Prepared::Solved {
                 ws.factor.solve(&mut self.x);
             }
             self.propagate(system, ws, k, v);
