@@ -12,7 +12,6 @@ use kedsweep::fem::model::{Frozen, MechanismModel};
 use kedsweep::fem::statics;
 use kedsweep::fem::system::MechanismSystem;
 use kedsweep::rng::SplitMix64;
-use kedsweep::solve::matrix::SymMatrix;
 use kedsweep::solve::system::{Dynamic, System};
 use kedsweep::study::{Case, LoadOptions, Study};
 use kedsweep::vec3::{self, V3};
@@ -217,55 +216,62 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
     }
 }
 
-/// (K_T(q) + D) x element by element through A_e, with D = d_m M + d_k K_L assembled dense.
-fn effective_reference(
-    model: &MechanismModel,
-    frozen: &Frozen,
-    q: &[f64],
-    x: &[f64],
-    d: Dynamic,
-) -> Vec<f64> {
-    let n = model.n_dof();
-    let mut out = vec![0.0; n];
+/// K_T(q) x element by element through A_e.
+fn tangent_reference(model: &MechanismModel, frozen: &Frozen, q: &[f64], x: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; model.n_dof()];
     for e in frozen.elements() {
         let y = e
             .matrices
             .tangent_mul(&e.map.local(q), &e.map.local(x), model.nonlinear);
         e.map.scatter_force(&y, &mut out);
     }
-    let (m, k) = dense(model, frozen);
-    for i in 0..n {
-        out[i] += (0..n)
-            .map(|j| (d.d_m * m[(i, j)] + d.d_k * k[(i, j)]) * x[j])
-            .sum::<f64>();
-    }
     out
 }
 
-/// K*_exact through the system's cache (H = K_b + d_k K_L + d_m M_e per unit, N and b per
-/// state) against A_eᵀ K_T,e A_e x plus the assembled D x, as the cache is reused (same q,
-/// other x), refreshed (new q) and invalidated (new time unit): equal to 1e−12 of the
-/// largest component (the same terms grouped differently).
+/// ΔK x = (K_T(q) − K_T(q_ref)) x through the system's cache (N and b per state, K_b
+/// cancelled) against the difference of two A_eᵀ K_T,e A_e x, as the cache is reused (same
+/// states, other x), refreshed (new q, new q_ref) and invalidated (new time unit): equal to
+/// 1e−12 of the largest component of K_T(q) x (the same terms grouped differently; the
+/// difference itself is small). Linear: exactly zero.
 #[test]
-fn cached_effective_stiffness_product_matches_the_element_maps() {
+fn cached_tangent_change_matches_the_element_maps() {
     for nonlinear in [true, false] {
         let c = case(&format!("[simulation]\nnonlinear = {nonlinear}\n"));
         let mut system = MechanismSystem::new(&c).unwrap();
         let n = system.n_dof();
         let mut rng = SplitMix64::new(21);
         let mut random = |scale: f64| uniform(&mut rng, n, scale);
-        let d = Dynamic::new(4e8, 2e4, (0.8, 2e-5));
-        let unused = SymMatrix::Dense(Mat::zeros(0, 0));
         let (mut cached, mut work) = (vec![0.0; n], vec![0.0; n]);
-        let (q1, q2) = (random(2e-3), random(2e-3));
-        for (unit, q) in [(0.2, &q1), (0.2, &q1), (0.2, &q2), (0.9, &q2)] {
+        let (q1, q2, q3) = (random(2e-3), random(2e-3), random(2e-3));
+        let steps = [
+            (0.2, &q1, &q2),
+            (0.2, &q1, &q2),
+            (0.2, &q3, &q2),
+            (0.2, &q3, &q1),
+            (0.9, &q3, &q1),
+        ];
+        for (unit, q, q_ref) in steps {
             if system.frozen.time != unit {
                 system.begin_unit(unit);
             }
             let x = random(1.0);
-            system.effective_mul(q, &x, &unused, d, &mut cached, &mut work);
-            let reference = effective_reference(&system.model, &system.frozen, q, &x, d);
-            assert_close("cached (K_T + D) x", &cached, &reference, 1e-12);
+            system.tangent_change_mul(q, q_ref, &x, &mut cached, &mut work);
+            let now = tangent_reference(&system.model, &system.frozen, q, &x);
+            let then = tangent_reference(&system.model, &system.frozen, q_ref, &x);
+            if !nonlinear {
+                assert!(cached.iter().all(|&v| v == 0.0), "linear: ΔK = 0");
+                continue;
+            }
+            let scale = now.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            let worst = (0..n)
+                .map(|i| (cached[i] - (now[i] - then[i])).abs())
+                .fold(0.0, f64::max);
+            assert!(worst <= 1e-12 * scale, "ΔK x off by {worst:e} of {scale:e}");
+            let size = (0..n).map(|i| (now[i] - then[i]).abs()).fold(0.0, f64::max);
+            assert!(
+                size > 1e-9 * scale,
+                "the states differ, so must K_T: {size:e}"
+            );
         }
     }
 }

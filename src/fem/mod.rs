@@ -6,7 +6,6 @@
 
 pub mod damping;
 pub mod dofs;
-pub mod effective;
 pub mod element;
 pub mod interior;
 pub mod limb;
@@ -15,3 +14,4 @@ pub mod model;
 pub mod pass;
 pub mod statics;
 pub mod system;
+pub mod tangent_change;

@@ -1,12 +1,12 @@
 //! The 4-UPS-UPU mechanism as a [`System`] for the integrator: the model, the
-//! configuration of the current time unit, its Rayleigh coefficients, and K*_exact cached
-//! at the last state the tangent refinement applied it at.
+//! configuration of the current time unit, its Rayleigh coefficients, and the tangent
+//! refinement's change of K_T within the unit, cached per state.
 
 use std::cell::RefCell;
 
 use super::damping::{self, DampingError};
-use super::effective::EffectiveCache;
 use super::model::{Frozen, MechanismModel, ModelError};
+use super::tangent_change::TangentChange;
 use crate::solve::matrix::SymMatrix;
 use crate::solve::system::{Dynamic, System};
 use crate::study::Case;
@@ -23,8 +23,9 @@ pub enum SetupError {
 pub struct MechanismSystem {
     pub model: MechanismModel,
     pub frozen: Frozen,
-    /// K*_exact at the last state it was applied at (the tangent refinement's products).
-    effective: RefCell<EffectiveCache>,
+    /// ΔK = K_T(q) − K_T(q_ref) at the last states it was applied at (the tangent
+    /// refinement's products).
+    tangent_change: RefCell<TangentChange>,
     /// a_M (1/s) and a_K (s) of C = a_M M + a_K K_L.
     pub a_m: f64,
     pub a_k: f64,
@@ -38,7 +39,7 @@ impl MechanismSystem {
         Ok(MechanismSystem {
             model,
             frozen,
-            effective: RefCell::default(),
+            tangent_change: RefCell::default(),
             a_m,
             a_k,
         })
@@ -77,7 +78,7 @@ impl System for MechanismSystem {
     fn begin_unit(&mut self, t: f64) {
         let pose = self.model.pose(t);
         self.model.refreeze(&mut self.frozen, &pose);
-        self.effective.get_mut().invalidate();
+        self.tangent_change.get_mut().invalidate();
     }
 
     fn mass(&self, sink: &mut SymMatrix) {
@@ -115,17 +116,16 @@ impl System for MechanismSystem {
         self.model.restoring_force(&self.frozen, q, d, out);
     }
 
-    fn effective_mul(
+    fn tangent_change_mul(
         &self,
         q: &[f64],
+        q_ref: &[f64],
         x: &[f64],
-        _: &SymMatrix,
-        d: Dynamic,
         out: &mut [f64],
         _: &mut [f64],
     ) {
-        let mut cache = self.effective.borrow_mut();
-        cache.mul(&self.model, &self.frozen, q, x, d, out);
+        let mut cache = self.tangent_change.borrow_mut();
+        cache.mul(&self.model, &self.frozen, q, q_ref, x, out);
     }
 
     fn load(&mut self, t: f64, out: &mut [f64]) {

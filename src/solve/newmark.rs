@@ -106,6 +106,8 @@ pub struct Workspace {
     pub(super) rayleigh: (f64, f64),
     pub(super) tangent: SymMatrix,
     pub(super) effective: SymMatrix,
+    /// The iterate K* = K_T(q) + D was last assembled (and factorised) at.
+    pub(super) factored_at: Vec<f64>,
     pub(super) factor: Factorisation,
     pub(super) state: State,
     pub(super) next: State,
@@ -147,6 +149,7 @@ impl Workspace {
             rayleigh: (0.0, 0.0),
             tangent: matrix(),
             effective: matrix(),
+            factored_at: vec![0.0; n],
             factor,
             state: State::zeros(n),
             next: State::zeros(n),
@@ -301,8 +304,10 @@ fn assemble_unit<S: System>(system: &mut S, ws: &mut Workspace, t: f64, k: &Newm
     refresh_effective(system, ws);
 }
 
-/// K* = K_T(q) + D at the current iterate `ws.next.q` (K_T = K_L when linear).
+/// K* = K_T(q) + D at the current iterate `ws.next.q` (K_T = K_L when linear), noted in
+/// `ws.factored_at`.
 fn refresh_effective<S: System>(system: &S, ws: &mut Workspace) {
+    ws.factored_at.copy_from_slice(&ws.next.q);
     if system.nonlinear() {
         ws.tangent.clear();
         system.tangent(&ws.next.q, &mut ws.tangent);

@@ -63,21 +63,22 @@ pub trait System {
             *o += w;
         }
     }
-    /// `out = (K_T(q) + D) x`, the exact effective stiffness at q applied to x (tangent
-    /// refinement, MODEL.md §9); the default and the override as for `restoring_force`.
-    fn effective_mul(
+    /// `out = (K_T(q) − K_T(q_ref)) x`: how the tangent stiffness changed from the state
+    /// the unit's K* was factorised at (the tangent refinement, MODEL.md §9). By default
+    /// two matrix-free products; a system may cache what a state determines. `work`:
+    /// scratch of n.
+    fn tangent_change_mul(
         &self,
         q: &[f64],
+        q_ref: &[f64],
         x: &[f64],
-        dynamic: &SymMatrix,
-        _d: Dynamic,
         out: &mut [f64],
         work: &mut [f64],
     ) {
         self.tangent_mul(q, x, out);
-        dynamic.mul(x, work);
+        self.tangent_mul(q_ref, x, work);
         for (o, w) in out.iter_mut().zip(work.iter()) {
-            *o += w;
+            *o -= w;
         }
     }
     /// The inner product of two tangent vectors (uq, uv), (wq, wv) for the Lyapunov

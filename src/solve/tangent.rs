@@ -7,7 +7,8 @@
 //! ```
 //!
 //! with K*_exact = K_T(q_{t+dt}) + a0 M + a1 C solved by iterative refinement on the
-//! time unit's cached factorisation (K_T applied matrix-free) to 1e−12 relative; renormalised
+//! time unit's cached factorisation to 1e−12 relative (the residuals from the change of
+//! K_T since the factorisation, applied matrix-free); renormalised
 //! every `renorm_steps` steps in the current unit's energy norm; the logarithms summed only
 //! after `transient`.
 
@@ -303,22 +304,27 @@ impl Tangents {
     ) {
         let n = self.rhs.len();
         let (dq, dv, da) = (&mut self.dq[v], &mut self.dv[v], &mut self.da[v]);
-        // Iterative refinement of (K_T(q') + D) x = rhs on the unit's factorisation.
+        // (K_T(q') + D) x = rhs is (F + ΔK) x = rhs with F = K_T(q_F) + D the unit's
+        // factorisation and ΔK = K_T(q') − K_T(q_F). Refinement x ← x + F⁻¹ r: with x
+        // = F⁻¹ rhs the residual r = rhs − (F + ΔK) x is −ΔK x, and after a correction
+        // c = F⁻¹ r it is −ΔK c (F c = r; D and K_b cancel, so only ΔK is applied).
         let target = REFINEMENT_TOLERANCE * norm(&self.rhs);
+        let (q, q_f) = (&ws.next.q, &ws.factored_at);
+        system.tangent_change_mul(q, q_f, &self.x, &mut self.r, &mut self.work);
         let mut refinements = 0;
         while refinements < MAX_REFINEMENTS {
-            let (q, d) = (&ws.next.q, ws.coefficients);
-            system.effective_mul(q, &self.x, &ws.dynamic, d, &mut self.work, &mut self.work2);
-            for ((r, b), w) in self.r.iter_mut().zip(&self.rhs).zip(&self.work) {
-                *r = b - w;
+            for r in self.r.iter_mut() {
+                *r = -*r;
             }
             if norm(&self.r) <= target {
                 break;
             }
             ws.factor.solve(&mut self.r);
-            for (x, r) in self.x.iter_mut().zip(&self.r) {
-                *x += r;
+            for (x, c) in self.x.iter_mut().zip(&self.r) {
+                *x += c;
             }
+            self.work2.copy_from_slice(&self.r);
+            system.tangent_change_mul(q, q_f, &self.work2, &mut self.r, &mut self.work);
             refinements += 1;
         }
         self.max_refinements = self.max_refinements.max(refinements);

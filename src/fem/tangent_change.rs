@@ -1,0 +1,125 @@
+//! The change of the tangent stiffness within a time unit, ΔK x = (K_T(q) − K_T(q_ref)) x,
+//! element by element (MODEL.md §9: a tangent vector's step solves K*_exact δq' = rhs on
+//! the unit's factorisation of K_T(q_ref) + D, i.e. (F + ΔK) δq' = rhs; the refinement
+//! needs only ΔK, every step, two or three times).
+//!
+//! Per element, K_T(δ) = K_b + N(δ) G + (EA/L) b bᵀ with b = s_ax + G δ, so K_b (and D)
+//! cancel: ΔK_e y = (N − N_ref) G y + (EA/L) (b (bᵀy) − b_ref (b_refᵀy)). N and b are
+//! cached per state (the current q and the reference q_ref of the factorisation); the
+//! first product at a new q computes them in the same pass.
+
+use super::element::{AXIAL_SELECTOR, GROUPS, Vec12, dot, group_mul};
+use super::model::{Frozen, MechanismModel};
+
+/// One element's axial force and b at one state.
+#[derive(Debug, Clone, Copy)]
+struct AxialState {
+    n: f64,
+    b: Vec12,
+}
+
+/// An element's states and its EA/L.
+#[derive(Debug, Clone, Copy)]
+struct ElementChange {
+    current: AxialState,
+    reference: AxialState,
+    ea_l: f64,
+}
+
+/// ΔK of one time unit between the reference state and the last state it was applied at.
+#[derive(Debug, Clone, Default)]
+pub struct TangentChange {
+    /// The unit (its frozen time) the entries belong to.
+    unit: Option<f64>,
+    current: Vec<f64>,
+    reference: Vec<f64>,
+    elements: Vec<ElementChange>,
+}
+
+fn axial_state(e: &super::limb::FrozenElement, delta: &Vec12) -> AxialState {
+    let gd = group_mul(&e.matrices.g, &GROUPS[2..], delta);
+    AxialState {
+        n: e.matrices.axial_force(delta, true),
+        b: std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]),
+    }
+}
+
+impl TangentChange {
+    /// Forgets everything (a new time unit: new element matrices).
+    pub fn invalidate(&mut self) {
+        self.unit = None;
+    }
+
+    /// `out = (K_T(q) − K_T(q_ref)) x` at the unit `frozen` (0 when linear).
+    pub fn mul(
+        &mut self,
+        model: &MechanismModel,
+        frozen: &Frozen,
+        q: &[f64],
+        q_ref: &[f64],
+        x: &[f64],
+        out: &mut [f64],
+    ) {
+        out.fill(0.0);
+        if !model.nonlinear {
+            return;
+        }
+        if self.unit != Some(frozen.time) {
+            self.elements.clear();
+            self.elements.extend(frozen.elements().map(|e| {
+                let state = AxialState {
+                    n: 0.0,
+                    b: AXIAL_SELECTOR,
+                };
+                ElementChange {
+                    current: state,
+                    reference: state,
+                    ea_l: e.matrices.element.axial_rigidity() / e.matrices.element.length,
+                }
+            }));
+            self.unit = Some(frozen.time);
+            self.current.clear();
+            self.reference.clear();
+        }
+        if self.reference != q_ref {
+            let mut k = 0;
+            for limb in &frozen.limbs {
+                limb.visit_locals(q_ref, |e, delta| {
+                    self.elements[k].reference = axial_state(e, delta);
+                    k += 1;
+                });
+            }
+            self.reference.clear();
+            self.reference.extend_from_slice(q_ref);
+        }
+        let fresh = self.current != q;
+        let product = |entry: &ElementChange, e: &super::limb::FrozenElement, y: &Vec12| -> Vec12 {
+            let (now, then) = (&entry.current, &entry.reference);
+            let gy = group_mul(&e.matrices.g, &GROUPS[2..], y);
+            let (by, by_ref) = (entry.ea_l * dot(&now.b, y), entry.ea_l * dot(&then.b, y));
+            let dn = now.n - then.n;
+            std::array::from_fn(|i| dn * gy[i] + (by * now.b[i] - by_ref * then.b[i]))
+        };
+        let mut k = 0;
+        for limb in &frozen.limbs {
+            if fresh {
+                // The state's N and b in the same pass as the product.
+                limb.element_pass([q, x], out, |e, [delta, y]| {
+                    let entry = &mut self.elements[k];
+                    k += 1;
+                    entry.current = axial_state(e, delta);
+                    product(entry, e, y)
+                });
+            } else {
+                limb.element_pass([x], out, |e, [y]| {
+                    k += 1;
+                    product(&self.elements[k - 1], e, y)
+                });
+            }
+        }
+        if fresh {
+            self.current.clear();
+            self.current.extend_from_slice(q);
+        }
+    }
+}
