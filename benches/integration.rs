@@ -122,7 +122,18 @@ fn solve<const DENSE: bool>(bencher: Bencher, rhs: usize) {
     let mut f = slot(&pattern, DENSE);
     f.factorize(&e).expect("SPD");
     let mut b = faer::Mat::<f64>::from_fn(pattern.n, rhs, |i, j| ((i + j) as f64).sin());
-    bencher.bench_local(|| f.solve_mat(b.as_mut()));
+    let mut columns: Vec<Vec<f64>> = (0..2)
+        .map(|j| b.col(j.min(rhs - 1)).iter().copied().collect())
+        .collect();
+    match rhs {
+        // The integrator's one- and two-column calls.
+        1 => bencher.bench_local(|| f.solve(&mut columns[0])),
+        2 => bencher.bench_local(|| {
+            let (first, second) = columns.split_at_mut(1);
+            f.solve_two(&mut first[0], &mut second[0])
+        }),
+        _ => bencher.bench_local(|| f.solve_mat(b.as_mut())),
+    }
 }
 
 /// The per-step kernels of the baseline at t = 0.5 s: a sparse symmetric product

@@ -311,7 +311,7 @@ impl Factorisation {
     }
 
     /// Solves K* x = a and K* y = b in place, together where that is faster (our LLᵀ:
-    /// about the time of one solve); each result equals its own [`Self::solve`] bit for bit.
+    /// 1.3 times one solve); each result equals its own [`Self::solve`] bit for bit.
     pub fn solve_two(&mut self, a: &mut [f64], b: &mut [f64]) {
         if let Numeric::Sparse {
             symbolic,

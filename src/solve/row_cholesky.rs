@@ -43,12 +43,6 @@ pub struct RowStructure {
     /// Off-diagonal position p's dot product: `segments[seg_ptr[p]..seg_ptr[p + 1]]`.
     seg_ptr: Vec<u32>,
     segments: Vec<Segment>,
-    /// The rows by level of the row dependency graph (a row after every row it reads),
-    /// the order of the factorisation and the forward sweep (the backward sweep runs it
-    /// in reverse). Rows of one level are independent, and the chains (limbs) of a level
-    /// come one after another, so the processor overlaps them instead of waiting on one
-    /// chain's latency.
-    schedule: Vec<u32>,
 }
 
 /// Per row (or column) of L, its strictly off-diagonal columns (rows), ascending.
@@ -247,20 +241,8 @@ impl RowStructure {
                 seg_ptr.push(segments.len() as u32);
             }
         }
-        let mut level = vec![0u32; n];
-        for i in 0..n {
-            let (lo, diag) = (row_ptr[i] as usize, row_ptr[i + 1] as usize - 1);
-            level[i] = cols[lo..diag]
-                .iter()
-                .map(|&j| level[j as usize] + 1)
-                .max()
-                .unwrap_or(0);
-        }
-        let mut schedule: Vec<u32> = (0..n as u32).collect();
-        schedule.sort_by_key(|&i| (level[i as usize], i));
         RowStructure {
             n,
-            schedule,
             order,
             row_ptr,
             cols,
@@ -415,8 +397,7 @@ impl RowCholesky {
         for (&p, &v) in s.a_to_l.iter().zip(values) {
             l[p as usize] = v;
         }
-        for &i in &s.schedule {
-            let i = i as usize;
+        for i in 0..s.n {
             let (lo, diag) = (s.row_ptr[i] as usize, s.row_ptr[i + 1] as usize - 1);
             for p in lo..diag {
                 let mut sum = l[p];
@@ -443,8 +424,7 @@ impl RowCholesky {
             *wi = b[old as usize];
         }
         // L z = P b, row by row.
-        for &i in &s.schedule {
-            let i = i as usize;
+        for i in 0..s.n {
             let mut sum = w[i];
             for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
                 let (c, p, len) = (r.col as usize, r.pos as usize, r.len as usize);
@@ -453,8 +433,7 @@ impl RowCholesky {
             w[i] = sum * inv[i];
         }
         // Lᵀ y = z, subtracting each solved row from the rows it reads.
-        for &i in s.schedule.iter().rev() {
-            let i = i as usize;
+        for i in (0..s.n).rev() {
             let x = w[i] * inv[i];
             w[i] = x;
             for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
@@ -470,17 +449,16 @@ impl RowCholesky {
     }
 
     /// Solves A x = b for two right-hand sides at once, in place: the same sweeps with
-    /// both columns side by side, so each entry of L is loaded once and the two columns'
-    /// arithmetic fills both lanes of a vector (about the time of one solve; the triangular
-    /// sweeps wait on latency, not on arithmetic). Each column's result is the same, bit
-    /// for bit, as from [`RowCholesky::solve`].
+    /// both columns side by side, so each entry of L and each run is loaded once and the
+    /// two columns' arithmetic fills both lanes of a vector (1.3 times one solve at 180
+    /// DOF). Each column's result is the same, bit for bit, as from
+    /// [`RowCholesky::solve`].
     pub fn solve_two(&mut self, s: &RowStructure, b1: &mut [f64], b2: &mut [f64]) {
         let (l, w, inv) = (&self.l, &mut self.pairs, &self.inverse_diagonal);
         for (wi, &old) in w.iter_mut().zip(&s.order) {
             *wi = [b1[old as usize], b2[old as usize]];
         }
-        for &i in &s.schedule {
-            let i = i as usize;
+        for i in 0..s.n {
             let mut sum = w[i];
             for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
                 let (c, p, len) = (r.col as usize, r.pos as usize, r.len as usize);
@@ -489,8 +467,7 @@ impl RowCholesky {
             }
             w[i] = [sum[0] * inv[i], sum[1] * inv[i]];
         }
-        for &i in s.schedule.iter().rev() {
-            let i = i as usize;
+        for i in (0..s.n).rev() {
             let x = [w[i][0] * inv[i], w[i][1] * inv[i]];
             w[i] = x;
             for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
