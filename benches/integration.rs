@@ -137,9 +137,10 @@ fn solve<const DENSE: bool>(bencher: Bencher, rhs: usize) {
 }
 
 /// The per-step kernels of the baseline at t = 0.5 s: a sparse symmetric product
-/// (K*, lower-triangle storage), the internal force, the matrix-free tangent product and
-/// the load of one step.
-#[divan::bench(args = ["mul", "mul_two", "internal_force", "tangent_mul", "load"])]
+/// (K*, lower-triangle storage; two matrices; two matrices on two lanes, the step's and the
+/// tangent vector's), the internal force, the matrix-free tangent product and the load of
+/// one step.
+#[divan::bench(args = ["mul", "mul_two", "mul_two_paired", "internal_force", "tangent_mul", "load"])]
 fn kernel(bencher: Bencher, what: &str) {
     let c = case("");
     let mut system = MechanismSystem::new(&c).expect("baseline");
@@ -151,6 +152,11 @@ fn kernel(bencher: Bencher, what: &str) {
     match what {
         "mul" => bencher.bench_local(|| e.mul(&x, &mut y)),
         "mul_two" => bencher.bench_local(|| e.mul_two(&x, &e, &x, &mut y, &mut z)),
+        "mul_two_paired" => {
+            let pairs: Vec<[f64; 2]> = x.iter().map(|&v| [v, -v]).collect();
+            let (mut y2, mut z2) = (vec![[0.0; 2]; n], vec![[0.0; 2]; n]);
+            bencher.bench_local(|| e.mul_two_paired(&pairs, &e, &pairs, &mut y2, &mut z2))
+        }
         "internal_force" => bencher.bench_local(|| system.internal_force(&x, &mut y)),
         "tangent_mul" => bencher.bench_local(|| system.tangent_mul(&x, &x, &mut y)),
         _ => bencher.bench_local(|| system.load(0.5005, &mut y)),
