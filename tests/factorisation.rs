@@ -124,15 +124,20 @@ fn sparse_cholesky_solves_random_spd_block_arrow_matrices_like_dense() {
     assert_eq!(cache.len(), 3, "one symbolic analysis per structure");
 }
 
-#[test]
-fn sparse_cholesky_solves_the_real_effective_stiffness() {
+/// The baseline mechanism (the default case).
+fn baseline() -> MechanismSystem {
     let study = Study::from_text(
         Path::new("t.toml"),
         "name = \"t\"\n".into(),
         &LoadOptions::default(),
     )
     .unwrap();
-    let mut system = MechanismSystem::new(&study.cases[0]).unwrap();
+    MechanismSystem::new(&study.cases[0]).unwrap()
+}
+
+#[test]
+fn sparse_cholesky_solves_the_real_effective_stiffness() {
+    let mut system = baseline();
     let pattern = Arc::new(Pattern::from_entries(system.n_dof(), system.structure()));
     let cache = SymbolicCache::default();
     let mut rng = SplitMix64::new(9);
@@ -175,13 +180,7 @@ fn an_indefinite_matrix_falls_back_to_ldlt_and_is_counted_as_such() {
 
 /// The pattern and K* = K_T + a0 M of the baseline at t = 0.5 s.
 fn real_effective() -> (Arc<Pattern>, SymMatrix) {
-    let study = Study::from_text(
-        Path::new("t.toml"),
-        "name = \"t\"\n".into(),
-        &LoadOptions::default(),
-    )
-    .unwrap();
-    let mut system = MechanismSystem::new(&study.cases[0]).unwrap();
+    let mut system = baseline();
     system.begin_unit(0.5);
     let pattern = Arc::new(Pattern::from_entries(system.n_dof(), system.structure()));
     let (mut m, mut k) = (
