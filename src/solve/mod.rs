@@ -11,3 +11,4 @@ pub mod system;
 pub mod tangent;
 pub mod twin;
 pub mod vector;
+pub mod workspace;
