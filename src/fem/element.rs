@@ -216,26 +216,37 @@ impl ElementMatrices {
         }
     }
 
-    /// Axial force N = EA ε̄, N (tension positive).
+    /// Axial force N = EA ε̄, N (tension positive); the same arithmetic as
+    /// [`Self::internal_force`]'s N.
     pub fn axial_force(&self, delta: &Vec12, nonlinear: bool) -> f64 {
-        self.element.axial_rigidity() * self.element.axial_strain(delta, &self.g, nonlinear)
+        if nonlinear {
+            self.axial_force_and_g_delta(delta).0
+        } else {
+            self.element.axial_rigidity() * ((delta[6] - delta[0]) / self.element.length)
+        }
+    }
+
+    /// (N, Gδ) of the nonlinear strain ε̄ = (δ_7 − δ_1)/L + δᵀGδ/(2L), Gδ formed once
+    /// within G's DOF groups (for N and b = s_ax + Gδ together).
+    pub fn axial_force_and_g_delta(&self, delta: &Vec12) -> (f64, Vec12) {
+        let gd = group_mul(&self.g, &GROUPS[2..], delta);
+        let linear_strain = (delta[6] - delta[0]) / self.element.length;
+        let strain = linear_strain + dot(delta, &gd) / (2.0 * self.element.length);
+        (self.element.axial_rigidity() * strain, gd)
     }
 
     /// f_int(δ) = K_b δ + N (s_ax + Gδ) (nonlinear) or K_L δ (linear), and N. K_b and G
     /// act within the DOF groups of [`GROUPS`], so only those blocks are multiplied.
     pub fn internal_force(&self, delta: &Vec12, nonlinear: bool) -> (Vec12, f64) {
         let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
-        let linear_strain = (delta[6] - delta[0]) / self.element.length;
         if nonlinear {
-            let gd = group_mul(&self.g, &GROUPS[2..], delta);
-            let strain = linear_strain + dot(delta, &gd) / (2.0 * self.element.length);
-            let n = self.element.axial_rigidity() * strain;
+            let (n, gd) = self.axial_force_and_g_delta(delta);
             for i in 0..12 {
                 f[i] += n * (AXIAL_SELECTOR[i] + gd[i]);
             }
             return (f, n);
         }
-        let n = self.element.axial_rigidity() * linear_strain;
+        let n = self.axial_force(delta, false);
         for i in 0..12 {
             f[i] += n * AXIAL_SELECTOR[i];
         }
@@ -247,11 +258,8 @@ impl ElementMatrices {
         let mut out = group_mul(&self.k_b, &GROUPS[1..], y);
         let ea_l = self.element.axial_rigidity() / self.element.length;
         if nonlinear {
-            let gd = group_mul(&self.g, &GROUPS[2..], delta);
+            let (n, gd) = self.axial_force_and_g_delta(delta);
             let gy = group_mul(&self.g, &GROUPS[2..], y);
-            let strain = (delta[6] - delta[0]) / self.element.length
-                + dot(delta, &gd) / (2.0 * self.element.length);
-            let n = self.element.axial_rigidity() * strain;
             let b: Vec12 = std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]);
             let by = dot(&b, y);
             for i in 0..12 {
@@ -271,8 +279,7 @@ impl ElementMatrices {
         if !nonlinear {
             return (self.k_l, None);
         }
-        let gd = group_mul(&self.g, &GROUPS[2..], delta);
-        let n = self.axial_force(delta, true);
+        let (n, gd) = self.axial_force_and_g_delta(delta);
         let k = std::array::from_fn(|i| std::array::from_fn(|j| self.k_b[i][j] + n * self.g[i][j]));
         let b = std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]);
         (

@@ -37,9 +37,9 @@ pub struct TangentChange {
 }
 
 fn axial_state(e: &super::limb::FrozenElement, delta: &Vec12) -> AxialState {
-    let gd = group_mul(&e.matrices.g, &GROUPS[2..], delta);
+    let (n, gd) = e.matrices.axial_force_and_g_delta(delta);
     AxialState {
-        n: e.matrices.axial_force(delta, true),
+        n,
         b: std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]),
     }
 }
