@@ -235,6 +235,17 @@ fn internal_force_and_tangent_match_finite_differences_of_the_energy() {
             }
         }
     }
-    // At δ = 0 the tangent is K_L.
-    assert_eq!(mats.tangent(&[0.0; 12], true), e.linear_stiffness());
+    // At δ = 0 the tangent is K_L: exact in exact arithmetic, but K_b + (EA/L) s sᵀ and K_L
+    // form 12EI/L³ by different expressions, which the release profile rounds 1 ulp apart;
+    // 4 ulps of each entry (any wrong term would be far larger).
+    let (kt0, kl) = (mats.tangent(&[0.0; 12], true), e.linear_stiffness());
+    for i in 0..12 {
+        for j in 0..12 {
+            let (a, b) = (kt0[i][j], kl[i][j]);
+            assert!(
+                (a - b).abs() <= 4.0 * f64::EPSILON * b.abs(),
+                "K_T(0)[{i}][{j}] {a} vs K_L {b}"
+            );
+        }
+    }
 }
