@@ -44,6 +44,17 @@ fn axial_state(e: &super::limb::FrozenElement, delta: &Vec12) -> AxialState {
     }
 }
 
+/// Whether `a` and `b` hold the same numbers bit for bit (a cache key: the state cached
+/// or another), in blocks without an early exit, so that it vectorises.
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.chunks(8).zip(b.chunks(8)).all(|(x, y)| {
+            x.iter()
+                .zip(y)
+                .fold(true, |same, (p, q)| same & (p.to_bits() == q.to_bits()))
+        })
+}
+
 impl TangentChange {
     /// Forgets everything (a new time unit: new element matrices).
     pub fn invalidate(&mut self) {
@@ -81,7 +92,7 @@ impl TangentChange {
             self.current.clear();
             self.reference.clear();
         }
-        if self.reference != q_ref {
+        if !same_bits(&self.reference, q_ref) {
             let mut k = 0;
             for limb in &frozen.limbs {
                 limb.visit_locals(q_ref, |e, delta| {
@@ -92,7 +103,7 @@ impl TangentChange {
             self.reference.clear();
             self.reference.extend_from_slice(q_ref);
         }
-        let fresh = self.current != q;
+        let fresh = !same_bits(&self.current, q);
         let product = |entry: &ElementChange, e: &super::limb::FrozenElement, y: &Vec12| -> Vec12 {
             let (now, then) = (&entry.current, &entry.reference);
             let gy = group_mul(&e.matrices.g, &GROUPS[2..], y);

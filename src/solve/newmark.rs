@@ -341,10 +341,18 @@ fn nonlinear_step<S: System>(
         ),
         Some(tangent) => {
             // Lane 0 the step's M u, C w; lane 1 the tangent's.
+            // (Every slice cut to n: the copies run without bounds checks.)
             let pairs = &mut ws.pairs;
+            let (u, w, pu, pw) = (
+                &ws.work[..n],
+                &ws.work2[..n],
+                &mut pairs.u[..n],
+                &mut pairs.w[..n],
+            );
+            let (tu, tw) = (&tangent.u[..n], &tangent.w[..n]);
             for i in 0..n {
-                pairs.u[i] = [ws.work[i], tangent.u[i]];
-                pairs.w[i] = [ws.work2[i], tangent.w[i]];
+                pu[i] = [u[i], tu[i]];
+                pw[i] = [w[i], tw[i]];
             }
             ws.mass.mul_two_paired(
                 &pairs.u,
@@ -353,9 +361,11 @@ fn nonlinear_step<S: System>(
                 &mut pairs.m_u,
                 &mut pairs.c_w,
             );
+            let (m_u, c_w) = (&pairs.m_u[..n], &pairs.c_w[..n]);
+            let (inertia, damping) = (&mut ws.residual[..n], &mut ws.force[..n]);
             for i in 0..n {
-                ws.residual[i] = pairs.m_u[i][0];
-                ws.force[i] = pairs.c_w[i][0];
+                inertia[i] = m_u[i][0];
+                damping[i] = c_w[i][0];
             }
             tangent.set_right_hand_side(
                 pairs.m_u.iter().map(|p| p[1]),

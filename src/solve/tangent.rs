@@ -308,22 +308,19 @@ impl Tangents {
         // factorisation and ΔK = K_T(q') − K_T(q_F). Refinement x ← x + F⁻¹ r: with x
         // = F⁻¹ rhs the residual r = rhs − (F + ΔK) x is −ΔK x, and after a correction
         // c = F⁻¹ r it is −ΔK c (F c = r; D and K_b cancel, so only ΔK is applied).
+        // `self.r` holds ΔK y = −r: the norm is the same, F⁻¹(−r) = −c exactly (a
+        // triangular solve commutes with negation), so x − F⁻¹(ΔK y) is x + c bit for bit.
         let target = REFINEMENT_TOLERANCE * norm(&self.rhs);
         let (q, q_f) = (&ws.next.q, &ws.factored_at);
         system.tangent_change_mul(q, q_f, &self.x, &mut self.r, &mut self.work);
         let mut refinements = 0;
-        while refinements < MAX_REFINEMENTS {
-            for r in self.r.iter_mut() {
-                *r = -*r;
-            }
-            if norm(&self.r) <= target {
-                break;
-            }
+        while refinements < MAX_REFINEMENTS && norm(&self.r) > target {
             ws.factor.solve(&mut self.r);
             for (x, c) in self.x.iter_mut().zip(&self.r) {
-                *x += c;
+                *x -= c;
             }
-            self.work2.copy_from_slice(&self.r);
+            // −c into `work2`, ΔK(−c) = −(−ΔK c) into `r`.
+            std::mem::swap(&mut self.r, &mut self.work2);
             system.tangent_change_mul(q, q_f, &self.work2, &mut self.r, &mut self.work);
             refinements += 1;
         }
