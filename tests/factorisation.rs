@@ -250,10 +250,11 @@ fn the_row_cholesky_solves_random_sparse_spd_matrices_like_dense() {
         assert_eq!(fs.factorize(&sparse), Ok(FactorKind::Llt));
         assert_eq!(fd.factorize(&dense), Ok(FactorKind::Llt));
         check_residual(&sparse, &mut fs, &mut rng);
-        let b: Vec<f64> = (0..2 * n).map(|i| (i as f64).cos()).collect();
-        let mut columns = faer::Mat::<f64>::from_fn(n, 2, |i, j| b[j * n + i]);
+        // Three columns: a pair solved together and the odd one alone.
+        let b: Vec<f64> = (0..3 * n).map(|i| (i as f64).cos()).collect();
+        let mut columns = faer::Mat::<f64>::from_fn(n, 3, |i, j| b[j * n + i]);
         fs.solve_mat(columns.as_mut());
-        for j in 0..2 {
+        for j in 0..3 {
             let (mut xs, mut xd) = (
                 b[j * n..(j + 1) * n].to_vec(),
                 b[j * n..(j + 1) * n].to_vec(),

@@ -14,7 +14,7 @@ use faer::sparse::linalg::cholesky::{
     CholeskySymbolicParams, LdltRef, LltRef, SymbolicCholesky, SymmetricOrdering,
     factorize_symbolic_cholesky,
 };
-use faer::{Conj, Mat, MatMut, Par, Side};
+use faer::{ColMut, Conj, Mat, MatMut, Par, Side};
 
 use super::matrix::{Pattern, SymMatrix};
 use super::row_cholesky::{RowCholesky, RowStructure};
@@ -172,26 +172,22 @@ impl Factorisation {
             ) => {
                 *rows_hold = rows.factorize(&symbolic.rows, &m.values).is_ok();
                 let symbolic = &symbolic.faer;
-                let stack = MemStack::new(buffer);
-                let llt = if *rows_hold {
-                    Ok(())
-                } else {
-                    symbolic
+                // Ours; if it meets a pivot ≤ 0, faer's LLᵀ, LDLᵀ, then dense LU.
+                let llt = *rows_hold
+                    || symbolic
                         .factorize_numeric_llt(
                             values,
                             m.as_ref(),
                             Side::Lower,
                             Default::default(),
                             Par::Seq,
-                            stack,
+                            MemStack::new(buffer),
                             Default::default(),
                         )
-                        .map(|_| ())
-                };
-                if llt.is_ok() {
+                        .is_ok();
+                if llt {
                     FactorKind::Llt
                 } else {
-                    let stack = MemStack::new(buffer);
                     let ldlt_ok = symbolic
                         .factorize_numeric_ldlt(
                             values,
@@ -199,7 +195,7 @@ impl Factorisation {
                             Side::Lower,
                             Default::default(),
                             Par::Seq,
-                            stack,
+                            MemStack::new(buffer),
                             Default::default(),
                         )
                         .is_ok();
@@ -253,34 +249,20 @@ impl Factorisation {
                 buffer,
             } => {
                 if *rows_hold {
-                    // Pairs of columns together, the odd one alone.
+                    // Two columns at a time through `column` (faer's columns are strided
+                    // views), the odd one alone.
                     let mut rhs = rhs;
                     let (first, second) = column.split_at_mut(self.n);
                     for j in (0..rhs.ncols()).step_by(2) {
-                        let pair = j + 1 < rhs.ncols();
-                        for (k, buffer) in [&mut *first, &mut *second].into_iter().enumerate() {
-                            if k == 0 || pair {
-                                for (b, x) in
-                                    buffer.iter_mut().zip(rhs.as_mut().col_mut(j + k).iter())
-                                {
-                                    *b = *x;
-                                }
-                            }
-                        }
-                        if pair {
+                        copy_in(first, rhs.as_mut().col_mut(j));
+                        if j + 1 < rhs.ncols() {
+                            copy_in(second, rhs.as_mut().col_mut(j + 1));
                             rows.solve_two(&symbolic.rows, first, second);
+                            copy_out(second, rhs.as_mut().col_mut(j + 1));
                         } else {
                             rows.solve(&symbolic.rows, first);
                         }
-                        for (k, buffer) in [&*first, &*second].into_iter().enumerate() {
-                            if k == 0 || pair {
-                                for (x, b) in
-                                    rhs.as_mut().col_mut(j + k).iter_mut().zip(buffer.iter())
-                                {
-                                    *x = *b;
-                                }
-                            }
-                        }
+                        copy_out(first, rhs.as_mut().col_mut(j));
                     }
                     return;
                 }
@@ -358,5 +340,19 @@ fn dense_lu(m: &Mat<f64>) -> Result<faer::linalg::solvers::PartialPivLu<f64>, Si
         Ok(lu)
     } else {
         Err(SingularError)
+    }
+}
+
+/// `buffer = column`.
+fn copy_in(buffer: &mut [f64], column: ColMut<'_, f64>) {
+    for (b, x) in buffer.iter_mut().zip(column.iter()) {
+        *b = *x;
+    }
+}
+
+/// `column = buffer`.
+fn copy_out(buffer: &[f64], column: ColMut<'_, f64>) {
+    for (x, b) in column.iter_mut().zip(buffer) {
+        *x = *b;
     }
 }
