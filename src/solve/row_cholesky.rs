@@ -450,7 +450,7 @@ impl RowCholesky {
 
     /// Solves A x = b for two right-hand sides at once, in place: the same sweeps with
     /// both columns side by side, so each entry of L and each run is loaded once and the
-    /// two columns' arithmetic fills both lanes of a vector (1.3 times one solve at 180
+    /// two columns' arithmetic fills both lanes of a vector (1.2 times one solve at 180
     /// DOF). Each column's result is the same, bit for bit, as from
     /// [`RowCholesky::solve`].
     pub fn solve_two(&mut self, s: &RowStructure, b1: &mut [f64], b2: &mut [f64]) {

@@ -303,7 +303,6 @@ impl Tangents {
         v: usize,
     ) {
         let n = self.rhs.len();
-        let (dq, dv, da) = (&mut self.dq[v], &mut self.dv[v], &mut self.da[v]);
         // (K_T(q') + D) x = rhs is (F + ΔK) x = rhs with F = K_T(q_F) + D the unit's
         // factorisation and ΔK = K_T(q') − K_T(q_F). Refinement x ← x + F⁻¹ r: with x
         // = F⁻¹ rhs the residual r = rhs − (F + ΔK) x is −ΔK x, and after a correction
@@ -325,6 +324,7 @@ impl Tangents {
             refinements += 1;
         }
         self.max_refinements = self.max_refinements.max(refinements);
+        let (dq, dv, da) = (&mut self.dq[v], &mut self.dv[v], &mut self.da[v]);
         let (dq, dv, da, x) = (&mut dq[..n], &mut dv[..n], &mut da[..n], &self.x[..n]);
         for i in 0..n {
             (dv[i], da[i]) = k.step7(dq[i], dv[i], da[i], x[i]);
