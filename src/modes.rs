@@ -65,7 +65,8 @@ pub fn compute(case: &Case, t: f64, count: usize, preloaded: bool) -> Result<Mod
     let stiffness = if preloaded {
         let q = statics::static_deflection(&model, &frozen, &pose)
             .map_err(|e| format!("static preload: {e}"))?;
-        Some(statics::dense_tangent(&model, &frozen, &q))
+        let loads = model.joint_loads(&frozen, &pose);
+        Some(statics::dense_tangent(&model, &frozen, &q, &loads))
     } else {
         None
     };

@@ -6,9 +6,10 @@ use std::path::Path;
 
 use faer::{Mat, Side};
 use kedsweep::fem::element::Coupling;
+use kedsweep::fem::ends::JointLoads;
 use kedsweep::fem::limb::Part;
 use kedsweep::fem::modal;
-use kedsweep::fem::model::{Frozen, MechanismModel};
+use kedsweep::fem::model::{Frozen, JointMap, MechanismModel};
 use kedsweep::fem::statics;
 use kedsweep::fem::system::MechanismSystem;
 use kedsweep::rng::SplitMix64;
@@ -87,15 +88,20 @@ fn uniform(rng: &mut SplitMix64, n: usize, scale: f64) -> Vec<f64> {
         .collect()
 }
 
-fn total_energy(model: &MechanismModel, frozen: &Frozen, q: &[f64]) -> f64 {
-    frozen
-        .elements()
-        .map(|e| {
-            e.matrices
-                .element
-                .strain_energy(&e.map.local(q), model.nonlinear)
-        })
-        .sum()
+/// Σ U_e(δ_e(q)) − Σ Q_node · e(q): the potential whose gradient `internal_force` is
+/// (MODEL.md §5; the load's part linear in q, Σ R_iᵀ Q_i, is on the other side).
+fn total_energy(model: &MechanismModel, frozen: &Frozen, loads: &JointLoads, q: &[f64]) -> f64 {
+    let mut energy = 0.0;
+    for (limb, ends) in frozen.limbs.iter().zip(loads) {
+        limb.visit_locals(q, |e, d| {
+            energy += e.matrices.element.strain_energy(d, model.nonlinear)
+        });
+        for (joint, load) in limb.joints.iter().flatten().zip(ends) {
+            let offset = joint.at(q).offset;
+            energy -= (0..6).map(|r| load[r] * offset[r]).sum::<f64>();
+        }
+    }
+    energy
 }
 
 #[test]
@@ -103,13 +109,15 @@ fn system_internal_force_and_tangent_match_finite_differences() {
     for nonlinear in [true, false] {
         let c = case(&format!("[simulation]\nnonlinear = {nonlinear}\n"));
         let model = MechanismModel::new(&c).unwrap();
-        let frozen = model.freeze(&model.pose(0.4));
+        let pose = model.pose(0.4);
+        let frozen = model.freeze(&pose);
+        let loads = model.joint_loads(&frozen, &pose);
         let n = model.n_dof();
         let mut rng = SplitMix64::new(5);
         let q = uniform(&mut rng, n, 2e-3);
         let mut f = vec![0.0; n];
-        model.internal_force(&frozen, &q, &mut f);
-        let kt = statics::dense_tangent(&model, &frozen, &q);
+        model.internal_force(&frozen, &q, &loads, &mut f);
+        let kt = statics::dense_tangent(&model, &frozen, &q, &loads);
         let f_scale = f.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let mut k_scale = 0.0f64;
         for i in 0..n {
@@ -124,15 +132,15 @@ fn system_internal_force_and_tangent_match_finite_differences() {
             let (mut plus, mut minus) = (q.clone(), q.clone());
             plus[i] += h;
             minus[i] -= h;
-            let fd = (total_energy(&model, &frozen, &plus) - total_energy(&model, &frozen, &minus))
-                / (2.0 * h);
+            let energy = |q: &[f64]| total_energy(&model, &frozen, &loads, q);
+            let fd = (energy(&plus) - energy(&minus)) / (2.0 * h);
             assert!(
                 (f[i] - fd).abs() <= 1e-6 * f_scale,
                 "nonlinear {nonlinear}: f[{i}] {} vs {fd}",
                 f[i]
             );
-            model.internal_force(&frozen, &plus, &mut fp);
-            model.internal_force(&frozen, &minus, &mut fm);
+            model.internal_force(&frozen, &plus, &loads, &mut fp);
+            model.internal_force(&frozen, &minus, &loads, &mut fm);
             for j in 0..n {
                 let fd = (fp[j] - fm[j]) / (2.0 * h);
                 assert!(
@@ -160,16 +168,27 @@ fn assert_close(name: &str, a: &[f64], b: &[f64], tol: f64) {
     );
 }
 
+/// The model with the first-order joint map `d_i = R_i q`, whose every element map is
+/// A_e = Λ R_i (the reference the per-step passes are checked against).
+fn first_order(c: &Case) -> MechanismModel {
+    let mut model = MechanismModel::new(c).unwrap();
+    model.joint_map = JointMap::FirstOrder;
+    model
+}
+
 /// The per-step element passes (each node gathered once in the limb frame; D applied
 /// element by element, fused with f_int) against the element maps A_e and the
-/// assembled M and K_L. The same terms summed in another order: equal to 1e−12 of the
-/// largest component (the sums have ≲ 100 terms of mixed sign, so round-off ≈ 1e−14).
+/// assembled M and K_L, with the first-order map (the second-order ends against the
+/// assembled K_T: tests/joint_map.rs). The same terms summed in another order: equal to
+/// 1e−12 of the largest component (the sums have ≲ 100 terms of mixed sign, so round-off
+/// ≈ 1e−14).
 #[test]
 fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
     for nonlinear in [true, false] {
         let c = case(&format!("[simulation]\nnonlinear = {nonlinear}\n"));
-        let model = MechanismModel::new(&c).unwrap();
+        let model = first_order(&c);
         let frozen = model.freeze(&model.pose(0.7));
+        let loads = model.joint_loads(&frozen, &model.pose(0.7));
         let n = model.n_dof();
         let mut rng = SplitMix64::new(9);
         let mut random = |scale: f64| uniform(&mut rng, n, scale);
@@ -184,8 +203,8 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
                 .scatter_force(&e.matrices.tangent_mul(&d, &y, nonlinear), &mut kx_ref);
         }
         let (mut f, mut kx) = (vec![0.0; n], vec![0.0; n]);
-        model.internal_force(&frozen, &q, &mut f);
-        model.tangent_mul(&frozen, &q, &x, &mut kx);
+        model.internal_force(&frozen, &q, &loads, &mut f);
+        model.tangent_mul(&frozen, &q, &loads, &x, &mut kx);
         assert_close("f_int", &f, &f_ref, 1e-12);
         assert_close("K_T x", &kx, &kx_ref, 1e-12);
         // D = d_m M + d_k K_L from the assembled matrices.
@@ -203,7 +222,7 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
         let dq = apply_d(&q);
         let restoring_ref: Vec<f64> = (0..n).map(|i| f_ref[i] + dq[i]).collect();
         let mut r = vec![0.0; n];
-        model.restoring_force(&frozen, &q, d, &mut r);
+        model.restoring_force(&frozen, &q, &loads, d, &mut r);
         assert_close("f_int + D q", &r, &restoring_ref, 1e-12);
 
         // Axial forces from the node gathers against A_e.
@@ -232,12 +251,15 @@ fn tangent_reference(model: &MechanismModel, frozen: &Frozen, q: &[f64], x: &[f6
 /// cancelled) against the difference of two A_eᵀ K_T,e A_e x, as the cache is reused (same
 /// states, other x), refreshed (new q, new q_ref) and invalidated (new time unit): equal to
 /// 1e−12 of the largest component of K_T(q) x (the same terms grouped differently; the
-/// difference itself is small). Linear: exactly zero.
+/// difference itself is small). Linear: exactly zero. First-order map (the reference is
+/// A_e = Λ R_i; the second-order ends: tests/joint_map.rs).
 #[test]
 fn cached_tangent_change_matches_the_element_maps() {
     for nonlinear in [true, false] {
         let c = case(&format!("[simulation]\nnonlinear = {nonlinear}\n"));
         let mut system = MechanismSystem::new(&c).unwrap();
+        // The first unit below re-freezes with the first-order map.
+        system.model.joint_map = JointMap::FirstOrder;
         let n = system.n_dof();
         let mut rng = SplitMix64::new(21);
         let mut random = |scale: f64| uniform(&mut rng, n, scale);
@@ -300,18 +322,22 @@ fn refreeze_in_place_equals_a_fresh_freeze() {
     model.linear_stiffness(&reused, &mut b);
     assert!(a == b, "K_L differs after refreeze");
     let (mut f, mut g) = (vec![0.0; n], vec![0.0; n]);
-    model.internal_force(&fresh, &q, &mut f);
-    model.internal_force(&reused, &q, &mut g);
+    let loads = model.joint_loads(&fresh, &model.pose(0.85));
+    assert_eq!(loads, model.joint_loads(&reused, &model.pose(0.85)));
+    model.internal_force(&fresh, &q, &loads, &mut f);
+    model.internal_force(&reused, &q, &loads, &mut g);
     assert_eq!(f, g);
 }
 
 /// The per-unit assembly (interior elements by frame outer products, the others through
 /// A_e) against A_eᵀ K_e A_e for every element: M, K_L and K_T at a deflected state,
-/// equal to 1e−12 of the largest entry (the same products in another order).
+/// equal to 1e−12 of the largest entry (the same products in another order). First-order
+/// map, whose A_e are the reference.
 #[test]
 fn assembly_by_frame_products_matches_the_element_maps() {
-    let model = MechanismModel::new(&case("")).unwrap();
+    let model = first_order(&case(""));
     let frozen = model.freeze(&model.pose(0.55));
+    let loads = model.joint_loads(&frozen, &model.pose(0.55));
     let n = model.n_dof();
     let mut rng = SplitMix64::new(3);
     let q = uniform(&mut rng, n, 2e-3);
@@ -325,7 +351,7 @@ fn assembly_by_frame_products_matches_the_element_maps() {
     let (mut m, mut k, mut kt) = (zeros(), zeros(), zeros());
     model.mass(&frozen, &mut m);
     model.linear_stiffness(&frozen, &mut k);
-    model.tangent(&frozen, &q, &mut kt);
+    model.tangent(&frozen, &q, &loads, &mut kt);
     let (mut m_ref, mut k_ref, mut kt_ref) = (zeros(), zeros(), zeros());
     for e in frozen.elements() {
         e.map.scatter_matrix(&e.mass, Coupling::Groups, &mut m_ref);
@@ -413,10 +439,15 @@ fn base_reactions_balance_the_total_rigid_inertia_and_gravity_load() {
             expected = vec3::add(expected, vec3::scale(rho * s.piston.area, pis));
             expected = vec3::add(expected, vec3::scale(hidden_mass, field(l_c, true)));
             assert_eq!(limb.hidden_mass, hidden_mass);
-            // The reaction at the base joint: element 0's internal force there minus its load.
+            // The reaction at the base joint: element 0's internal force there minus its
+            // load, at its deformation δ (with the joint map's quadratic part).
             let e = &limb.elements[0];
             assert_eq!(e.part, Part::Cylinder);
-            let (f, _) = e.matrices.internal_force(&e.map.local(&q), model.nonlinear);
+            let mut delta = None;
+            limb.visit_locals(&q, |_, d| {
+                delta.get_or_insert(*d);
+            });
+            let (f, _) = e.matrices.internal_force(&delta.unwrap(), model.nonlinear);
             let [x, y, z] = limb.frame;
             let local = |v: V3| [vec3::dot(x, v), vec3::dot(y, v), vec3::dot(z, v)];
             let mut w = [0.0; 12];

@@ -1,10 +1,12 @@
 //! One limb frozen at the start of a time unit (MODEL.md §3, §5, §8): its mesh (node
-//! positions along the limb, element lengths and sections), its frame, and for every
-//! element the map `A = Λ R_i` from the system DOFs it touches to its local DOFs.
+//! positions along the limb, element lengths and sections), its frame, for every
+//! element the map `A = Λ R_i` from the system DOFs it touches to its local DOFs, and,
+//! in the nonlinear model, the second-order joint map of its two end nodes ([`joint`]).
 
 use super::dofs::{DofLayout, NodeDofs};
 use super::element::{BeamElement, Coupling, ElementMatrices, Mat12, Section, Vec12};
 use super::interior::{self, FrameProducts};
+use super::joint::{self, JointQuadratic};
 use super::pass::{self, LocalNode};
 use crate::mechanism::kinematics::LimbMotion;
 pub use crate::solve::matrix::Accumulate;
@@ -44,7 +46,7 @@ impl ElementMap {
     }
 
     /// Fills `entries` from `a`.
-    fn index_columns(&mut self) {
+    pub(super) fn index_columns(&mut self) {
         for c in 0..self.n {
             self.counts[c] = 0;
             for r in 0..12 {
@@ -166,6 +168,9 @@ pub struct FrozenLimb {
     /// The limb length l_i and platform joint offset s_i = R p_i at the unit's start.
     pub length: f64,
     pub joint_offset: V3,
+    /// The quadratic part of the joint map at node 0 and node N (MODEL.md §5), or none:
+    /// a linear case, or the first-order map ([`super::model::JointMap`]).
+    pub joints: Option<[JointQuadratic; 2]>,
 }
 
 impl FrozenLimb {
@@ -186,9 +191,28 @@ impl FrozenLimb {
         );
     }
 
-    /// `visit(e, A_e q)` for each element in order ([`pass`]).
-    pub fn visit_locals(&self, q: &[f64], visit: impl FnMut(&FrozenElement, &Vec12)) {
-        pass::visit_locals(&self.frame, &self.nodes, &self.elements, q, visit);
+    /// `visit(e, δ_e(q))` for each element in order ([`pass`]): the element's local
+    /// deformation at the state q, `A_e q`, plus Λ e at the end nodes when the limb has
+    /// the second-order joint map.
+    pub fn visit_locals(&self, q: &[f64], mut visit: impl FnMut(&FrozenElement, &Vec12)) {
+        let Some(joints) = &self.joints else {
+            pass::visit_locals(&self.frame, &self.nodes, &self.elements, q, visit);
+            return;
+        };
+        let offsets = joints.map(|j| joint::to_local(&self.frame, &j.at(q).offset));
+        let last = self.elements.len() - 1;
+        let mut k = 0;
+        pass::visit_locals(&self.frame, &self.nodes, &self.elements, q, |e, d| {
+            let mut d = *d;
+            if k == 0 {
+                (0..6).for_each(|i| d[i] += offsets[0][i]);
+            }
+            if k == last {
+                (0..6).for_each(|i| d[6 + i] += offsets[1][i]);
+            }
+            k += 1;
+            visit(e, &d)
+        });
     }
 }
 
@@ -310,12 +334,14 @@ pub struct LimbSections {
     pub piston_length: f64,
 }
 
-/// Freezes limb `limb` at the configuration `motion` (MODEL.md §3 mesh, §5 maps).
+/// Freezes limb `limb` at the configuration `motion` (MODEL.md §3 mesh, §5 maps), with
+/// the second-order joint map when `second_order`.
 pub fn freeze(
     layout: &DofLayout,
     limb: usize,
     motion: &LimbMotion,
     sections: &LimbSections,
+    second_order: bool,
 ) -> FrozenLimb {
     let mut frozen = FrozenLimb {
         frame: motion.frame,
@@ -327,8 +353,9 @@ pub fn freeze(
         hidden_position: 0.0,
         length: 0.0,
         joint_offset: [0.0; 3],
+        joints: None,
     };
-    refreeze(&mut frozen, layout, limb, motion, sections);
+    refreeze(&mut frozen, layout, limb, motion, sections, second_order);
     frozen
 }
 
@@ -341,6 +368,7 @@ pub fn refreeze(
     limb: usize,
     motion: &LimbMotion,
     sections: &LimbSections,
+    second_order: bool,
 ) {
     let (n_c, n_p) = (layout.cylinder_elements, layout.piston_elements);
     let l_c = sections.cylinder_length;
@@ -412,4 +440,21 @@ pub fn refreeze(
     frozen.hidden_position = l_c;
     frozen.length = motion.length;
     frozen.joint_offset = motion.joint_offset;
+    frozen.joints = second_order.then(|| end_joints(layout, limb, &frame, motion.joint_offset));
+}
+
+/// The quadratic joint maps of limb `limb`'s node 0 and node N (MODEL.md §5).
+fn end_joints(layout: &DofLayout, limb: usize, frame: &[V3; 3], offset: V3) -> [JointQuadratic; 2] {
+    let dofs = &layout.limbs[limb];
+    let n = dofs.nodes.len() - 1;
+    let (base, tip) = (dofs.node_start[0], dofs.node_start[n]);
+    let p = layout.platform().start;
+    let theta = [p + 3, p + 4, p + 5];
+    let top = match dofs.nodes[n] {
+        NodeDofs::PlatformHooke => {
+            JointQuadratic::platform_hooke(tip, tip + 1, theta, offset, *frame)
+        }
+        _ => JointQuadratic::spherical(theta, offset),
+    };
+    [JointQuadratic::base_hooke(base, base + 1, frame[0]), top]
 }

@@ -1,5 +1,6 @@
 //! The finite-element model: the beam element, the DOF layout, frozen limbs with their
-//! transfer maps, and the assembled mechanism model.
+//! transfer maps and the second-order joint map of their ends, and the assembled
+//! mechanism model.
 //!
 //! Index loops mirror the formulas of MODEL.md, so `needless_range_loop` is allowed here.
 #![allow(clippy::needless_range_loop)]
@@ -7,7 +8,9 @@
 pub mod damping;
 pub mod dofs;
 pub mod element;
+pub mod ends;
 pub mod interior;
+pub mod joint;
 pub mod limb;
 pub mod modal;
 pub mod model;

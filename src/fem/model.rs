@@ -2,13 +2,23 @@
 //! data (geometry, DOF layout, sections, platform), the configuration frozen at a time
 //! unit's start ([`Frozen`]), and the assembly of M, K_L, K_T, f_int and the rigid
 //! inertia and gravity load Q onto the system DOFs.
+//!
+//! Nonlinear cases use the second-order joint map `d_i = R_i q + e_i(q)` (MODEL.md §5):
+//! the interior elements run through the linear passes, the two end elements of each
+//! limb through [`super::ends`]. The load Q is assembled with R_i (the rigid
+//! configuration's load); its part that moves with q, `Σ (H_i q)ᵀ Q_i`, is taken to the
+//! other side with f_int, so `internal_force` returns `f_int(q) − (Q(q) − Q)` and the
+//! end-node loads it needs come from [`MechanismModel::joint_loads`].
 
 use std::sync::Arc;
 
 use super::dofs::DofLayout;
 use super::element::{GROUPS, Section, Vec12, group_mul};
-use super::limb::{self, Accumulate, FrozenLimb, LimbSections, Part};
+use super::ends::JointLoads;
+use super::joint::to_global;
+use super::limb::{self, Accumulate, FrozenElement, FrozenLimb, LimbSections, Part};
 use crate::mechanism::geometry::{Geometry, LIMBS};
+use crate::mechanism::kinematics::LimbMotion;
 use crate::mechanism::kinematics::{self, Pose};
 use crate::mechanism::trajectory::{JetTable, Trajectory};
 use crate::solve::system::Dynamic;
@@ -26,11 +36,25 @@ pub struct MechanismModel {
     /// I_B about the centre of mass in {B}, kg·m².
     pub platform_inertia_body: M3,
     pub nonlinear: bool,
+    /// The joint map of a nonlinear case: second order (MODEL.md §5) unless a test
+    /// switches it back to the first-order map `d_i = R_i q`.
+    pub joint_map: JointMap,
     /// g in {A}, m/s².
     pub gravity: V3,
     pub trajectory: Arc<Trajectory>,
     /// The trajectory's jets at every step time, when shared by a sweep.
     pub jets: Option<Arc<JetTable>>,
+}
+
+/// The joint map of the nonlinear model (MODEL.md §5). Linear cases always use R_i.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum JointMap {
+    /// `d_i = R_i q`, the model before the 2026-12-17 revision (a test switch: with
+    /// e_i = 0 the model is that one bit for bit).
+    FirstOrder,
+    /// `d_i = R_i q + ½ H_i[q, q]`.
+    #[default]
+    SecondOrder,
 }
 
 /// Why a case has no mechanism model.
@@ -71,6 +95,7 @@ impl MechanismModel {
                 [inertia[6], inertia[7], inertia[8]],
             ],
             nonlinear: case.params.simulation.nonlinear,
+            joint_map: JointMap::default(),
             gravity: [g[0], g[1], g[2]],
             trajectory,
             jets: None,
@@ -79,6 +104,11 @@ impl MechanismModel {
 
     pub fn n_dof(&self) -> usize {
         self.layout.n_dof
+    }
+
+    /// Whether the limbs carry the second-order joint map.
+    pub fn second_order(&self) -> bool {
+        self.nonlinear && self.joint_map == JointMap::SecondOrder
     }
 
     /// The rigid motion at time t.
@@ -91,8 +121,16 @@ impl MechanismModel {
 
     /// The configuration frozen at `pose` (a time unit's start).
     pub fn freeze(&self, pose: &Pose) -> Frozen {
-        let limbs =
-            std::array::from_fn(|i| limb::freeze(&self.layout, i, &pose.limbs[i], &self.sections));
+        let second_order = self.second_order();
+        let limbs = std::array::from_fn(|i| {
+            limb::freeze(
+                &self.layout,
+                i,
+                &pose.limbs[i],
+                &self.sections,
+                second_order,
+            )
+        });
         Frozen {
             time: pose.time,
             limbs,
@@ -114,7 +152,15 @@ impl MechanismModel {
     /// Re-freezes `frozen` at `pose` in place (the same result as [`Self::freeze`]).
     pub fn refreeze(&self, frozen: &mut Frozen, pose: &Pose) {
         for (i, limb) in frozen.limbs.iter_mut().enumerate() {
-            limb::refreeze(limb, &self.layout, i, &pose.limbs[i], &self.sections);
+            let second_order = self.second_order();
+            limb::refreeze(
+                limb,
+                &self.layout,
+                i,
+                &pose.limbs[i],
+                &self.sections,
+                second_order,
+            );
         }
         frozen.time = pose.time;
         frozen.platform_inertia = self.platform_inertia(pose);
@@ -148,47 +194,100 @@ impl MechanismModel {
         }
     }
 
-    /// `sink += K_T(q)` (K_L when the case is linear).
-    pub fn tangent<A: Accumulate + ?Sized>(&self, frozen: &Frozen, q: &[f64], sink: &mut A) {
-        for limb in &frozen.limbs {
+    /// `sink += K_T(q)` (K_L when the case is linear): Σ J_iᵀ K_T,i J_i + Σ H_i : f_net,i,
+    /// the joint terms with the end-node loads `loads` (MODEL.md §5).
+    pub fn tangent<A: Accumulate + ?Sized>(
+        &self,
+        frozen: &Frozen,
+        q: &[f64],
+        loads: &JointLoads,
+        sink: &mut A,
+    ) {
+        for (i, limb) in frozen.limbs.iter().enumerate() {
+            let ends = limb.end_elements();
+            let mut k = 0;
             limb.visit_locals(q, |e, d| {
+                let at_end = limb.joints.is_some() && ends.contains(&k);
+                k += 1;
+                if at_end {
+                    return;
+                }
                 let (k, rank_one) = e.matrices.tangent_parts(d, self.nonlinear);
                 let rank_one = rank_one.as_ref().map(|(s, b)| (*s, b));
                 e.scatter_matrix(&limb.products, &k, rank_one, sink);
             });
+            if let Some(joints) = &limb.joints {
+                let at = limb.ends_at(joints, q, &loads[i]);
+                limb.add_end_tangent(joints, &at, sink);
+            }
         }
     }
 
-    /// `out = f_int(q)`.
-    pub fn internal_force(&self, frozen: &Frozen, q: &[f64], out: &mut [f64]) {
+    /// `out = f_int(q) − (Q(q) − Q)`: the internal force Σ J_iᵀ f_int,i(d_i(q)) less the
+    /// share of the load that moves with q, Σ (H_i q)ᵀ Q_i (zero in the first-order and
+    /// linear models), with the end-node loads `loads`.
+    pub fn internal_force(&self, frozen: &Frozen, q: &[f64], loads: &JointLoads, out: &mut [f64]) {
         out.fill(0.0);
-        for limb in &frozen.limbs {
-            limb.element_pass([q], out, |e, [d]| {
+        for (i, limb) in frozen.limbs.iter().enumerate() {
+            interior_pass(limb, [q], out, |e, [d]| {
                 e.matrices.internal_force(d, self.nonlinear).0
             });
+            if let Some(joints) = &limb.joints {
+                let at = limb.ends_at(joints, q, &loads[i]);
+                limb.add_end_forces(joints, &at, &loads[i], out);
+            }
         }
     }
 
     /// `out = K_T(q) x`, element by element, without assembling K_T.
-    pub fn tangent_mul(&self, frozen: &Frozen, q: &[f64], x: &[f64], out: &mut [f64]) {
+    pub fn tangent_mul(
+        &self,
+        frozen: &Frozen,
+        q: &[f64],
+        loads: &JointLoads,
+        x: &[f64],
+        out: &mut [f64],
+    ) {
         out.fill(0.0);
-        for limb in &frozen.limbs {
-            limb.element_pass([q, x], out, |e, [d, y]| {
+        for (i, limb) in frozen.limbs.iter().enumerate() {
+            interior_pass(limb, [q, x], out, |e, [d, y]| {
                 e.matrices.tangent_mul(d, y, self.nonlinear)
             });
+            if let Some(joints) = &limb.joints {
+                let at = limb.ends_at(joints, q, &loads[i]);
+                limb.add_end_tangent_mul(joints, &at, x, 1.0, out);
+            }
         }
     }
 
-    /// `out = f_int(q) + D q` with D = d_m M + d_k K_L, in one element pass (the Newton
-    /// residual of MODEL.md §8 without an assembled product).
-    pub fn restoring_force(&self, frozen: &Frozen, q: &[f64], d: Dynamic, out: &mut [f64]) {
+    /// `out = f_int(q) − (Q(q) − Q) + D q` with D = d_m M + d_k K_L, in one element pass
+    /// (the Newton residual of MODEL.md §8 without an assembled product). D acts on the
+    /// linear map's δ = A_e q (damping is linear, MODEL.md §7).
+    pub fn restoring_force(
+        &self,
+        frozen: &Frozen,
+        q: &[f64],
+        loads: &JointLoads,
+        d: Dynamic,
+        out: &mut [f64],
+    ) {
         out.fill(0.0);
-        for limb in &frozen.limbs {
-            limb.element_pass([q], out, |e, [delta]| {
+        for (i, limb) in frozen.limbs.iter().enumerate() {
+            interior_pass(limb, [q], out, |e, [delta]| {
                 let (mut f, _) = e.matrices.internal_force(delta, self.nonlinear);
                 add_dynamic(e, d, delta, &mut f);
                 f
             });
+            if let Some(joints) = &limb.joints {
+                let at = limb.ends_at(joints, q, &loads[i]);
+                limb.add_end_forces(joints, &at, &loads[i], out);
+                for (end, &k) in limb.end_elements().iter().enumerate() {
+                    let e = &limb.elements[k];
+                    let mut f = [0.0; 12];
+                    add_dynamic(e, d, &at.linear[end], &mut f);
+                    e.map.scatter_force(&f, out);
+                }
+            }
         }
         self.lumped_mass_mul(frozen, d.d_m, q, out);
     }
@@ -230,21 +329,7 @@ impl MechanismModel {
         out.fill(0.0);
         let g = self.gravity;
         for (limb, motion) in frozen.limbs.iter().zip(&pose.limbs) {
-            let [x, y, z] = limb.frame;
-            let local = |v: V3| [vec3::dot(x, v), vec3::dot(y, v), vec3::dot(z, v)];
-            let alpha = local(vec3::scale(-1.0, motion.angular_acceleration));
-            limb.element_pass([], out, |e, []| {
-                let mut w = [0.0; 12];
-                for (node, &s) in e.node_positions.iter().enumerate() {
-                    let a = match e.part {
-                        Part::Cylinder => motion.cylinder_acceleration(s),
-                        Part::Piston => motion.piston_acceleration(s),
-                    };
-                    w[6 * node..6 * node + 3].copy_from_slice(&local(sub(g, a)));
-                    w[6 * node + 3..6 * node + 6].copy_from_slice(&alpha);
-                }
-                group_mul(&e.mass, &GROUPS, &w)
-            });
+            limb.element_pass([], out, |e, []| element_load(limb, e, motion, g));
             let a = motion.piston_acceleration(limb.hidden_position);
             for (k, &d) in limb.hidden_dofs.iter().enumerate() {
                 out[d] += limb.hidden_mass * (g[k] - a[k]);
@@ -264,6 +349,70 @@ impl MechanismModel {
     }
 }
 
+impl MechanismModel {
+    /// Each limb's own load Q_i at its node 0 and node N, global (u, θ): what the
+    /// second-order joint map needs of the load at `pose` (zeros when the limbs have no
+    /// second-order map).
+    pub fn joint_loads(&self, frozen: &Frozen, pose: &Pose) -> JointLoads {
+        let mut loads = [[[0.0; 6]; 2]; LIMBS];
+        for ((limb, motion), out) in frozen.limbs.iter().zip(&pose.limbs).zip(&mut loads) {
+            if limb.joints.is_none() {
+                continue;
+            }
+            let [first, last] = limb.end_elements();
+            let f0 = element_load(limb, &limb.elements[first], motion, self.gravity);
+            let f1 = element_load(limb, &limb.elements[last], motion, self.gravity);
+            *out = [
+                to_global(&limb.frame, &f0[..6]),
+                to_global(&limb.frame, &f1[6..]),
+            ];
+        }
+        loads
+    }
+}
+
+/// An element's rigid-inertia and gravity load `M_e (g_e − δ̈_r,e)` in the limb frame
+/// (MODEL.md §6).
+fn element_load(limb: &FrozenLimb, e: &FrozenElement, motion: &LimbMotion, g: V3) -> Vec12 {
+    let [x, y, z] = limb.frame;
+    let local = |v: V3| [vec3::dot(x, v), vec3::dot(y, v), vec3::dot(z, v)];
+    let alpha = local(vec3::scale(-1.0, motion.angular_acceleration));
+    let mut w = [0.0; 12];
+    for (node, &s) in e.node_positions.iter().enumerate() {
+        let a = match e.part {
+            Part::Cylinder => motion.cylinder_acceleration(s),
+            Part::Piston => motion.piston_acceleration(s),
+        };
+        w[6 * node..6 * node + 3].copy_from_slice(&local(sub(g, a)));
+        w[6 * node + 3..6 * node + 6].copy_from_slice(&alpha);
+    }
+    group_mul(&e.mass, &GROUPS, &w)
+}
+
+/// A limb's element pass without its two end elements when it has the second-order
+/// map (they run through [`super::ends`]); all elements otherwise.
+fn interior_pass<const K: usize>(
+    limb: &FrozenLimb,
+    inputs: [&[f64]; K],
+    out: &mut [f64],
+    mut kernel: impl FnMut(&FrozenElement, &[Vec12; K]) -> Vec12,
+) {
+    if limb.joints.is_none() {
+        limb.element_pass(inputs, out, kernel);
+        return;
+    }
+    let ends = limb.end_elements();
+    let mut k = 0;
+    limb.element_pass(inputs, out, |e, local| {
+        k += 1;
+        if ends.contains(&(k - 1)) {
+            [0.0; 12]
+        } else {
+            kernel(e, local)
+        }
+    });
+}
+
 /// The configuration of one time unit: frozen limbs and the platform inertia I_A = R I_B Rᵀ.
 #[derive(Debug, Clone)]
 pub struct Frozen {
@@ -279,7 +428,7 @@ impl Frozen {
 }
 
 /// `f += (d_m M_e + d_k K_L) y` for one element.
-fn add_dynamic(e: &limb::FrozenElement, d: Dynamic, y: &Vec12, f: &mut Vec12) {
+fn add_dynamic(e: &FrozenElement, d: Dynamic, y: &Vec12, f: &mut Vec12) {
     let m = group_mul(&e.mass, &GROUPS, y);
     let k = group_mul(&e.matrices.k_l, &GROUPS, y);
     for i in 0..12 {

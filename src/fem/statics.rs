@@ -1,8 +1,10 @@
-//! The static deflection under a time's load: q solving f_int(q) = Q by Newton's method
-//! on the tangent K_T (MODEL.md §8 `initial = "static"`, and the preload of modes).
+//! The static deflection under a time's load: q solving f_int(q) = Q(q) by Newton's
+//! method on the tangent K_T (MODEL.md §8 `initial = "static"`, and the preload of modes;
+//! Q depends on q through the second-order joint map, §5).
 
 use faer::{Mat, Side};
 
+use super::ends::JointLoads;
 use super::model::{Frozen, MechanismModel};
 use crate::mechanism::kinematics::Pose;
 
@@ -23,11 +25,16 @@ fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
-/// Dense K_T(q).
-pub fn dense_tangent(model: &MechanismModel, frozen: &Frozen, q: &[f64]) -> Mat<f64> {
+/// Dense K_T(q) with the end-node loads `loads` ([`MechanismModel::joint_loads`]).
+pub fn dense_tangent(
+    model: &MechanismModel,
+    frozen: &Frozen,
+    q: &[f64],
+    loads: &JointLoads,
+) -> Mat<f64> {
     let n = model.n_dof();
     let mut k = Mat::<f64>::zeros(n, n);
-    model.tangent(frozen, q, &mut k);
+    model.tangent(frozen, q, loads, &mut k);
     k
 }
 
@@ -49,14 +56,15 @@ pub fn static_deflection(
     let n = model.n_dof();
     let mut load = vec![0.0; n];
     model.load(frozen, pose, &mut load);
+    let loads = model.joint_loads(frozen, pose);
     let tolerance = 1e-10 * norm(&load).max(1.0);
     let mut q = vec![0.0; n];
     let mut f = vec![0.0; n];
     const MAX_ITERATIONS: usize = 50;
     for _ in 0..MAX_ITERATIONS {
-        model.internal_force(frozen, &q, &mut f);
+        model.internal_force(frozen, &q, &loads, &mut f);
         let r: Vec<f64> = load.iter().zip(&f).map(|(a, b)| a - b).collect();
-        let k = dense_tangent(model, frozen, &q);
+        let k = dense_tangent(model, frozen, &q, &loads);
         if norm(&r) <= tolerance {
             return match k.llt(Side::Lower) {
                 Ok(_) => Ok(q),
@@ -76,7 +84,7 @@ pub fn static_deflection(
             q[i] += dq[(i, 0)];
         }
     }
-    model.internal_force(frozen, &q, &mut f);
+    model.internal_force(frozen, &q, &loads, &mut f);
     let residual = norm(&load.iter().zip(&f).map(|(a, b)| a - b).collect::<Vec<_>>());
     Err(StaticError::NotConverged {
         iterations: MAX_ITERATIONS,

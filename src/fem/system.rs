@@ -1,10 +1,17 @@
 //! The 4-UPS-UPU mechanism as a [`System`] for the integrator: the model, the
 //! configuration of the current time unit, its Rayleigh coefficients, and the tangent
 //! refinement's change of K_T within the unit, cached per state.
+//!
+//! The second-order joint map makes the restoring force depend on the load at the joint
+//! nodes (MODEL.md §5): the system keeps the end-node loads of the last load time
+//! (`load` and `begin_unit` set them; every force, product and K_T uses them), and those
+//! of the last K_T it assembled, which is what the unit's factorisation holds (the tangent
+//! refinement's reference).
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 
 use super::damping::{self, DampingError};
+use super::ends::JointLoads;
 use super::model::{Frozen, MechanismModel, ModelError};
 use super::tangent_change::TangentChange;
 use crate::solve::matrix::SymMatrix;
@@ -26,6 +33,10 @@ pub struct MechanismSystem {
     /// ΔK = K_T(q) − K_T(q_ref) at the last states it was applied at (the tangent
     /// refinement's products).
     tangent_change: RefCell<TangentChange>,
+    /// Each limb's load at its end nodes at the last load time.
+    loads: JointLoads,
+    /// The same at the last K_T assembled.
+    tangent_loads: Cell<JointLoads>,
     /// a_M (1/s) and a_K (s) of C = a_M M + a_K K_L.
     pub a_m: f64,
     pub a_k: f64,
@@ -35,11 +46,15 @@ impl MechanismSystem {
     pub fn new(case: &Case) -> Result<Self, SetupError> {
         let model = MechanismModel::new(case)?;
         let (a_m, a_k) = damping::coefficients(&case.params.damping, &model)?;
-        let frozen = model.freeze(&model.pose(0.0));
+        let pose = model.pose(0.0);
+        let frozen = model.freeze(&pose);
+        let loads = model.joint_loads(&frozen, &pose);
         Ok(MechanismSystem {
             model,
             frozen,
             tangent_change: RefCell::default(),
+            loads,
+            tangent_loads: Cell::new(loads),
             a_m,
             a_k,
         })
@@ -78,6 +93,7 @@ impl System for MechanismSystem {
     fn begin_unit(&mut self, t: f64) {
         let pose = self.model.pose(t);
         self.model.refreeze(&mut self.frozen, &pose);
+        self.loads = self.model.joint_loads(&self.frozen, &pose);
         self.tangent_change.get_mut().invalidate();
     }
 
@@ -94,15 +110,16 @@ impl System for MechanismSystem {
     }
 
     fn tangent(&self, q: &[f64], sink: &mut SymMatrix) {
-        self.model.tangent(&self.frozen, q, sink);
+        self.model.tangent(&self.frozen, q, &self.loads, sink);
+        self.tangent_loads.set(self.loads);
     }
 
     fn internal_force(&self, q: &[f64], out: &mut [f64]) {
-        self.model.internal_force(&self.frozen, q, out);
+        self.model.internal_force(&self.frozen, q, &self.loads, out);
     }
 
     fn tangent_mul(&self, q: &[f64], x: &[f64], out: &mut [f64]) {
-        self.model.tangent_mul(&self.frozen, q, x, out);
+        self.model.tangent_mul(&self.frozen, q, &self.loads, x, out);
     }
 
     fn restoring_force(
@@ -113,7 +130,8 @@ impl System for MechanismSystem {
         out: &mut [f64],
         _: &mut [f64],
     ) {
-        self.model.restoring_force(&self.frozen, q, d, out);
+        self.model
+            .restoring_force(&self.frozen, q, &self.loads, d, out);
     }
 
     fn tangent_change_mul(
@@ -125,11 +143,13 @@ impl System for MechanismSystem {
         _: &mut [f64],
     ) {
         let mut cache = self.tangent_change.borrow_mut();
-        cache.mul(&self.model, &self.frozen, q, q_ref, x, out);
+        let loads = (&self.loads, &self.tangent_loads.get());
+        cache.mul(&self.model, &self.frozen, q, q_ref, loads, x, out);
     }
 
     fn load(&mut self, t: f64, out: &mut [f64]) {
         let pose = self.model.pose(t);
         self.model.load(&self.frozen, &pose, out);
+        self.loads = self.model.joint_loads(&self.frozen, &pose);
     }
 }

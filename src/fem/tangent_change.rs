@@ -7,8 +7,14 @@
 //! cancel: ΔK_e y = (N − N_ref) G y + (EA/L) (b (bᵀy) − b_ref (b_refᵀy)). N and b are
 //! cached per state (the current q and the reference q_ref of the factorisation); the
 //! first product at a new q computes them in the same pass.
+//!
+//! With the second-order joint map (MODEL.md §5) the two end elements of each limb have a
+//! map J = R + H q that moves with q, and the joint stiffness H : f_net moves with q and
+//! with the load: there K_b does not cancel, so their share is the difference of the
+//! two full products ([`super::ends`]), with each state's own end-node loads.
 
 use super::element::{AXIAL_SELECTOR, GROUPS, Vec12, dot, group_mul};
+use super::ends::{EndsAt, JointLoads};
 use super::model::{Frozen, MechanismModel};
 
 /// One element's axial force and b at one state.
@@ -33,7 +39,23 @@ pub struct TangentChange {
     unit: Option<f64>,
     current: Vec<f64>,
     reference: Vec<f64>,
+    /// The end-node loads of each state (part of its key).
+    current_loads: Option<JointLoads>,
+    reference_loads: Option<JointLoads>,
     elements: Vec<ElementChange>,
+    /// Each limb's ends at each state (second-order map only).
+    current_ends: Vec<Option<EndsAt>>,
+    reference_ends: Vec<Option<EndsAt>>,
+}
+
+/// Whether two load sets are the same bit for bit.
+fn same_loads(a: &Option<JointLoads>, b: &JointLoads) -> bool {
+    a.as_ref().is_some_and(|a| {
+        same_bits(
+            a.as_flattened().as_flattened(),
+            b.as_flattened().as_flattened(),
+        )
+    })
 }
 
 fn axial_state(e: &super::limb::FrozenElement, delta: &Vec12) -> AxialState {
@@ -61,13 +83,16 @@ impl TangentChange {
         self.unit = None;
     }
 
-    /// `out = (K_T(q) − K_T(q_ref)) x` at the unit `frozen` (0 when linear).
+    /// `out = (K_T(q) − K_T(q_ref)) x` at the unit `frozen` (0 when linear), each
+    /// state's K_T with its own end-node loads (`loads`, `loads_ref`).
+    #[allow(clippy::too_many_arguments)]
     pub fn mul(
         &mut self,
         model: &MechanismModel,
         frozen: &Frozen,
         q: &[f64],
         q_ref: &[f64],
+        (loads, loads_ref): (&JointLoads, &JointLoads),
         x: &[f64],
         out: &mut [f64],
     ) {
@@ -91,8 +116,16 @@ impl TangentChange {
             self.unit = Some(frozen.time);
             self.current.clear();
             self.reference.clear();
+            self.current_loads = None;
+            self.reference_loads = None;
         }
-        if !same_bits(&self.reference, q_ref) {
+        let ends_at = |q: &[f64], loads: &JointLoads| -> Vec<Option<EndsAt>> {
+            let limbs = frozen.limbs.iter().enumerate();
+            limbs
+                .map(|(i, l)| l.joints.as_ref().map(|j| l.ends_at(j, q, &loads[i])))
+                .collect()
+        };
+        if !same_bits(&self.reference, q_ref) || !same_loads(&self.reference_loads, loads_ref) {
             let mut k = 0;
             for limb in &frozen.limbs {
                 limb.visit_locals(q_ref, |e, delta| {
@@ -102,8 +135,10 @@ impl TangentChange {
             }
             self.reference.clear();
             self.reference.extend_from_slice(q_ref);
+            self.reference_ends = ends_at(q_ref, loads_ref);
+            self.reference_loads = Some(*loads_ref);
         }
-        let fresh = !same_bits(&self.current, q);
+        let fresh = !same_bits(&self.current, q) || !same_loads(&self.current_loads, loads);
         let product = |entry: &ElementChange, e: &super::limb::FrozenElement, y: &Vec12| -> Vec12 {
             let (now, then) = (&entry.current, &entry.reference);
             let gy = group_mul(&e.matrices.g, &GROUPS[2..], y);
@@ -113,24 +148,46 @@ impl TangentChange {
         };
         let mut k = 0;
         for limb in &frozen.limbs {
+            // The end elements of a second-order limb are not in this pass (below).
+            let (first, ends) = (k, limb.end_elements());
+            let skip = |k: usize| limb.joints.is_some() && ends.contains(&(k - first));
             if fresh {
                 // The state's N and b in the same pass as the product.
                 limb.element_pass([q, x], out, |e, [delta, y]| {
                     let entry = &mut self.elements[k];
                     k += 1;
                     entry.current = axial_state(e, delta);
-                    product(entry, e, y)
+                    if skip(k - 1) {
+                        [0.0; 12]
+                    } else {
+                        product(entry, e, y)
+                    }
                 });
             } else {
                 limb.element_pass([x], out, |e, [y]| {
                     k += 1;
-                    product(&self.elements[k - 1], e, y)
+                    if skip(k - 1) {
+                        [0.0; 12]
+                    } else {
+                        product(&self.elements[k - 1], e, y)
+                    }
                 });
             }
         }
         if fresh {
             self.current.clear();
             self.current.extend_from_slice(q);
+            self.current_ends = ends_at(q, loads);
+            self.current_loads = Some(*loads);
+        }
+        for (i, limb) in frozen.limbs.iter().enumerate() {
+            let (Some(joints), Some(now), Some(then)) =
+                (&limb.joints, &self.current_ends[i], &self.reference_ends[i])
+            else {
+                continue;
+            };
+            limb.add_end_tangent_mul(joints, now, x, 1.0, out);
+            limb.add_end_tangent_mul(joints, then, x, -1.0, out);
         }
     }
 }
