@@ -30,7 +30,8 @@ pub struct EndsAt {
     pub delta: [Vec12; 2],
     /// f_int,e(δ) of the two end elements, limb frame.
     pub force: [Vec12; 2],
-    /// `H : f_net` at node 0 and node N, over each end's variables.
+    /// `H : f_net` at node 0 and node N, over each end's variables (zero unless asked
+    /// for).
     pub stiffness: [[[f64; MAX_JOINT_VARS]; MAX_JOINT_VARS]; 2],
 }
 
@@ -45,12 +46,14 @@ impl FrozenLimb {
         [0, self.elements.len() - 1]
     }
 
-    /// The ends at state q with the limb's end-node loads `loads` (second order only).
+    /// The ends at state q with the limb's end-node loads `loads` (second order only);
+    /// the joint stiffness H : f_net only `with_stiffness` (a force does not need it).
     pub fn ends_at(
         &self,
         joints: &[JointQuadratic; 2],
         q: &[f64],
         loads: &[[f64; 6]; 2],
+        with_stiffness: bool,
     ) -> EndsAt {
         debug_assert!(self.elements.len() >= 2, "a limb has at least two elements");
         let mut ends = EndsAt {
@@ -69,8 +72,10 @@ impl FrozenLimb {
                 ends.delta[end][r] += offset[i];
             }
             ends.force[end] = e.matrices.internal_force(&ends.delta[end], true).0;
-            let f_net = self.net_node_force(&ends, end, loads);
-            ends.stiffness[end] = joints[end].contract(&f_net);
+            if with_stiffness {
+                let f_net = self.net_node_force(&ends, end, loads);
+                ends.stiffness[end] = joints[end].contract(&f_net);
+            }
         }
         ends
     }

@@ -217,7 +217,7 @@ impl MechanismModel {
                 e.scatter_matrix(&limb.products, &k, rank_one, sink);
             });
             if let Some(joints) = &limb.joints {
-                let at = limb.ends_at(joints, q, &loads[i]);
+                let at = limb.ends_at(joints, q, &loads[i], true);
                 limb.add_end_tangent(joints, &at, sink);
             }
         }
@@ -233,7 +233,7 @@ impl MechanismModel {
                 e.matrices.internal_force(d, self.nonlinear).0
             });
             if let Some(joints) = &limb.joints {
-                let at = limb.ends_at(joints, q, &loads[i]);
+                let at = limb.ends_at(joints, q, &loads[i], false);
                 limb.add_end_forces(joints, &at, &loads[i], out);
             }
         }
@@ -254,7 +254,7 @@ impl MechanismModel {
                 e.matrices.tangent_mul(d, y, self.nonlinear)
             });
             if let Some(joints) = &limb.joints {
-                let at = limb.ends_at(joints, q, &loads[i]);
+                let at = limb.ends_at(joints, q, &loads[i], true);
                 limb.add_end_tangent_mul(joints, &at, x, 1.0, out);
             }
         }
@@ -279,7 +279,7 @@ impl MechanismModel {
                 f
             });
             if let Some(joints) = &limb.joints {
-                let at = limb.ends_at(joints, q, &loads[i]);
+                let at = limb.ends_at(joints, q, &loads[i], false);
                 limb.add_end_forces(joints, &at, &loads[i], out);
                 for (end, &k) in limb.end_elements().iter().enumerate() {
                     let e = &limb.elements[k];

@@ -122,7 +122,7 @@ impl TangentChange {
         let ends_at = |q: &[f64], loads: &JointLoads| -> Vec<Option<EndsAt>> {
             let limbs = frozen.limbs.iter().enumerate();
             limbs
-                .map(|(i, l)| l.joints.as_ref().map(|j| l.ends_at(j, q, &loads[i])))
+                .map(|(i, l)| l.joints.as_ref().map(|j| l.ends_at(j, q, &loads[i], true)))
                 .collect()
         };
         if !same_bits(&self.reference, q_ref) || !same_loads(&self.reference_loads, loads_ref) {

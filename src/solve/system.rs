@@ -39,9 +39,13 @@ pub trait System {
     fn rayleigh(&self) -> (f64, f64);
     /// `sink += K_T(q)` (frozen configuration; K_L when linear).
     fn tangent(&self, q: &[f64], sink: &mut SymMatrix);
-    /// `out = f_int(q)`.
+    /// `out = f_int(q)`. A system whose load depends on q as well (the mechanism's
+    /// second-order joint map, MODEL.md §5) returns `f_int(q) − (Q(q) − Q)` with Q the
+    /// last `load`, so that `Q − internal_force(q)` is always the residual; `tangent` is
+    /// its Jacobian.
     fn internal_force(&self, q: &[f64], out: &mut [f64]);
-    /// `out = Q(t)` with the frozen matrices and the rigid motion at t.
+    /// `out = Q(t)` with the frozen matrices and the rigid motion at t; the time of every
+    /// force, product and tangent that follows (until the next `load` or `begin_unit`).
     fn load(&mut self, t: f64, out: &mut [f64]);
     /// `out = K_T(q) x` without assembling K_T (tangent vectors, MODEL.md §9).
     fn tangent_mul(&self, q: &[f64], x: &[f64], out: &mut [f64]);
