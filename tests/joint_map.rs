@@ -254,15 +254,19 @@ fn products_residual_and_tangent_change_agree_with_the_assembled_tangent() {
     assert!(relative(&kx, &dense_mul(&k, &x)) <= 1e-12, "K_T x");
 
     let (mut change, mut work) = (vec![0.0; n], vec![0.0; n]);
-    let expected: Vec<f64> = dense_mul(&k, &x)
-        .iter()
-        .zip(dense_mul(&k_ref, &x))
-        .map(|(a, b)| a - b)
-        .collect();
-    let scale = dense_mul(&k, &x).iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    for _ in 0..2 {
-        // Twice: computed, then from the cache.
-        system.tangent_change_mul(&q, &q_ref, &x, &mut change, &mut work);
+    // Twice at q (computed, then from the cache), then at a new current state.
+    let q_next = state(&system.model, &system.frozen, 6);
+    let k_next = statics::dense_tangent(&system.model, &system.frozen, &q_next, &loads);
+    for (state, k_now) in [(&q, &k), (&q, &k), (&q_next, &k_next)] {
+        let expected: Vec<f64> = dense_mul(k_now, &x)
+            .iter()
+            .zip(dense_mul(&k_ref, &x))
+            .map(|(a, b)| a - b)
+            .collect();
+        let scale = dense_mul(k_now, &x)
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        system.tangent_change_mul(state, &q_ref, &x, &mut change, &mut work);
         let worst = change
             .iter()
             .zip(&expected)

@@ -1,168 +1,209 @@
 //! A limb's two end elements under the second-order joint map (MODEL.md §5): element 0
 //! (node 0, the base Hooke joint) and the last element (node N, the platform joint), the
-//! only ones whose map `d = R q + e(q)` is not linear. At one state q they have
-//! - the deformation δ = Λ (R q + e(q)) ([`EndsAt::delta`]),
-//! - the Jacobian J = R + H q, so forces scatter by Jᵀ and directions gather by J,
-//! - the joint geometric stiffness `H : f_net` with f_net = f_int,e − Q_node, the end
+//! only ones whose map `d = R q + e(q)` is not linear. They run through the same node
+//! passes as the interior elements, with three additions at the end node:
+//! - the state's deformation gets Λ e(q), a direction x gets Λ (H q) x (J = R + H q);
+//! - the force there goes back through (H q)ᵀ as well as Rᵀ;
+//! - the joint geometric stiffness `H : f_net`, with f_net = f_int,e − Q_node the end
 //!   node's internal force less the limb's own load there ([`JointLoads`]).
-//!
-//! The interior elements keep the linear passes of [`super::pass`]; the model adds what
-//! is here on top ([`super::model`]).
+
+use std::ops::Range;
 
 use super::element::{Mat12, Vec12};
 use super::joint::{JointAt, JointQuadratic, MAX_JOINT_VARS, to_global, to_local};
 use super::limb::{Accumulate, FrozenLimb};
 use crate::mechanism::geometry::LIMBS;
+use crate::solve::system::Dynamic;
 
 /// The limb's own load vector Q_i (MODEL.md §6) at its two end nodes, global (u, θ):
 /// `[limb][0]` node 0, `[limb][1]` node N. Only what the joint map's quadratic part
 /// multiplies: the load's share `(H_i q)ᵀ Q_i` of `Q(q) = Σ J_iᵀ Q_i + R_0ᵀ Q_0`.
 pub type JointLoads = [[[f64; 6]; 2]; LIMBS];
 
-/// A limb's ends at one state q.
+/// The joint stiffness `H : f` of one end over its variables.
+pub type JointStiffness = [[f64; MAX_JOINT_VARS]; MAX_JOINT_VARS];
+
+/// A limb's ends at one state q: e and H q, and Λ e in the limb frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EndsAt {
-    /// e and H q at node 0 and node N.
-    pub joint: [JointAt; 2],
-    /// δ_lin = Λ R q of element 0 and the last element (what damping acts on).
-    pub linear: [Vec12; 2],
-    /// δ = δ_lin + Λ e at the end node.
-    pub delta: [Vec12; 2],
-    /// f_int,e(δ) of the two end elements, limb frame.
-    pub force: [Vec12; 2],
-    /// `H : f_net` at node 0 and node N, over each end's variables (zero unless asked
-    /// for).
-    pub stiffness: [[[f64; MAX_JOINT_VARS]; MAX_JOINT_VARS]; 2],
+pub struct EndState {
+    pub at: [JointAt; 2],
+    pub offset: [[f64; 6]; 2],
+}
+
+/// Which end element k of `count` is: 0 (element 0, its first node), 1 (the last
+/// element, its second node) or neither.
+pub fn end_of(k: usize, count: usize) -> Option<usize> {
+    if k == 0 {
+        Some(0)
+    } else if k + 1 == count {
+        Some(1)
+    } else {
+        None
+    }
 }
 
 /// The rows of an end element's 12 local DOFs that belong to its end node.
-fn node_rows(end: usize) -> std::ops::Range<usize> {
+pub fn node_rows(end: usize) -> Range<usize> {
     if end == 0 { 0..6 } else { 6..12 }
 }
 
+/// `v[rows of end] += add`.
+pub fn add_at_end(v: &mut Vec12, end: usize, add: &[f64; 6]) {
+    for (i, r) in node_rows(end).enumerate() {
+        v[r] += add[i];
+    }
+}
+
+/// `v[rows of end]`.
+pub fn at_end(v: &Vec12, end: usize) -> [f64; 6] {
+    std::array::from_fn(|i| v[node_rows(end).start + i])
+}
+
 impl FrozenLimb {
-    /// The indices of the two end elements (element 0 and element N − 1).
-    pub fn end_elements(&self) -> [usize; 2] {
-        [0, self.elements.len() - 1]
+    /// The ends at state q.
+    pub fn end_state(&self, joints: &[JointQuadratic; 2], q: &[f64]) -> EndState {
+        debug_assert!(self.elements.len() >= 2, "a limb has at least two elements");
+        let at = [joints[0].at(q), joints[1].at(q)];
+        let offset = at.map(|a| to_local(&self.frame, &a.offset));
+        EndState { at, offset }
     }
 
-    /// The ends at state q with the limb's end-node loads `loads` (second order only);
-    /// the joint stiffness H : f_net only `with_stiffness` (a force does not need it).
-    pub fn ends_at(
+    /// f_net at an end node (global) from the end element's local force there.
+    fn net_force(&self, local: &[f64; 6], load: &[f64; 6]) -> [f64; 6] {
+        let f = to_global(&self.frame, local);
+        std::array::from_fn(|i| f[i] - load[i])
+    }
+
+    /// The joint stiffness of both ends from the end elements' local forces there.
+    pub fn joint_stiffness(
+        &self,
+        joints: &[JointQuadratic; 2],
+        end_forces: &[[f64; 6]; 2],
+        loads: &[[f64; 6]; 2],
+    ) -> [JointStiffness; 2] {
+        std::array::from_fn(|j| joints[j].contract(&self.net_force(&end_forces[j], &loads[j])))
+    }
+
+    /// `out += Σ_e J_eᵀ f_int,e(δ_e(q)) − Σ (H q)ᵀ Q_node` over the limb's elements, and
+    /// `D A_e q` per element when `dynamic` is given (damping acts on the linear map).
+    pub fn add_force(
         &self,
         joints: &[JointQuadratic; 2],
         q: &[f64],
         loads: &[[f64; 6]; 2],
-        with_stiffness: bool,
-    ) -> EndsAt {
-        debug_assert!(self.elements.len() >= 2, "a limb has at least two elements");
-        let mut ends = EndsAt {
-            joint: [joints[0].at(q), joints[1].at(q)],
-            linear: [[0.0; 12]; 2],
-            delta: [[0.0; 12]; 2],
-            force: [[0.0; 12]; 2],
-            stiffness: [[[0.0; MAX_JOINT_VARS]; MAX_JOINT_VARS]; 2],
-        };
-        for (end, &k) in self.end_elements().iter().enumerate() {
-            let e = &self.elements[k];
-            ends.linear[end] = e.map.local(q);
-            let offset = to_local(&self.frame, &ends.joint[end].offset);
-            ends.delta[end] = ends.linear[end];
-            for (i, r) in node_rows(end).enumerate() {
-                ends.delta[end][r] += offset[i];
+        dynamic: Option<Dynamic>,
+        out: &mut [f64],
+    ) {
+        let state = self.end_state(joints, q);
+        let count = self.elements.len();
+        let mut end_forces = [[0.0; 6]; 2];
+        let mut k = 0;
+        self.element_pass([q], out, |e, [linear]| {
+            let end = end_of(k, count);
+            k += 1;
+            let mut delta = *linear;
+            if let Some(j) = end {
+                add_at_end(&mut delta, j, &state.offset[j]);
             }
-            ends.force[end] = e.matrices.internal_force(&ends.delta[end], true).0;
-            if with_stiffness {
-                let f_net = self.net_node_force(&ends, end, loads);
-                ends.stiffness[end] = joints[end].contract(&f_net);
+            let (mut f, _) = e.matrices.internal_force(&delta, true);
+            if let Some(j) = end {
+                end_forces[j] = at_end(&f, j);
             }
+            if let Some(d) = dynamic {
+                e.add_dynamic(d, linear, &mut f);
+            }
+            f
+        });
+        for j in 0..2 {
+            let f_net = self.net_force(&end_forces[j], &loads[j]);
+            joints[j].add_jacobian_transpose(&state.at[j], &f_net, out);
         }
-        ends
     }
 
-    /// f_net at an end node, global: the end element's force there less the load.
-    fn net_node_force(&self, ends: &EndsAt, end: usize, loads: &[[f64; 6]; 2]) -> [f64; 6] {
-        let f = to_global(&self.frame, &ends.force[end][node_rows(end)]);
-        std::array::from_fn(|i| f[i] - loads[end][i])
-    }
-
-    /// `out += Σ_ends J_eᵀ f_int,e − (H q)ᵀ Q_node`: the end elements' share of the
-    /// restoring force Σ J_iᵀ f_int,i − Σ (H_i q)ᵀ Q_i.
-    pub fn add_end_forces(
+    /// `out += (Σ_e J_eᵀ K_T,e(δ_e) J_e + Σ H : f_net) x`.
+    pub fn add_tangent_mul(
         &self,
         joints: &[JointQuadratic; 2],
-        ends: &EndsAt,
+        q: &[f64],
         loads: &[[f64; 6]; 2],
-        out: &mut [f64],
-    ) {
-        for (end, &k) in self.end_elements().iter().enumerate() {
-            self.elements[k].map.scatter_force(&ends.force[end], out);
-            let f_net = self.net_node_force(ends, end, loads);
-            joints[end].add_jacobian_transpose(&ends.joint[end], &f_net, out);
-        }
-    }
-
-    /// `out += sign · (Σ_ends J_eᵀ K_T,e(δ) J_e + H : f_net) x`.
-    pub fn add_end_tangent_mul(
-        &self,
-        joints: &[JointQuadratic; 2],
-        ends: &EndsAt,
         x: &[f64],
-        sign: f64,
         out: &mut [f64],
     ) {
-        for (end, &k) in self.end_elements().iter().enumerate() {
-            let e = &self.elements[k];
-            let at = &ends.joint[end];
-            let mut y = e.map.local(x);
-            let extra = to_local(&self.frame, &joints[end].jacobian_mul(at, x));
-            for (i, r) in node_rows(end).enumerate() {
-                y[r] += extra[i];
+        let state = self.end_state(joints, q);
+        let px: [[f64; 6]; 2] = std::array::from_fn(|j| {
+            to_local(&self.frame, &joints[j].jacobian_mul(&state.at[j], x))
+        });
+        let count = self.elements.len();
+        let (mut products, mut forces) = ([[0.0; 6]; 2], [[0.0; 6]; 2]);
+        let mut k = 0;
+        self.element_pass([q, x], out, |e, [linear, y]| {
+            let end = end_of(k, count);
+            k += 1;
+            let (mut delta, mut y) = (*linear, *y);
+            if let Some(j) = end {
+                add_at_end(&mut delta, j, &state.offset[j]);
+                add_at_end(&mut y, j, &px[j]);
+                forces[j] = at_end(&e.matrices.internal_force(&delta, true).0, j);
             }
-            let mut f = e.matrices.tangent_mul(&ends.delta[end], &y, true);
-            for v in f.iter_mut() {
-                *v *= sign;
+            let f = e.matrices.tangent_mul(&delta, &y, true);
+            if let Some(j) = end {
+                products[j] = at_end(&f, j);
             }
-            e.map.scatter_force(&f, out);
-            let f_node = to_global(&self.frame, &f[node_rows(end)]);
-            joints[end].add_jacobian_transpose(at, &f_node, out);
-            let s = ends.stiffness[end].map(|row| row.map(|v| sign * v));
-            joints[end].add_contracted_mul(&s, x, out);
+            f
+        });
+        let stiffness = self.joint_stiffness(joints, &forces, loads);
+        for j in 0..2 {
+            let f = to_global(&self.frame, &products[j]);
+            joints[j].add_jacobian_transpose(&state.at[j], &f, out);
+            joints[j].add_contracted_mul(&stiffness[j], x, out);
         }
     }
 
-    /// `sink += Σ_ends J_eᵀ K_T,e(δ) J_e + H : f_net` (exactly symmetric).
+    /// `sink += Σ_ends J_eᵀ K_T,e(δ_e) J_e + H : f_net` for the two end elements
+    /// (exactly symmetric); the interior elements are the caller's.
     pub fn add_end_tangent<A: Accumulate + ?Sized>(
         &self,
         joints: &[JointQuadratic; 2],
-        ends: &EndsAt,
+        q: &[f64],
+        loads: &[[f64; 6]; 2],
         sink: &mut A,
     ) {
-        for (end, &k) in self.end_elements().iter().enumerate() {
-            let e = &self.elements[k];
+        let state = self.end_state(joints, q);
+        let count = self.elements.len();
+        let mut forces = [[0.0; 6]; 2];
+        let mut k = 0;
+        self.visit_locals(q, |e, delta| {
+            let Some(j) = end_of(k, count) else {
+                k += 1;
+                return;
+            };
+            k += 1;
+            forces[j] = at_end(&e.matrices.internal_force(delta, true).0, j);
             // A_J = Λ (R + H q): the element map with H q added at the end node's rows.
             let mut map = e.map.clone();
-            let joint = &joints[end];
-            for j in 0..joint.n {
-                let Some(c) = map.cols[..map.n].iter().position(|&c| c == joint.cols[j]) else {
+            let joint = &joints[j];
+            for v in 0..joint.n {
+                let Some(c) = map.cols[..map.n].iter().position(|&c| c == joint.cols[v]) else {
                     unreachable!("an end's variables are among its element's columns");
                 };
-                let column: [f64; 6] = std::array::from_fn(|r| ends.joint[end].jacobian[r][j]);
+                let column: [f64; 6] = std::array::from_fn(|r| state.at[j].jacobian[r][v]);
                 let local = to_local(&self.frame, &column);
-                for (i, r) in node_rows(end).enumerate() {
+                for (i, r) in node_rows(j).enumerate() {
                     map.a[r][c] += local[i];
                 }
             }
             map.index_columns();
-            let (kb, rank_one) = e.matrices.tangent_parts(&ends.delta[end], true);
+            let (kb, rank_one) = e.matrices.tangent_parts(delta, true);
             let full: Mat12 = match rank_one {
-                Some((scale, b)) => {
-                    std::array::from_fn(|i| std::array::from_fn(|l| kb[i][l] + scale * b[i] * b[l]))
+                Some((s, b)) => {
+                    std::array::from_fn(|i| std::array::from_fn(|l| kb[i][l] + s * b[i] * b[l]))
                 }
                 None => kb,
             };
             map.scatter_matrix(&full, super::element::Coupling::Tangent, sink);
-            let s = &ends.stiffness[end];
+        });
+        let stiffness = self.joint_stiffness(joints, &forces, loads);
+        for (joint, s) in joints.iter().zip(&stiffness) {
             for a in 0..joint.n {
                 for b in a..joint.n {
                     if s[a][b] != 0.0 {

@@ -4,110 +4,24 @@
 //! in the nonlinear model, the second-order joint map of its two end nodes ([`joint`]).
 
 use super::dofs::{DofLayout, NodeDofs};
-use super::element::{BeamElement, Coupling, ElementMatrices, Mat12, Section, Vec12};
+use super::element::{
+    BeamElement, Coupling, ElementMatrices, GROUPS, Mat12, Section, Vec12, group_mul,
+};
+pub use super::element_map::{ElementMap, MAX_ELEMENT_COLS};
 use super::interior::{self, FrameProducts};
 use super::joint::{self, JointQuadratic};
 use super::pass::{self, LocalNode};
 use crate::mechanism::kinematics::LimbMotion;
 pub use crate::solve::matrix::Accumulate;
+use crate::solve::system::Dynamic;
 use crate::study::presets::Material;
 use crate::vec3::{V3, cross};
-
-/// Most system DOFs one element depends on: 6 + 6 at two interior nodes, or 6 own + 3
-/// rotations + 6 platform at the platform end.
-pub const MAX_ELEMENT_COLS: usize = 18;
 
 /// Which part of the limb an element is made of; it decides its rigid acceleration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Part {
     Cylinder,
     Piston,
-}
-
-/// Most non-zeros in one column of A: a platform rotation moves the three translations
-/// of the joint node and, at the UPU joint, its three rotations.
-pub const MAX_COLUMN_ENTRIES: usize = 6;
-
-/// `δ_local = A q[cols]` for one element. A is kept dense (`a`) and by columns, non-zeros
-/// only (`entries`), which the kernels use: each column has at most six.
-#[derive(Debug, Clone)]
-pub struct ElementMap {
-    pub cols: [usize; MAX_ELEMENT_COLS],
-    pub n: usize,
-    pub a: [[f64; MAX_ELEMENT_COLS]; 12],
-    /// (local row, value) of the non-zeros of each column; `counts[c]` of them.
-    pub entries: [[(usize, f64); MAX_COLUMN_ENTRIES]; MAX_ELEMENT_COLS],
-    pub counts: [usize; MAX_ELEMENT_COLS],
-}
-
-impl ElementMap {
-    fn column(&self, c: usize) -> &[(usize, f64)] {
-        &self.entries[c][..self.counts[c]]
-    }
-
-    /// Fills `entries` from `a`.
-    pub(super) fn index_columns(&mut self) {
-        for c in 0..self.n {
-            self.counts[c] = 0;
-            for r in 0..12 {
-                if self.a[r][c] != 0.0 {
-                    assert!(
-                        self.counts[c] < MAX_COLUMN_ENTRIES,
-                        "a column of A with more than six non-zeros"
-                    );
-                    self.entries[c][self.counts[c]] = (r, self.a[r][c]);
-                    self.counts[c] += 1;
-                }
-            }
-        }
-    }
-
-    /// The element's local displacement from the system vector.
-    pub fn local(&self, q: &[f64]) -> [f64; 12] {
-        let mut delta = [0.0; 12];
-        for c in 0..self.n {
-            let x = q[self.cols[c]];
-            for &(r, v) in self.column(c) {
-                delta[r] += v * x;
-            }
-        }
-        delta
-    }
-
-    /// `out[cols] += Aᵀ f`.
-    pub fn scatter_force(&self, f: &[f64; 12], out: &mut [f64]) {
-        for c in 0..self.n {
-            out[self.cols[c]] += self.column(c).iter().map(|&(r, v)| v * f[r]).sum::<f64>();
-        }
-    }
-
-    /// `sink[cols, cols] += Aᵀ K A` for a symmetric K: each pair (a, b) is computed once
-    /// and written to both triangles, so the result is exactly symmetric.
-    pub fn scatter_matrix<A: Accumulate + ?Sized>(
-        &self,
-        k: &Mat12,
-        coupling: Coupling,
-        sink: &mut A,
-    ) {
-        let n = self.n;
-        // KA by the columns of A, then Aᵀ(KA) by the columns of A again.
-        let mut ka = [[0.0; 12]; MAX_ELEMENT_COLS];
-        for (c, column) in ka.iter_mut().enumerate().take(n) {
-            for &(r, v) in self.column(c) {
-                for &i in coupling.rows(r) {
-                    column[i] += k[i][r] * v;
-                }
-            }
-        }
-        for a in 0..n {
-            for b in a..n {
-                let v: f64 = self.column(a).iter().map(|&(r, w)| w * ka[b][r]).sum();
-                if v != 0.0 {
-                    sink.add_symmetric(self.cols[a], self.cols[b], v);
-                }
-            }
-        }
-    }
 }
 
 /// One element of a frozen limb.
@@ -124,6 +38,15 @@ pub struct FrozenElement {
 }
 
 impl FrozenElement {
+    /// `f += (d_m M_e + d_k K_L) y`: the element's share of D = a0 M + a1 C.
+    pub fn add_dynamic(&self, d: Dynamic, y: &Vec12, f: &mut Vec12) {
+        let m = group_mul(&self.mass, &GROUPS, y);
+        let k = group_mul(&self.matrices.k_l, &GROUPS, y);
+        for i in 0..12 {
+            f[i] += d.d_m * m[i] + d.d_k * k[i];
+        }
+    }
+
     /// `sink += A_eᵀ (k + scale · b bᵀ) A_e` for a group-structured `k` (M_e, K_L,
     /// K_b + N G) and the tangent's rank-one part, if any: an interior element by frame
     /// outer products, the others through their map.
@@ -199,7 +122,8 @@ impl FrozenLimb {
             pass::visit_locals(&self.frame, &self.nodes, &self.elements, q, visit);
             return;
         };
-        let offsets = joints.map(|j| joint::to_local(&self.frame, &j.at(q).offset));
+        let offsets: [[f64; 6]; 2] =
+            std::array::from_fn(|j| joint::to_local(&self.frame, &joints[j].at(q).offset));
         let last = self.elements.len() - 1;
         let mut k = 0;
         pass::visit_locals(&self.frame, &self.nodes, &self.elements, q, |e, d| {
@@ -310,18 +234,6 @@ fn fill_element_map(map: &mut ElementMap, first: &NodeMap, second: &NodeMap, fra
         }
     }
     map.index_columns();
-}
-
-impl ElementMap {
-    fn empty() -> Self {
-        ElementMap {
-            cols: [0; MAX_ELEMENT_COLS],
-            n: 0,
-            a: [[0.0; MAX_ELEMENT_COLS]; 12],
-            entries: [[(0, 0.0); MAX_COLUMN_ENTRIES]; MAX_ELEMENT_COLS],
-            counts: [0; MAX_ELEMENT_COLS],
-        }
-    }
 }
 
 /// The limb's section and material for its two parts.

@@ -8,6 +8,7 @@
 pub mod damping;
 pub mod dofs;
 pub mod element;
+pub mod element_map;
 pub mod ends;
 pub mod interior;
 pub mod joint;

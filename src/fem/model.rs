@@ -14,7 +14,7 @@ use std::sync::Arc;
 
 use super::dofs::DofLayout;
 use super::element::{GROUPS, Section, Vec12, group_mul};
-use super::ends::JointLoads;
+use super::ends::{JointLoads, end_of};
 use super::joint::to_global;
 use super::limb::{self, Accumulate, FrozenElement, FrozenLimb, LimbSections, Part};
 use crate::mechanism::geometry::{Geometry, LIMBS};
@@ -204,21 +204,19 @@ impl MechanismModel {
         sink: &mut A,
     ) {
         for (i, limb) in frozen.limbs.iter().enumerate() {
-            let ends = limb.end_elements();
+            let (count, second_order) = (limb.elements.len(), limb.joints.is_some());
             let mut k = 0;
             limb.visit_locals(q, |e, d| {
-                let at_end = limb.joints.is_some() && ends.contains(&k);
                 k += 1;
-                if at_end {
-                    return;
+                if second_order && end_of(k - 1, count).is_some() {
+                    return; // below
                 }
                 let (k, rank_one) = e.matrices.tangent_parts(d, self.nonlinear);
                 let rank_one = rank_one.as_ref().map(|(s, b)| (*s, b));
                 e.scatter_matrix(&limb.products, &k, rank_one, sink);
             });
             if let Some(joints) = &limb.joints {
-                let at = limb.ends_at(joints, q, &loads[i], true);
-                limb.add_end_tangent(joints, &at, sink);
+                limb.add_end_tangent(joints, q, &loads[i], sink);
             }
         }
     }
@@ -229,12 +227,11 @@ impl MechanismModel {
     pub fn internal_force(&self, frozen: &Frozen, q: &[f64], loads: &JointLoads, out: &mut [f64]) {
         out.fill(0.0);
         for (i, limb) in frozen.limbs.iter().enumerate() {
-            interior_pass(limb, [q], out, |e, [d]| {
-                e.matrices.internal_force(d, self.nonlinear).0
-            });
-            if let Some(joints) = &limb.joints {
-                let at = limb.ends_at(joints, q, &loads[i], false);
-                limb.add_end_forces(joints, &at, &loads[i], out);
+            match &limb.joints {
+                Some(joints) => limb.add_force(joints, q, &loads[i], None, out),
+                None => limb.element_pass([q], out, |e, [d]| {
+                    e.matrices.internal_force(d, self.nonlinear).0
+                }),
             }
         }
     }
@@ -250,12 +247,11 @@ impl MechanismModel {
     ) {
         out.fill(0.0);
         for (i, limb) in frozen.limbs.iter().enumerate() {
-            interior_pass(limb, [q, x], out, |e, [d, y]| {
-                e.matrices.tangent_mul(d, y, self.nonlinear)
-            });
-            if let Some(joints) = &limb.joints {
-                let at = limb.ends_at(joints, q, &loads[i], true);
-                limb.add_end_tangent_mul(joints, &at, x, 1.0, out);
+            match &limb.joints {
+                Some(joints) => limb.add_tangent_mul(joints, q, &loads[i], x, out),
+                None => limb.element_pass([q, x], out, |e, [d, y]| {
+                    e.matrices.tangent_mul(d, y, self.nonlinear)
+                }),
             }
         }
     }
@@ -273,20 +269,13 @@ impl MechanismModel {
     ) {
         out.fill(0.0);
         for (i, limb) in frozen.limbs.iter().enumerate() {
-            interior_pass(limb, [q], out, |e, [delta]| {
-                let (mut f, _) = e.matrices.internal_force(delta, self.nonlinear);
-                add_dynamic(e, d, delta, &mut f);
-                f
-            });
-            if let Some(joints) = &limb.joints {
-                let at = limb.ends_at(joints, q, &loads[i], false);
-                limb.add_end_forces(joints, &at, &loads[i], out);
-                for (end, &k) in limb.end_elements().iter().enumerate() {
-                    let e = &limb.elements[k];
-                    let mut f = [0.0; 12];
-                    add_dynamic(e, d, &at.linear[end], &mut f);
-                    e.map.scatter_force(&f, out);
-                }
+            match &limb.joints {
+                Some(joints) => limb.add_force(joints, q, &loads[i], Some(d), out),
+                None => limb.element_pass([q], out, |e, [delta]| {
+                    let (mut f, _) = e.matrices.internal_force(delta, self.nonlinear);
+                    e.add_dynamic(d, delta, &mut f);
+                    f
+                }),
             }
         }
         self.lumped_mass_mul(frozen, d.d_m, q, out);
@@ -359,8 +348,8 @@ impl MechanismModel {
             if limb.joints.is_none() {
                 continue;
             }
-            let [first, last] = limb.end_elements();
-            let f0 = element_load(limb, &limb.elements[first], motion, self.gravity);
+            let last = limb.elements.len() - 1;
+            let f0 = element_load(limb, &limb.elements[0], motion, self.gravity);
             let f1 = element_load(limb, &limb.elements[last], motion, self.gravity);
             *out = [
                 to_global(&limb.frame, &f0[..6]),
@@ -389,30 +378,6 @@ fn element_load(limb: &FrozenLimb, e: &FrozenElement, motion: &LimbMotion, g: V3
     group_mul(&e.mass, &GROUPS, &w)
 }
 
-/// A limb's element pass without its two end elements when it has the second-order
-/// map (they run through [`super::ends`]); all elements otherwise.
-fn interior_pass<const K: usize>(
-    limb: &FrozenLimb,
-    inputs: [&[f64]; K],
-    out: &mut [f64],
-    mut kernel: impl FnMut(&FrozenElement, &[Vec12; K]) -> Vec12,
-) {
-    if limb.joints.is_none() {
-        limb.element_pass(inputs, out, kernel);
-        return;
-    }
-    let ends = limb.end_elements();
-    let mut k = 0;
-    limb.element_pass(inputs, out, |e, local| {
-        k += 1;
-        if ends.contains(&(k - 1)) {
-            [0.0; 12]
-        } else {
-            kernel(e, local)
-        }
-    });
-}
-
 /// The configuration of one time unit: frozen limbs and the platform inertia I_A = R I_B Rᵀ.
 #[derive(Debug, Clone)]
 pub struct Frozen {
@@ -424,14 +389,5 @@ pub struct Frozen {
 impl Frozen {
     pub fn elements(&self) -> impl Iterator<Item = &limb::FrozenElement> {
         self.limbs.iter().flat_map(|l| l.elements.iter())
-    }
-}
-
-/// `f += (d_m M_e + d_k K_L) y` for one element.
-fn add_dynamic(e: &FrozenElement, d: Dynamic, y: &Vec12, f: &mut Vec12) {
-    let m = group_mul(&e.mass, &GROUPS, y);
-    let k = group_mul(&e.matrices.k_l, &GROUPS, y);
-    for i in 0..12 {
-        f[i] += d.d_m * m[i] + d.d_k * k[i];
     }
 }

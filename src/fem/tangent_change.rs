@@ -8,13 +8,15 @@
 //! cached per state (the current q and the reference q_ref of the factorisation); the
 //! first product at a new q computes them in the same pass.
 //!
-//! With the second-order joint map (MODEL.md §5) the two end elements of each limb have a
-//! map J = R + H q that moves with q, and the joint stiffness H : f_net moves with q and
-//! with the load: there K_b does not cancel, so their share is the difference of the
-//! two full products ([`super::ends`]), with each state's own end-node loads.
+//! With the second-order joint map (MODEL.md §5) the two end elements of a limb have a
+//! map J = R + H q that moves with q: there `J_qᵀ K_q J_q − J_rᵀ K_r J_r` keeps K_b, and
+//! the joint stiffness H : f_net moves with q and with the load. Each state keeps its end
+//! state and joint stiffness with its own end-node loads (part of its cache key).
 
 use super::element::{AXIAL_SELECTOR, GROUPS, Vec12, dot, group_mul};
-use super::ends::{EndsAt, JointLoads};
+use super::ends::{EndState, JointLoads, JointStiffness, add_at_end, at_end, end_of};
+use super::joint::{to_global, to_local};
+use super::limb::FrozenElement;
 use super::model::{Frozen, MechanismModel};
 
 /// One element's axial force and b at one state.
@@ -32,33 +34,52 @@ struct ElementChange {
     ea_l: f64,
 }
 
+/// A second-order limb's ends at one state.
+#[derive(Debug, Clone, Copy)]
+struct Ends {
+    state: EndState,
+    stiffness: [JointStiffness; 2],
+}
+
+/// One state's cache key: the state and its end-node loads.
+#[derive(Debug, Clone, Default)]
+struct Key {
+    q: Vec<f64>,
+    loads: Option<JointLoads>,
+}
+
+impl Key {
+    fn holds(&self, q: &[f64], loads: &JointLoads) -> bool {
+        same_bits(&self.q, q)
+            && self.loads.as_ref().is_some_and(|l| {
+                same_bits(
+                    l.as_flattened().as_flattened(),
+                    loads.as_flattened().as_flattened(),
+                )
+            })
+    }
+
+    fn set(&mut self, q: &[f64], loads: &JointLoads) {
+        self.q.clear();
+        self.q.extend_from_slice(q);
+        self.loads = Some(*loads);
+    }
+}
+
 /// ΔK of one time unit between the reference state and the last state it was applied at.
 #[derive(Debug, Clone, Default)]
 pub struct TangentChange {
     /// The unit (its frozen time) the entries belong to.
     unit: Option<f64>,
-    current: Vec<f64>,
-    reference: Vec<f64>,
-    /// The end-node loads of each state (part of its key).
-    current_loads: Option<JointLoads>,
-    reference_loads: Option<JointLoads>,
+    current: Key,
+    reference: Key,
     elements: Vec<ElementChange>,
-    /// Each limb's ends at each state (second-order map only).
-    current_ends: Vec<Option<EndsAt>>,
-    reference_ends: Vec<Option<EndsAt>>,
+    /// Each limb's ends at each state (none: no second-order map).
+    current_ends: Vec<Option<Ends>>,
+    reference_ends: Vec<Option<Ends>>,
 }
 
-/// Whether two load sets are the same bit for bit.
-fn same_loads(a: &Option<JointLoads>, b: &JointLoads) -> bool {
-    a.as_ref().is_some_and(|a| {
-        same_bits(
-            a.as_flattened().as_flattened(),
-            b.as_flattened().as_flattened(),
-        )
-    })
-}
-
-fn axial_state(e: &super::limb::FrozenElement, delta: &Vec12) -> AxialState {
+fn axial_state(e: &FrozenElement, delta: &Vec12) -> AxialState {
     let (n, gd) = e.matrices.axial_force_and_g_delta(delta);
     AxialState {
         n,
@@ -77,10 +98,72 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool {
         })
 }
 
+/// ΔK_e y of an element whose map is the same at both states (K_b cancels).
+fn change_mul(entry: &ElementChange, e: &FrozenElement, y: &Vec12) -> Vec12 {
+    let (now, then) = (&entry.current, &entry.reference);
+    let gy = group_mul(&e.matrices.g, &GROUPS[2..], y);
+    let (by, by_ref) = (entry.ea_l * dot(&now.b, y), entry.ea_l * dot(&then.b, y));
+    let dn = now.n - then.n;
+    std::array::from_fn(|i| dn * gy[i] + (by * now.b[i] - by_ref * then.b[i]))
+}
+
+/// K_T,e y = K_b y + N G y + (EA/L) b (bᵀy) at one state.
+fn tangent_mul(state: &AxialState, ea_l: f64, e: &FrozenElement, y: &Vec12) -> Vec12 {
+    let mut out = group_mul(&e.matrices.k_b, &GROUPS[1..], y);
+    let gy = group_mul(&e.matrices.g, &GROUPS[2..], y);
+    let by = ea_l * dot(&state.b, y);
+    for i in 0..12 {
+        out[i] += state.n * gy[i] + by * state.b[i];
+    }
+    out
+}
+
 impl TangentChange {
     /// Forgets everything (a new time unit: new element matrices).
     pub fn invalidate(&mut self) {
         self.unit = None;
+    }
+
+    /// A new unit: element slots, no state cached.
+    fn begin(&mut self, frozen: &Frozen) {
+        self.elements.clear();
+        self.elements.extend(frozen.elements().map(|e| {
+            let state = AxialState {
+                n: 0.0,
+                b: AXIAL_SELECTOR,
+            };
+            ElementChange {
+                current: state,
+                reference: state,
+                ea_l: e.matrices.element.axial_rigidity() / e.matrices.element.length,
+            }
+        }));
+        self.unit = Some(frozen.time);
+        self.current = Key::default();
+        self.reference = Key::default();
+    }
+
+    /// N and b of every element, and each limb's ends, at the reference state.
+    fn set_reference(&mut self, frozen: &Frozen, q_ref: &[f64], loads: &JointLoads) {
+        self.reference_ends.clear();
+        let mut k = 0;
+        for (i, limb) in frozen.limbs.iter().enumerate() {
+            let (first, count) = (k, limb.elements.len());
+            let mut forces = [[0.0; 6]; 2];
+            limb.visit_locals(q_ref, |e, delta| {
+                self.elements[k].reference = axial_state(e, delta);
+                if let (Some(_), Some(j)) = (&limb.joints, end_of(k - first, count)) {
+                    forces[j] = at_end(&e.matrices.internal_force(delta, true).0, j);
+                }
+                k += 1;
+            });
+            self.reference_ends
+                .push(limb.joints.as_ref().map(|joints| Ends {
+                    state: limb.end_state(joints, q_ref),
+                    stiffness: limb.joint_stiffness(joints, &forces, &loads[i]),
+                }));
+        }
+        self.reference.set(q_ref, loads);
     }
 
     /// `out = (K_T(q) − K_T(q_ref)) x` at the unit `frozen` (0 when linear), each
@@ -101,93 +184,90 @@ impl TangentChange {
             return;
         }
         if self.unit != Some(frozen.time) {
-            self.elements.clear();
-            self.elements.extend(frozen.elements().map(|e| {
-                let state = AxialState {
-                    n: 0.0,
-                    b: AXIAL_SELECTOR,
-                };
-                ElementChange {
-                    current: state,
-                    reference: state,
-                    ea_l: e.matrices.element.axial_rigidity() / e.matrices.element.length,
-                }
-            }));
-            self.unit = Some(frozen.time);
-            self.current.clear();
-            self.reference.clear();
-            self.current_loads = None;
-            self.reference_loads = None;
+            self.begin(frozen);
         }
-        let ends_at = |q: &[f64], loads: &JointLoads| -> Vec<Option<EndsAt>> {
-            let limbs = frozen.limbs.iter().enumerate();
-            limbs
-                .map(|(i, l)| l.joints.as_ref().map(|j| l.ends_at(j, q, &loads[i], true)))
-                .collect()
-        };
-        if !same_bits(&self.reference, q_ref) || !same_loads(&self.reference_loads, loads_ref) {
-            let mut k = 0;
-            for limb in &frozen.limbs {
-                limb.visit_locals(q_ref, |e, delta| {
-                    self.elements[k].reference = axial_state(e, delta);
-                    k += 1;
-                });
-            }
-            self.reference.clear();
-            self.reference.extend_from_slice(q_ref);
-            self.reference_ends = ends_at(q_ref, loads_ref);
-            self.reference_loads = Some(*loads_ref);
+        if !self.reference.holds(q_ref, loads_ref) {
+            self.set_reference(frozen, q_ref, loads_ref);
         }
-        let fresh = !same_bits(&self.current, q) || !same_loads(&self.current_loads, loads);
-        let product = |entry: &ElementChange, e: &super::limb::FrozenElement, y: &Vec12| -> Vec12 {
-            let (now, then) = (&entry.current, &entry.reference);
-            let gy = group_mul(&e.matrices.g, &GROUPS[2..], y);
-            let (by, by_ref) = (entry.ea_l * dot(&now.b, y), entry.ea_l * dot(&then.b, y));
-            let dn = now.n - then.n;
-            std::array::from_fn(|i| dn * gy[i] + (by * now.b[i] - by_ref * then.b[i]))
-        };
-        let mut k = 0;
-        for limb in &frozen.limbs {
-            // The end elements of a second-order limb are not in this pass (below).
-            let (first, ends) = (k, limb.end_elements());
-            let skip = |k: usize| limb.joints.is_some() && ends.contains(&(k - first));
-            if fresh {
-                // The state's N and b in the same pass as the product.
-                limb.element_pass([q, x], out, |e, [delta, y]| {
-                    let entry = &mut self.elements[k];
-                    k += 1;
-                    entry.current = axial_state(e, delta);
-                    if skip(k - 1) {
-                        [0.0; 12]
-                    } else {
-                        product(entry, e, y)
-                    }
-                });
-            } else {
-                limb.element_pass([x], out, |e, [y]| {
-                    k += 1;
-                    if skip(k - 1) {
-                        [0.0; 12]
-                    } else {
-                        product(&self.elements[k - 1], e, y)
-                    }
-                });
-            }
-        }
+        let fresh = !self.current.holds(q, loads);
         if fresh {
-            self.current.clear();
-            self.current.extend_from_slice(q);
-            self.current_ends = ends_at(q, loads);
-            self.current_loads = Some(*loads);
+            self.current_ends.clear();
         }
+        let mut k = 0;
         for (i, limb) in frozen.limbs.iter().enumerate() {
+            let (first, count) = (k, limb.elements.len());
+            // The ends at both states, and J x's quadratic share there (second order).
+            let now = match (fresh, &limb.joints) {
+                (true, Some(joints)) => Some(limb.end_state(joints, q)),
+                (true, None) => None,
+                (false, _) => self.current_ends[i].map(|c| c.state),
+            };
+            let then = self.reference_ends[i].map(|c| c.state);
+            let px = |state: &Option<EndState>, j: usize| match (state, &limb.joints) {
+                (Some(s), Some(joints)) => {
+                    to_local(&limb.frame, &joints[j].jacobian_mul(&s.at[j], x))
+                }
+                _ => [0.0; 6],
+            };
+            let px_now = [px(&now, 0), px(&now, 1)];
+            let px_then = [px(&then, 0), px(&then, 1)];
+            let (mut forces, mut products) = ([[0.0; 6]; 2], [[[0.0; 6]; 2]; 2]);
+            let elements = &mut self.elements;
+            let mut kernel = |e: &FrozenElement, linear: Option<&Vec12>, y: &Vec12| -> Vec12 {
+                let entry = &mut elements[k];
+                let end = now.and(end_of(k - first, count));
+                k += 1;
+                if let Some(linear) = linear {
+                    // The state's N and b in the same pass as the product.
+                    let mut delta = *linear;
+                    if let (Some(j), Some(s)) = (end, &now) {
+                        add_at_end(&mut delta, j, &s.offset[j]);
+                        forces[j] = at_end(&e.matrices.internal_force(&delta, true).0, j);
+                    }
+                    entry.current = axial_state(e, &delta);
+                }
+                let Some(j) = end else {
+                    return change_mul(entry, e, y);
+                };
+                let (mut y_now, mut y_then) = (*y, *y);
+                add_at_end(&mut y_now, j, &px_now[j]);
+                add_at_end(&mut y_then, j, &px_then[j]);
+                let f_now = tangent_mul(&entry.current, entry.ea_l, e, &y_now);
+                let f_then = tangent_mul(&entry.reference, entry.ea_l, e, &y_then);
+                products[0][j] = at_end(&f_now, j);
+                products[1][j] = at_end(&f_then, j);
+                std::array::from_fn(|r| f_now[r] - f_then[r])
+            };
+            if fresh {
+                limb.element_pass([q, x], out, |e, [d, y]| kernel(e, Some(d), y));
+            } else {
+                limb.element_pass([x], out, |e, [y]| kernel(e, None, y));
+            }
+            if fresh {
+                self.current_ends
+                    .push(limb.joints.as_ref().zip(now).map(|(joints, state)| Ends {
+                        state,
+                        stiffness: limb.joint_stiffness(joints, &forces, &loads[i]),
+                    }));
+            }
             let (Some(joints), Some(now), Some(then)) =
                 (&limb.joints, &self.current_ends[i], &self.reference_ends[i])
             else {
                 continue;
             };
-            limb.add_end_tangent_mul(joints, now, x, 1.0, out);
-            limb.add_end_tangent_mul(joints, then, x, -1.0, out);
+            for j in 0..2 {
+                let f_now = to_global(&limb.frame, &products[0][j]);
+                let f_then = to_global(&limb.frame, &products[1][j]).map(|v| -v);
+                joints[j].add_jacobian_transpose(&now.state.at[j], &f_now, out);
+                joints[j].add_jacobian_transpose(&then.state.at[j], &f_then, out);
+                let s: JointStiffness = std::array::from_fn(|a| {
+                    std::array::from_fn(|b| now.stiffness[j][a][b] - then.stiffness[j][a][b])
+                });
+                joints[j].add_contracted_mul(&s, x, out);
+            }
+        }
+        if fresh {
+            self.current.set(q, loads);
         }
     }
 }
