@@ -4,73 +4,16 @@
 //! in the nonlinear model, the second-order joint map of its two end nodes ([`joint`]).
 
 use super::dofs::{DofLayout, NodeDofs};
-use super::element::{
-    BeamElement, Coupling, ElementMatrices, GROUPS, Mat12, Section, Vec12, group_mul,
-};
+use super::element::{BeamElement, ElementMatrices, Section, Vec12};
 pub use super::element_map::{ElementMap, MAX_ELEMENT_COLS};
-use super::interior::{self, FrameProducts};
+pub use super::frozen_element::{FrozenElement, Part};
+use super::interior::FrameProducts;
 use super::joint::{self, JointQuadratic};
 use super::pass::{self, LocalNode};
 use crate::mechanism::kinematics::LimbMotion;
 pub use crate::solve::matrix::Accumulate;
-use crate::solve::system::Dynamic;
 use crate::study::presets::Material;
 use crate::vec3::{V3, cross};
-
-/// Which part of the limb an element is made of; it decides its rigid acceleration.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Part {
-    Cylinder,
-    Piston,
-}
-
-/// One element of a frozen limb.
-#[derive(Debug, Clone)]
-pub struct FrozenElement {
-    pub part: Part,
-    /// Distances of its two nodes from the base joint, m.
-    pub node_positions: [f64; 2],
-    pub matrices: ElementMatrices,
-    pub mass: Mat12,
-    pub map: ElementMap,
-    /// Both nodes free: `A` is the limb frame on each 3-vector ([`interior`]).
-    pub interior: bool,
-}
-
-impl FrozenElement {
-    /// `f += (d_m M_e + d_k K_L) y`: the element's share of D = a0 M + a1 C.
-    pub fn add_dynamic(&self, d: Dynamic, y: &Vec12, f: &mut Vec12) {
-        let m = group_mul(&self.mass, &GROUPS, y);
-        let k = group_mul(&self.matrices.k_l, &GROUPS, y);
-        for i in 0..12 {
-            f[i] += d.d_m * m[i] + d.d_k * k[i];
-        }
-    }
-
-    /// `sink += A_eᵀ (k + scale · b bᵀ) A_e` for a group-structured `k` (M_e, K_L,
-    /// K_b + N G) and the tangent's rank-one part, if any: an interior element by frame
-    /// outer products, the others through their map.
-    pub fn scatter_matrix<A: Accumulate + ?Sized>(
-        &self,
-        products: &FrameProducts,
-        k: &Mat12,
-        rank_one: Option<(f64, &Vec12)>,
-        sink: &mut A,
-    ) {
-        if self.interior {
-            interior::scatter(products, k, rank_one, &self.map.cols[..12], sink);
-            return;
-        }
-        match rank_one {
-            None => self.map.scatter_matrix(k, Coupling::Groups, sink),
-            Some((scale, b)) => {
-                let full =
-                    std::array::from_fn(|i| std::array::from_fn(|j| k[i][j] + scale * b[i] * b[j]));
-                self.map.scatter_matrix(&full, Coupling::Tangent, sink);
-            }
-        }
-    }
-}
 
 /// A limb frozen at a time unit's start.
 #[derive(Debug, Clone)]

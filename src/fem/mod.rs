@@ -10,6 +10,7 @@ pub mod dofs;
 pub mod element;
 pub mod element_map;
 pub mod ends;
+pub mod frozen_element;
 pub mod interior;
 pub mod joint;
 pub mod limb;

@@ -8,7 +8,7 @@
 //! keeps its (at most nine) system columns with the rotation applied (MODEL.md §5).
 
 use super::element::Vec12;
-use super::limb::FrozenElement;
+use super::frozen_element::FrozenElement;
 use crate::vec3::V3;
 
 /// Most system DOFs one node's local DOFs depend on: 3 own rotations + 6 platform DOFs.

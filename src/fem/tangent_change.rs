@@ -197,20 +197,23 @@ impl TangentChange {
         for (i, limb) in frozen.limbs.iter().enumerate() {
             let (first, count) = (k, limb.elements.len());
             // The ends at both states, and J x's quadratic share there (second order).
-            let now = match (fresh, &limb.joints) {
+            let computed = match (fresh, &limb.joints) {
                 (true, Some(joints)) => Some(limb.end_state(joints, q)),
-                (true, None) => None,
-                (false, _) => self.current_ends[i].map(|c| c.state),
+                _ => None,
             };
-            let then = self.reference_ends[i].map(|c| c.state);
-            let px = |state: &Option<EndState>, j: usize| match (state, &limb.joints) {
+            let now: Option<&EndState> = match fresh {
+                true => computed.as_ref(),
+                false => self.current_ends[i].as_ref().map(|c| &c.state),
+            };
+            let then = self.reference_ends[i].as_ref().map(|c| &c.state);
+            let px = |state: Option<&EndState>, j: usize| match (state, &limb.joints) {
                 (Some(s), Some(joints)) => {
                     to_local(&limb.frame, &joints[j].jacobian_mul(&s.at[j], x))
                 }
                 _ => [0.0; 6],
             };
-            let px_now = [px(&now, 0), px(&now, 1)];
-            let px_then = [px(&then, 0), px(&then, 1)];
+            let px_now = [px(now, 0), px(now, 1)];
+            let px_then = [px(then, 0), px(then, 1)];
             let (mut forces, mut products) = ([[0.0; 6]; 2], [[[0.0; 6]; 2]; 2]);
             let elements = &mut self.elements;
             let mut kernel = |e: &FrozenElement, linear: Option<&Vec12>, y: &Vec12| -> Vec12 {
@@ -220,7 +223,7 @@ impl TangentChange {
                 if let Some(linear) = linear {
                     // The state's N and b in the same pass as the product.
                     let mut delta = *linear;
-                    if let (Some(j), Some(s)) = (end, &now) {
+                    if let (Some(j), Some(s)) = (end, now) {
                         add_at_end(&mut delta, j, &s.offset[j]);
                         forces[j] = at_end(&e.matrices.internal_force(&delta, true).0, j);
                     }
@@ -245,10 +248,15 @@ impl TangentChange {
             }
             if fresh {
                 self.current_ends
-                    .push(limb.joints.as_ref().zip(now).map(|(joints, state)| Ends {
-                        state,
-                        stiffness: limb.joint_stiffness(joints, &forces, &loads[i]),
-                    }));
+                    .push(
+                        limb.joints
+                            .as_ref()
+                            .zip(computed)
+                            .map(|(joints, state)| Ends {
+                                state,
+                                stiffness: limb.joint_stiffness(joints, &forces, &loads[i]),
+                            }),
+                    );
             }
             let (Some(joints), Some(now), Some(then)) =
                 (&limb.joints, &self.current_ends[i], &self.reference_ends[i])
