@@ -299,3 +299,77 @@ fn dense_values(k: &Mat<f64>) -> Vec<f64> {
         .flat_map(|j| (0..n).map(move |i| k[(i, j)]))
         .collect()
 }
+
+/// λ₁ of the tangent method and of the twin over the same window, both started along the
+/// same seeded direction (the twin's seed is the tangent's xor "tWIN").
+fn tangent_and_twin<S: System>(system: &mut S, c: &Case, seed: u64, transient: f64) -> (f64, f64) {
+    use kedsweep::solve::factor::SymbolicCache;
+    use kedsweep::solve::newmark::{self, NewmarkSettings, Outcome, Riders, Workspace};
+    use kedsweep::solve::tangent::{TangentSettings, Tangents};
+    use kedsweep::solve::twin::{Twin, TwinSettings};
+    let settings = NewmarkSettings::from_simulation(&c.params.simulation);
+    let pattern = std::sync::Arc::new(newmark::pattern_of(system));
+    let mut ws = Workspace::new(pattern, settings.solver, &SymbolicCache::default());
+    let n = system.n_dof();
+    let renorm_steps = 10;
+    let mut tangents = Tangents::new(
+        n,
+        1,
+        TangentSettings {
+            renorm_steps,
+            transient,
+            seed,
+        },
+    );
+    let mut twin = Twin::new(
+        n,
+        TwinSettings {
+            renorm_steps,
+            transient,
+            d0: 1e-8,
+            seed: seed ^ 0x7457_494e,
+        },
+    );
+    let riders = Riders {
+        tangents: Some(&mut tangents),
+        twin: Some(&mut twin),
+    };
+    let (outcome, _) = newmark::integrate_with_indicators(
+        system,
+        &settings,
+        &mut ws,
+        &mut newmark::NoObserver,
+        None,
+        riders,
+    );
+    assert_eq!(outcome, Outcome::Completed);
+    assert_eq!(twin.failed, None);
+    assert_eq!(twin.window(), tangents.window(), "the same window");
+    (tangents.estimate().unwrap(), twin.estimate().unwrap())
+}
+
+/// End to end through the integrator: the tangent method (K_T, the ΔK refinement with
+/// each state's end-node loads) against the twin trajectory (a 1e−8 copy stepped by the
+/// nonlinear residual alone) on the slender mechanism (eq21, d = 10 mm, static start),
+/// over [2, 3] s. The twin starts ten steps after the tangent vector, so the two sample
+/// the finite-time exponent of slightly different directions: over this window the
+/// tangent's estimate moves by 40 % from seed to seed (−0.80 … −1.15 1/s for seeds 11,
+/// 23, 37) while tangent and twin differ by 0.6–3.2 % (first-order map, seed 11: 0.55 %);
+/// 5 % is asserted. This is a coarse check; the sharp ones are the finite-difference and
+/// assembled-matrix tests above. (A tangent from the first-order map on the second-order
+/// residual cannot even serve Newton here: the static start and, from rest, the run at
+/// 0.69 s fail.)
+#[test]
+fn the_tangent_follows_the_twin_on_the_slender_mechanism() {
+    let c = case(
+        "[mechanism]\ntrajectory = \"eq21\"\ndiameter = 0.010\n[simulation]\nduration = 3.0\n",
+    );
+    let mut system = MechanismSystem::new(&c).unwrap();
+    assert!(system.model.second_order());
+    let (tangent, twin) = tangent_and_twin(&mut system, &c, 11, 2.0);
+    println!("tangent {tangent:.5}, twin {twin:.5} 1/s");
+    assert!(
+        (twin / tangent - 1.0).abs() < 0.05,
+        "twin {twin} vs tangent {tangent}"
+    );
+}
