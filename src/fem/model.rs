@@ -151,8 +151,8 @@ impl MechanismModel {
 
     /// Re-freezes `frozen` at `pose` in place (the same result as [`Self::freeze`]).
     pub fn refreeze(&self, frozen: &mut Frozen, pose: &Pose) {
+        let second_order = self.second_order();
         for (i, limb) in frozen.limbs.iter_mut().enumerate() {
-            let second_order = self.second_order();
             limb::refreeze(
                 limb,
                 &self.layout,
@@ -211,9 +211,9 @@ impl MechanismModel {
                 if second_order && end_of(k - 1, count).is_some() {
                     return; // below
                 }
-                let (k, rank_one) = e.matrices.tangent_parts(d, self.nonlinear);
+                let (kt, rank_one) = e.matrices.tangent_parts(d, self.nonlinear);
                 let rank_one = rank_one.as_ref().map(|(s, b)| (*s, b));
-                e.scatter_matrix(&limb.products, &k, rank_one, sink);
+                e.scatter_matrix(&limb.products, &kt, rank_one, sink);
             });
             if let Some(joints) = &limb.joints {
                 limb.add_end_tangent(joints, q, &loads[i], sink);
