@@ -88,6 +88,35 @@ fn figures_draws_the_nine_paper_figures_with_both_variants_and_the_report() {
             "Fig. {n} image link"
         );
     }
+    // The findings say only what the run computed: the exponent sentence follows the
+    // counts of the run's own line, and the lowest modes are the run's.
+    let line = report
+        .lines()
+        .find(|l| l.starts_with("- from rest: ") && l.contains("tangent λ₁"))
+        .expect("the run's findings line");
+    let count = |after: &str, before: &str| -> usize {
+        let tail = &line[line.find(after).unwrap() + after.len()..];
+        let head = &tail[..tail.find(before).unwrap()];
+        head.trim().rsplit(' ').next().unwrap().parse().unwrap()
+    };
+    let (positive, outside) = (
+        count("1/s,", "of them positive"),
+        count("positive (", "of those outside"),
+    );
+    let expected = match (positive, positive - outside) {
+        (0, _) => "No case of these runs has a positive exponent.",
+        (_, 0) => "Cases outside the model's validity are the only ones with positive exponents.",
+        _ => "inside the validity have positive exponents.",
+    };
+    assert!(
+        report.contains(expected),
+        "{positive} positive, {outside} outside: {report}"
+    );
+    assert!(
+        line.contains("The lowest natural frequency (K_L at t = 0) is"),
+        "{line}"
+    );
+
     // Every claim row of the summary carries a verdict.
     let summary: Vec<&str> = report
         .lines()

@@ -317,7 +317,8 @@ Verdicts (`src/figures/verdict.rs`):
 
 The paper's text for Figs. 6 and 7 names Eq. (21), but both figures are in its numerical
 example 2, whose motion is Eq. (22); we read them as Eq. (22). A 1 s window (the paper's)
-holds 4–17 periods of the lowest modes, so an exponent of order 1 1/s is not converged in it:
+holds only a few periods of the lowest modes (their frequencies: Findings), so an exponent
+of order 1 1/s is not converged in it:
 the \"longer run\" column repeats the cases as far as the limb stroke allows (eq21 10 s, eq22
 5.8 s, eq23 1.73 s: `studies/paper-long.toml`).
 ";
@@ -325,6 +326,7 @@ the \"longer run\" column repeats the cases as far as the limb stroke allows (eq
 /// The exponents of every figure case per run: the range, and how many are positive.
 fn findings(sources: &[Source]) -> String {
     let mut out = String::new();
+    let (mut positive, mut positive_outside) = (0, 0);
     for s in sources {
         let mut rows: Vec<usize> = s.pairs.iter().flatten().flat_map(|p| p.rows).collect();
         rows.sort_unstable();
@@ -386,9 +388,40 @@ fn findings(sources: &[Source]) -> String {
             .map(|&r| s.run.number("lle_series_per_s", r))
             .filter(|l| l.is_finite())
             .fold(f64::NEG_INFINITY, f64::max);
+        positive += lle.iter().filter(|&&l| l > 0.0).count();
+        positive_outside += positive_invalid;
+        let range = |values: Vec<f64>| {
+            values
+                .into_iter()
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                    (a.min(x), b.max(x))
+                })
+        };
+        let (f_lo, f_hi) = range(rows.iter().map(|&r| s.run.number("f1_hz", r)).collect());
+        // The lowest mode's decay rate under C = a_M M + a_K K_L: ζω = (a_M + a_K ω²)/2.
+        let (rate_lo, rate_hi) = range(
+            rows.iter()
+                .map(|&r| {
+                    let w = 2.0 * std::f64::consts::PI * s.run.number("f1_hz", r);
+                    0.5 * (s.run.number("a_m_per_s", r) + s.run.number("a_k_s", r) * w * w)
+                })
+                .collect(),
+        );
+        let modes = if f_lo.is_finite() {
+            format!(
+                " The lowest natural frequency (K_L at t = 0) is {}–{} Hz, its damping rate (a_M + a_K ω₁²)/2 {}–{} 1/s.",
+                number(f_lo, 2),
+                number(f_hi, 2),
+                number(rate_lo, 2),
+                number(rate_hi, 2)
+            )
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             out,
-            "- {}: {} cases ({invalid} outside the model's validity); tangent λ₁ from {} to {} 1/s, {} of them positive ({positive_invalid} of those outside the validity), {} converged; the 0–1 test computable on {} of {} coordinates; Rosenstein's λ₁ up to {}.{outside}",
+            "- {}: {} cases ({invalid} outside the model's validity); tangent λ₁ from {} to {} 1/s, {} of them positive ({positive_invalid} of those outside the validity), {} converged; the 0–1 test computable on {} of {} coordinates; Rosenstein's λ₁ up to {}.{modes}{outside}",
             s.name,
             rows.len(),
             number(lo, 3),
@@ -405,28 +438,36 @@ fn findings(sources: &[Source]) -> String {
         );
     }
     out.push_str(FINDINGS);
-    out.push('\n');
+    let exponents = match (positive, positive - positive_outside) {
+        (0, _) => "No case of these runs has a positive exponent.".to_string(),
+        (_, 0) => "Cases outside the model's validity are the only ones with positive exponents."
+            .to_string(),
+        (_, inside) => format!("{inside} cases inside the validity have positive exponents."),
+    };
+    let _ = writeln!(out, "{exponents} {VALIDITY}");
     out
 }
 
 const FINDINGS: &str = "
 A negative λ₁ means that every small perturbation of the whole state (all limb and platform
 DOFs) shrinks over the window: the motion is a damped, trajectory-driven response, not
-chaos. Its rate is close to the damping of the lowest modes (ζω ≈ 0.02 · 2π · 4–17 Hz ≈
-0.5–2 1/s). The phase curves that look \"irregular and bounded\" are the start-up transient
-of the lowest modes riding on the slow quasi-static deflection the trajectory's inertia and
-gravity loads impose (the dominant frequencies near 1 Hz and below are that deflection, not
-a vibration). This slow drift also keeps the 0–1 test (sampled at 1/8 of the mean period)
-from having enough samples for most coordinates, and makes Rosenstein's estimate (from the
-platform series, largest over x, y, z) meaningless here: it measures the divergence of a
-non-stationary series, and no verdict uses it. From the quasi-static start the vibration
-is so small that the time unit's frozen matrices show: the velocities carry a 1000 Hz
-ripple (60 % of ẋ's RMS on the baseline; docs/MODEL.md, time-unit convergence), visible as
-a fringe on the static figures.
+chaos; compare its rate with the damping rates of the lowest modes above. The phase curves
+that look \"irregular and bounded\" are the start-up transient of the lowest modes riding
+on the slow quasi-static deflection the trajectory's inertia and gravity loads impose. This
+slow drift also keeps the 0–1 test (sampled at 1/8 of the mean period) from having enough
+samples for most coordinates, and makes Rosenstein's estimate (from the platform series,
+largest over x, y, z) meaningless here: it measures the divergence of a non-stationary
+series, and no verdict uses it. From the quasi-static start the vibration is so small that
+the time unit's frozen matrices show: the velocities carry a ripple at the time unit's
+frequency (docs/MODEL.md, time-unit convergence), visible as a fringe on the static figures.
 
-Cases outside the model's validity (MODEL.md's joint constraint is linear: it holds for
-joint displacements up to `validity_limit` of the shortest limb and platform rotations up to
-`rotation_limit_rad`) are the only ones with positive exponents; every claim about them is
-\"not decidable\" — for the diameter figures that includes the effect claim, although the
-slender d = 10 mm limbs plainly deflect far more.
+";
+
+/// What the validity flag means for the verdicts (after the computed count of positive
+/// exponents).
+const VALIDITY: &str = "The validity limits (MODEL.md: joint displacements up to \
+`validity_limit` of the shortest limb, platform rotations up to `rotation_limit_rad`) bound \
+where the small-deflection model is meant to hold: a case beyond them keeps running and is \
+flagged, and every claim about it is \"not decidable\" — for the diameter figures that \
+includes the effect claim.
 ";
