@@ -323,7 +323,7 @@ pub enum Coupling {
 const AXIAL_BENDING: [usize; 10] = [0, 1, 2, 4, 5, 6, 7, 8, 10, 11];
 
 impl Coupling {
-    /// The rows i with possibly non-zero m[i][r].
+    /// The rows i with possibly non-zero `m[i][r]`.
     pub fn rows(self, r: usize) -> &'static [usize] {
         match self {
             Coupling::Groups => GROUPS[GROUP_OF[r]],

@@ -115,7 +115,7 @@ impl JointQuadratic {
         })
     }
 
-    /// z = q[cols].
+    /// z = `q[cols]`.
     pub fn vars(&self, q: &[f64]) -> [f64; MAX_JOINT_VARS] {
         std::array::from_fn(|j| if j < self.n { q[self.cols[j]] } else { 0.0 })
     }

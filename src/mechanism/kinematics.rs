@@ -16,9 +16,9 @@ pub struct PlatformMotion {
     pub acceleration: V3,
     /// R = Rz(α) Ry(β), {B} → {A}.
     pub rotation: M3,
-    /// ω from Ṙ Rᵀ = [ω]×, rad/s.
+    /// ω from `Ṙ Rᵀ = [ω]×`, rad/s.
     pub angular_velocity: V3,
-    /// ω̇ from R̈ Rᵀ = [ω̇]× + [ω]×[ω]×, rad/s².
+    /// ω̇ from `R̈ Rᵀ = [ω̇]× + [ω]×[ω]×`, rad/s².
     pub angular_acceleration: V3,
 }
 
