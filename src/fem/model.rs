@@ -14,7 +14,7 @@ use std::sync::Arc;
 
 use super::dofs::DofLayout;
 use super::element::{GROUPS, Section, Vec12, group_mul};
-use super::ends::{JointLoads, end_of};
+use super::ends::{JointLoads, at_end, end_of};
 use super::joint::to_global;
 use super::limb::{self, Accumulate, FrozenElement, FrozenLimb, LimbSections, Part};
 use crate::mechanism::geometry::{Geometry, LIMBS};
@@ -314,11 +314,23 @@ impl MechanismModel {
 
     /// `out = Q`: rigid inertia and gravity (MODEL.md §6) with the frozen matrices and
     /// the rigid accelerations of `pose` (a step time within the unit).
-    pub fn load(&self, frozen: &Frozen, pose: &Pose, out: &mut [f64]) {
+    /// Returns each limb's own load at its end nodes (the second-order joint map's
+    /// [`JointLoads`], zeros for limbs without it), taken from the same pass.
+    pub fn load(&self, frozen: &Frozen, pose: &Pose, out: &mut [f64]) -> JointLoads {
         out.fill(0.0);
         let g = self.gravity;
-        for (limb, motion) in frozen.limbs.iter().zip(&pose.limbs) {
-            limb.element_pass([], out, |e, []| element_load(limb, e, motion, g));
+        let mut loads = [[[0.0; 6]; 2]; LIMBS];
+        for ((limb, motion), ends) in frozen.limbs.iter().zip(&pose.limbs).zip(&mut loads) {
+            let (count, second_order) = (limb.elements.len(), limb.joints.is_some());
+            let mut k = 0;
+            limb.element_pass([], out, |e, []| {
+                let f = element_load(limb, e, motion, g);
+                if let (true, Some(j)) = (second_order, end_of(k, count)) {
+                    ends[j] = to_global(&limb.frame, &at_end(&f, j));
+                }
+                k += 1;
+                f
+            });
             let a = motion.piston_acceleration(limb.hidden_position);
             for (k, &d) in limb.hidden_dofs.iter().enumerate() {
                 out[d] += limb.hidden_mass * (g[k] - a[k]);
@@ -335,6 +347,7 @@ impl MechanismModel {
             out[p + k] += self.platform_mass * (g[k] - pm.acceleration[k]);
             out[p + 3 + k] -= moment[k];
         }
+        loads
     }
 }
 
@@ -343,20 +356,7 @@ impl MechanismModel {
     /// second-order joint map needs of the load at `pose` (zeros when the limbs have no
     /// second-order map).
     pub fn joint_loads(&self, frozen: &Frozen, pose: &Pose) -> JointLoads {
-        let mut loads = [[[0.0; 6]; 2]; LIMBS];
-        for ((limb, motion), out) in frozen.limbs.iter().zip(&pose.limbs).zip(&mut loads) {
-            if limb.joints.is_none() {
-                continue;
-            }
-            let last = limb.elements.len() - 1;
-            let f0 = element_load(limb, &limb.elements[0], motion, self.gravity);
-            let f1 = element_load(limb, &limb.elements[last], motion, self.gravity);
-            *out = [
-                to_global(&limb.frame, &f0[..6]),
-                to_global(&limb.frame, &f1[6..]),
-            ];
-        }
-        loads
+        self.load(frozen, pose, &mut vec![0.0; self.n_dof()])
     }
 }
 

@@ -37,6 +37,8 @@ pub struct MechanismSystem {
     loads: JointLoads,
     /// The same at the last K_T assembled.
     tangent_loads: Cell<JointLoads>,
+    /// A load vector for `begin_unit`, which needs only the end-node loads.
+    scratch: Vec<f64>,
     /// a_M (1/s) and a_K (s) of C = a_M M + a_K K_L.
     pub a_m: f64,
     pub a_k: f64,
@@ -49,12 +51,14 @@ impl MechanismSystem {
         let pose = model.pose(0.0);
         let frozen = model.freeze(&pose);
         let loads = model.joint_loads(&frozen, &pose);
+        let model_n_dof = model.n_dof();
         Ok(MechanismSystem {
             model,
             frozen,
             tangent_change: RefCell::default(),
             loads,
             tangent_loads: Cell::new(loads),
+            scratch: vec![0.0; model_n_dof],
             a_m,
             a_k,
         })
@@ -93,7 +97,7 @@ impl System for MechanismSystem {
     fn begin_unit(&mut self, t: f64) {
         let pose = self.model.pose(t);
         self.model.refreeze(&mut self.frozen, &pose);
-        self.loads = self.model.joint_loads(&self.frozen, &pose);
+        self.loads = self.model.load(&self.frozen, &pose, &mut self.scratch);
         self.tangent_change.get_mut().invalidate();
     }
 
@@ -149,7 +153,6 @@ impl System for MechanismSystem {
 
     fn load(&mut self, t: f64, out: &mut [f64]) {
         let pose = self.model.pose(t);
-        self.model.load(&self.frozen, &pose, out);
-        self.loads = self.model.joint_loads(&self.frozen, &pose);
+        self.loads = self.model.load(&self.frozen, &pose, out);
     }
 }
