@@ -2,6 +2,7 @@
 //! `studies/paper.toml`, per-case phase-diagram sheets (`--case`) from any run, and
 //! `REPRODUCTION.md`, the paper's claims against our indicators.
 
+mod findings;
 mod indexed_png;
 pub mod paper;
 pub mod phase;
