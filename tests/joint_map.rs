@@ -8,7 +8,7 @@ use std::path::Path;
 
 use faer::Mat;
 use kedsweep::fem::ends::JointLoads;
-use kedsweep::fem::model::{Frozen, JointMap, MechanismModel};
+use kedsweep::fem::model::{JointMap, MechanismModel};
 use kedsweep::fem::system::MechanismSystem;
 use kedsweep::fem::{modal, statics};
 use kedsweep::rng::SplitMix64;
@@ -106,7 +106,7 @@ fn the_first_order_switch_is_the_model_before_the_revision() {
 
 /// A deflected state with large platform rotations (the joint map's quadratic part is
 /// then well above round-off) at a pose with gravity and rigid inertia.
-fn state(model: &MechanismModel, frozen: &Frozen, seed: u64) -> Vec<f64> {
+fn state(model: &MechanismModel, seed: u64) -> Vec<f64> {
     let n = model.n_dof();
     let mut rng = SplitMix64::new(seed);
     let mut q = uniform(&mut rng, n, 1e-3);
@@ -120,7 +120,6 @@ fn state(model: &MechanismModel, frozen: &Frozen, seed: u64) -> Vec<f64> {
             q[d] *= 10.0;
         }
     }
-    let _ = frozen;
     q
 }
 
@@ -153,7 +152,7 @@ fn tangent_is_the_jacobian_of_the_net_force_at_every_joint_kind() {
         let pose = model.pose(0.3);
         let frozen = model.freeze(&pose);
         let loads = model.joint_loads(&frozen, &pose);
-        let q = state(&model, &frozen, 11);
+        let q = state(&model, 11);
         let n = model.n_dof();
         let kt = statics::dense_tangent(&model, &frozen, &q, &loads);
         let mut first = model.clone();
@@ -226,8 +225,8 @@ fn products_residual_and_tangent_change_agree_with_the_assembled_tangent() {
     let mut system = MechanismSystem::new(&c).unwrap();
     let n = system.n_dof();
     system.begin_unit(0.2);
-    let q_ref = state(&system.model, &system.frozen, 3);
-    let q = state(&system.model, &system.frozen, 4);
+    let q_ref = state(&system.model, 3);
+    let q = state(&system.model, 4);
     let mut rng = SplitMix64::new(5);
     let x = uniform(&mut rng, n, 1.0);
     // The unit's K_T at q_ref with the unit start's loads, then a step time's load.
@@ -255,7 +254,7 @@ fn products_residual_and_tangent_change_agree_with_the_assembled_tangent() {
 
     let (mut change, mut work) = (vec![0.0; n], vec![0.0; n]);
     // Twice at q (computed, then from the cache), then at a new current state.
-    let q_next = state(&system.model, &system.frozen, 6);
+    let q_next = state(&system.model, 6);
     let k_next = statics::dense_tangent(&system.model, &system.frozen, &q_next, &loads);
     for (state, k_now) in [(&q, &k), (&q, &k), (&q_next, &k_next)] {
         let expected: Vec<f64> = dense_mul(k_now, &x)
