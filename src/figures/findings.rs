@@ -4,8 +4,8 @@
 
 use std::fmt::Write;
 
-use super::report::{Source, number};
 use super::run::AXES;
+use super::source::{Source, number};
 
 /// The exponents of every figure case per run: the range, and how many are positive.
 pub(super) fn findings(sources: &[Source]) -> String {

@@ -8,6 +8,7 @@ pub mod paper;
 pub mod phase;
 pub mod report;
 pub mod run;
+mod source;
 pub mod verdict;
 
 use std::path::{Path, PathBuf};

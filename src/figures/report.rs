@@ -6,31 +6,9 @@ use std::fmt::Write;
 
 use super::paper::{FIGURES, Figure};
 use super::run::{AXES, Run};
-use super::verdict::{Judgement, Pair, Verdict, claim_words, judge_claim};
-
-/// The names of the runs in the report's columns.
-pub const REST: &str = "from rest";
-pub const STATIC: &str = "quasi-static start";
-pub const LONG: &str = "longer run";
-
-/// One run the report draws on, with the figure directory relative to the report.
-pub struct Source<'a> {
-    /// "from rest", "quasi-static start", "longer run".
-    pub name: &'static str,
-    pub run: &'a Run,
-    /// Per figure (in FIGURES order), the pair of cases if the run has both.
-    pub pairs: Vec<Option<Pair<'a>>>,
-    /// Where its figures are, relative to the report (None: not drawn).
-    pub figures: Option<String>,
-}
-
-pub(super) fn number(x: f64, digits: usize) -> String {
-    if x.is_finite() {
-        format!("{x:.digits$}")
-    } else {
-        "–".into()
-    }
-}
+use super::source::number;
+pub use super::source::{LONG, REST, STATIC, Source};
+use super::verdict::{Judgement, Verdict, claim_words, judge_claim};
 
 fn provenance(s: &Source) -> String {
     let m = &s.run.manifest;
