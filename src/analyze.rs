@@ -121,6 +121,12 @@ pub struct ColumnReport {
     pub indicators: SeriesIndicators,
 }
 
+/// What `analyze` found: per column, and the case the rows belong to (kedsweep series).
+pub struct Analysis {
+    pub reports: Vec<ColumnReport>,
+    pub case_id: Option<String>,
+}
+
 /// Reads `file` and analyses `columns` (default: every numeric column but the time and
 /// kedsweep's velocity columns) against `time_column` (default: t_s, t, time or time_s).
 pub fn analyze(
@@ -128,7 +134,7 @@ pub fn analyze(
     columns: &[String],
     time_column: Option<&str>,
     case: Option<&str>,
-) -> Result<Vec<ColumnReport>, String> {
+) -> Result<Analysis, String> {
     let ext = file
         .extension()
         .and_then(|e| e.to_str())
@@ -145,6 +151,7 @@ pub fn analyze(
         }
     };
     // Rows of one case.
+    let mut case_id = None;
     if let Some(ids) = table.case_ids.take() {
         let distinct: BTreeSet<&String> = ids.iter().collect();
         let keep = match (case, distinct.len()) {
@@ -171,6 +178,7 @@ pub fn analyze(
             }
         };
         let rows: Vec<usize> = (0..ids.len()).filter(|&i| ids[i] == keep).collect();
+        case_id = Some(keep);
         for v in &mut table.values {
             *v = rows.iter().map(|&i| v[i]).collect();
         }
@@ -218,7 +226,7 @@ pub fn analyze(
     order.sort_by(|&a, &b| table.values[time][a].total_cmp(&table.values[time][b]));
     let sorted = |k: usize| Array1::from_iter(order.iter().map(|&i| table.values[k][i]));
     let t = sorted(time);
-    chosen
+    let reports = chosen
         .into_iter()
         .map(|k| {
             let x = sorted(k);
@@ -232,11 +240,54 @@ pub fn analyze(
                 indicators,
             })
         })
-        .collect()
+        .collect::<Result<_, String>>()?;
+    Ok(Analysis { reports, case_id })
+}
+
+/// The tangent-method λ₁ of `case_id` from the cases table of the run that `series_file`
+/// belongs to (`OUT/series/part.parquet` → `OUT/cases/`): λ₁ ± its 95 % interval, the
+/// status and window, the twin's difference; none outside a kedsweep run.
+pub fn tangent_summary(series_file: &Path, case_id: &str) -> Option<String> {
+    let cases_dir = series_file.parent()?.parent()?.join("cases");
+    let cases = crate::output::read::read_table(&cases_dir).ok()?;
+    let row = *cases.rows_where("case_id", case_id).first()?;
+    let number = |name: &str| {
+        cases
+            .numbers(name)
+            .map(|v| v[row])
+            .filter(|v| v.is_finite())
+    };
+    let text = |name: &str| {
+        cases
+            .texts(name)
+            .map(|v| v[row].clone())
+            .unwrap_or_default()
+    };
+    let status = text("lle_status");
+    let Some(lle) = number("lle_per_s") else {
+        return Some(format!("tangent λ₁ ({case_id}): none ({status})"));
+    };
+    let mut out = format!("tangent λ₁ ({case_id}) = {lle:.4}");
+    if let Some(ci) = number("lle_ci95_per_s") {
+        let batches = number("lle_batches").map_or(String::new(), |b| format!(", {b:.0} batches"));
+        let se = number("lle_stderr_per_s").unwrap_or(f64::NAN);
+        out += &format!(" ± {ci:.4} 1/s (95 %; standard error {se:.4}{batches})");
+    } else {
+        out += " 1/s (no error bar: fewer than 20 renormalisations)";
+    }
+    if let (Some(w), Some(t)) = (number("lle_window_s"), number("lle_transient_s")) {
+        out += &format!(" over {w:.3} s after a {t:.3} s transient");
+    }
+    out += &format!(": {status}");
+    if let Some(d) = number("lle_twin_minus_tangent_per_s") {
+        out += &format!("; twin − tangent {d:+.4} 1/s");
+    }
+    Some(out)
 }
 
 /// One JSON object per column: `{ "column", "lle_per_s", "lle_fit_start_s",
-/// "lle_fit_end_s", "k01", "dominant_freq_hz", "label", "samples", "section_points" }`.
+/// "lle_fit_end_s", "k01", "dominant_freq_hz", "label", "samples", "section_points",
+/// "line_fraction", "fundamental_hz", "notes" }`.
 pub fn to_json(r: &ColumnReport) -> serde_json::Value {
     let i = &r.indicators;
     serde_json::json!({
@@ -249,6 +300,9 @@ pub fn to_json(r: &ColumnReport) -> serde_json::Value {
         "label": i.label.map(|l| l.name()),
         "samples": i.samples,
         "section_points": i.section_points,
+        "line_fraction": i.lines.as_ref().map(|l| l.fraction),
+        "fundamental_hz": i.lines.as_ref().and_then(|l| l.fundamental_hz()),
+        "notes": i.notes,
     })
 }
 
@@ -275,5 +329,10 @@ pub fn to_text(reports: &[ColumnReport]) -> String {
         ));
     }
     out.push_str("the first 10 % of the samples is skipped as transient; — : not decidable from this series\n");
+    for r in reports {
+        for note in &r.indicators.notes {
+            out.push_str(&format!("{}: {note}\n", r.column));
+        }
+    }
     out
 }

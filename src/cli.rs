@@ -161,10 +161,21 @@ pub fn run(cli: Cli) -> i32 {
             json,
             max_cases,
         } => load(&study, max_cases).map(|study| {
+            let warnings = crate::plan::short_windows(&study);
             if json {
-                println!("{}", crate::plan::to_json(&study));
+                println!("{}", crate::plan::to_json(&study, &warnings));
             } else {
                 print!("{}", crate::plan::to_text(&study));
+            }
+            const SHOWN: usize = 5;
+            for w in warnings.iter().take(SHOWN) {
+                eprintln!("warning: {}", w.message());
+            }
+            if warnings.len() > SHOWN {
+                eprintln!(
+                    "warning: … and {} more cases whose λ₁ window is too short to converge",
+                    warnings.len() - SHOWN
+                );
             }
         }),
         Command::Modes {
@@ -204,13 +215,20 @@ pub fn run(cli: Cli) -> i32 {
         } => {
             match crate::analyze::analyze(&file, &columns, time_column.as_deref(), case.as_deref())
             {
-                Ok(reports) => {
+                Ok(analysis) => {
+                    let tangent = analysis
+                        .case_id
+                        .as_deref()
+                        .and_then(|id| crate::analyze::tangent_summary(&file, id));
                     if json {
-                        for r in &reports {
+                        for r in &analysis.reports {
                             println!("{}", crate::analyze::to_json(r));
                         }
                     } else {
-                        print!("{}", crate::analyze::to_text(&reports));
+                        print!("{}", crate::analyze::to_text(&analysis.reports));
+                        if let Some(line) = tangent {
+                            println!("{line}");
+                        }
                     }
                     Ok(())
                 }

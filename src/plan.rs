@@ -2,12 +2,16 @@
 
 use std::fmt::Write as _;
 
+use rayon::prelude::*;
+
+use crate::chaos::convergence;
+use crate::simulate;
 use crate::study::Study;
 use crate::study::registry::PARAMS;
 
 /// `{ "study", "model", "count", "varied", "cases": [{ "index", "case_id", "label",
-/// "parameters": { path: value } }] }`.
-pub fn to_json(study: &Study) -> serde_json::Value {
+/// "parameters": { path: value } }], "warnings": [{ "index", "message", … }] }`.
+pub fn to_json(study: &Study, warnings: &[ShortWindow]) -> serde_json::Value {
     let cases: Vec<serde_json::Value> = study
         .cases
         .iter()
@@ -31,6 +35,16 @@ pub fn to_json(study: &Study) -> serde_json::Value {
         "count": study.cases.len(),
         "varied": study.varied.iter().map(|&i| PARAMS[i].path).collect::<Vec<_>>(),
         "cases": cases,
+        "warnings": warnings.iter().map(|w| serde_json::json!({
+            "index": w.index,
+            "kind": "lle_window_short",
+            "decay_rate_per_s": w.decay_rate_per_s,
+            "transient_s": w.transient_s,
+            "window_s": w.window_s,
+            "needed_window_s": w.needed_s,
+            "suggested_duration_s": w.duration_s,
+            "message": w.message(),
+        })).collect::<Vec<_>>(),
     })
 }
 
@@ -75,4 +89,68 @@ pub fn to_text(study: &Study) -> String {
         let _ = writeln!(out, "{}", cells.join("  ").trim_end());
     }
     out
+}
+
+/// One case whose λ₁ window cannot satisfy the convergence rule (MODEL.md §9) for a rate
+/// of the size its damping implies, ζ₁ω₁ (a damped regular motion has λ₁ ≈ −ζ₁ω₁).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShortWindow {
+    pub index: usize,
+    pub label: String,
+    pub decay_rate_per_s: f64,
+    pub transient_s: f64,
+    pub window_s: f64,
+    /// max(10/(ζ₁ω₁), 100 renormalisations), s.
+    pub needed_s: f64,
+    /// The shortest duration whose window (after its own transient) is long enough, s.
+    pub duration_s: f64,
+}
+
+impl ShortWindow {
+    pub fn message(&self) -> String {
+        format!(
+            "case {} ({}): the λ₁ window is {:.3} s (duration − transient {:.3} s), shorter than the {:.3} s = max(10/(ζ₁ω₁), 100 renormalisations) a rate of ζ₁ω₁ = {:.3} 1/s needs: λ₁ will be window_short (a finite-time rate); a duration of ≥ {:.3} s would do",
+            self.index,
+            self.label,
+            self.window_s,
+            self.transient_s,
+            self.needed_s,
+            self.decay_rate_per_s,
+            self.duration_s
+        )
+    }
+}
+
+/// The cases of `study` whose window is too short, when the tangent λ₁ is on.
+pub fn short_windows(study: &Study) -> Vec<ShortWindow> {
+    let l = &study.indicators.lyapunov;
+    if !l.enabled {
+        return Vec::new();
+    }
+    study
+        .cases
+        .par_iter()
+        .filter_map(|case| {
+            let rate = simulate::slowest_decay_rate(case)?;
+            let transient_s = simulate::transient_of(case, l.transient, Some(rate));
+            let sim = &case.params.simulation;
+            let window_s = sim.duration - transient_s;
+            let needed_s = convergence::minimum_window(rate, l.renorm_steps as f64 * sim.dt);
+            // d − transient(d) ≥ needed, transient(d) = min(2/(ζ₁ω₁), d/2) by default.
+            let duration_s = match l.transient {
+                Some(t) => needed_s + t,
+                None => (needed_s + convergence::default_transient(rate, f64::INFINITY))
+                    .min(2.0 * needed_s),
+            };
+            (window_s < needed_s).then(|| ShortWindow {
+                index: case.index,
+                label: case.label.clone(),
+                decay_rate_per_s: rate,
+                transient_s,
+                window_s,
+                needed_s,
+                duration_s,
+            })
+        })
+        .collect()
 }

@@ -1,6 +1,7 @@
 //! Reference problems with exact answers, shared by tests and benches: the forced, damped
-//! linear oscillator (closed form) and a Runge–Kutta integrator for references of
-//! nonlinear ODEs such as the Duffing oscillator.
+//! linear oscillator (closed form), a Runge–Kutta integrator for references of
+//! nonlinear ODEs such as the Duffing oscillator, and the reference signals of the chaos
+//! indicators (Lorenz x, the logistic map).
 
 use crate::solve::matrix::{Accumulate, SymMatrix};
 use crate::solve::system::System;
@@ -80,4 +81,48 @@ pub fn rk4_step(f: impl Fn(f64, [f64; 2]) -> [f64; 2], t: f64, y: [f64; 2], h: f
         y[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
         y[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
     ]
+}
+
+/// Lorenz (σ = 10, ρ = 28, β = 8/3) x(t) sampled at dt = 0.01 after a transient of 10 s,
+/// integrated by RK4 at a tenth of the sample step (λ₁ = 0.906 1/s, Sprott).
+pub fn lorenz_x(samples: usize) -> ndarray::Array1<f64> {
+    let f = |s: [f64; 3]| {
+        [
+            10.0 * (s[1] - s[0]),
+            s[0] * (28.0 - s[2]) - s[1],
+            s[0] * s[1] - 8.0 / 3.0 * s[2],
+        ]
+    };
+    let step = |s: [f64; 3], h: f64| {
+        let add =
+            |a: [f64; 3], b: [f64; 3], c: f64| [a[0] + c * b[0], a[1] + c * b[1], a[2] + c * b[2]];
+        let k1 = f(s);
+        let k2 = f(add(s, k1, h / 2.0));
+        let k3 = f(add(s, k2, h / 2.0));
+        let k4 = f(add(s, k3, h));
+        std::array::from_fn(|i| s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+    };
+    let mut s = [1.0, 1.0, 1.0];
+    for _ in 0..10_000 {
+        s = step(s, 0.001);
+    }
+    ndarray::Array1::from_iter((0..samples).map(|_| {
+        for _ in 0..10 {
+            s = step(s, 0.001);
+        }
+        s[0]
+    }))
+}
+
+/// The logistic map x ← r x (1 − x) from 0.3, `n` iterates after 1000 transient ones
+/// (r = 3.5: period 4; r = 4: chaotic, λ = ln 2).
+pub fn logistic(r: f64, n: usize) -> ndarray::Array1<f64> {
+    let mut x = 0.3;
+    for _ in 0..1000 {
+        x = r * x * (1.0 - x);
+    }
+    ndarray::Array1::from_iter((0..n).map(|_| {
+        x = r * x * (1.0 - x);
+        x
+    }))
 }

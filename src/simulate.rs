@@ -3,8 +3,11 @@
 //! workspace for its structure (the symbolic factorisation from a shared cache), and
 //! integrates it, handing each step to an observer.
 
+use crate::chaos::convergence;
 use crate::duffing::DuffingSystem;
+use crate::fem::model::MechanismModel;
 use crate::fem::system::MechanismSystem;
+use crate::fem::{damping, modal};
 use crate::mechanism::trajectory::KinematicsCache;
 use crate::solve::factor::SymbolicCache;
 pub use crate::solve::newmark::Riders;
@@ -150,4 +153,48 @@ pub fn run_case_with_tangents<O: Observer<MechanismSystem> + Observer<DuffingSys
             }
         },
     }
+}
+
+/// ζ₁ω₁, the slowest modal decay rate at t = 0 in 1/s, of a mechanism `model` whose lowest
+/// natural frequency is `f1_hz`: (a_M + a_K ω₁²)/2 (Rayleigh: the lowest mode decays
+/// slowest); the Duffing model's c/2m. None when the damping cannot be set up (the
+/// integration reports why).
+pub fn decay_rate_at(
+    case: &Case,
+    model: Option<&MechanismModel>,
+    f1_hz: Option<f64>,
+) -> Option<f64> {
+    match case.params.model {
+        ModelKind::Duffing => Some(0.5 * case.params.duffing.damping / case.params.duffing.mass),
+        ModelKind::Mechanism => {
+            let (a_m, a_k) = damping::coefficients(&case.params.damping, model?).ok()?;
+            Some(damping::modal_decay_rate(
+                a_m,
+                a_k,
+                2.0 * std::f64::consts::PI * f1_hz?,
+            ))
+        }
+    }
+}
+
+/// The same, building the model and its lowest mode (`plan`).
+pub fn slowest_decay_rate(case: &Case) -> Option<f64> {
+    if case.params.model == ModelKind::Duffing {
+        return decay_rate_at(case, None, None);
+    }
+    let model = MechanismModel::new(case).ok()?;
+    let frozen = model.freeze(&model.pose(0.0));
+    let f1 = modal::modes(&model, &frozen, None, 1)
+        .ok()?
+        .first()?
+        .frequency_hz;
+    decay_rate_at(case, Some(&model), Some(f1))
+}
+
+/// The λ₁ transient of a case: the study's `lyapunov.transient`, else
+/// min(2/(ζ₁ω₁), duration/2) (MODEL.md §9).
+pub fn transient_of(case: &Case, study_transient: Option<f64>, decay_rate: Option<f64>) -> f64 {
+    study_transient.unwrap_or_else(|| {
+        convergence::default_transient(decay_rate.unwrap_or(0.0), case.params.simulation.duration)
+    })
 }

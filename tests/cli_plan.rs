@@ -29,7 +29,52 @@ fn plan_json_is_one_object_with_every_case_and_its_parameters() {
     // At the paper's mass the scaled inertia is the paper's I_B exactly.
     assert_eq!(p["mechanism.platform_inertia"][0], 0.948);
     assert_eq!(p["mechanism.platform_inertia"][4], 0.66424);
-    assert!(stderr.is_empty(), "{stderr}");
+    // 1 s runs: no λ₁ window can converge (MODEL.md §9), and plan says so per case.
+    let warnings = json["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 18, "{stderr}");
+    assert_eq!(
+        stderr.lines().count(),
+        6,
+        "five warnings and a count: {stderr}"
+    );
+    assert!(stderr.contains("… and 13 more"), "{stderr}");
+}
+
+#[test]
+fn plan_warns_of_a_short_lambda_window_and_its_suggested_duration_satisfies_the_rule() {
+    let (_, stdout, _) = kedsweep(&["plan", "studies/quick.toml", "--json"]);
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let w = &json["warnings"][0];
+    // The baseline's slowest mode decays at ζ₁ω₁ ≈ 0.62 1/s (MODEL.md §9: 2/(ζ₁ω₁) ≈ 3 s).
+    let rate = w["decay_rate_per_s"].as_f64().unwrap();
+    assert!((0.55..0.7).contains(&rate), "{w}");
+    assert!(
+        (w["needed_window_s"].as_f64().unwrap() - 10.0 / rate).abs() < 1e-9,
+        "{w}"
+    );
+    // A study of the suggested duration (the default transient grows with it) is quiet.
+    let duration = w["suggested_duration_s"].as_f64().unwrap();
+    let dir = std::env::temp_dir().join(format!("kedsweep-plan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = dir.join("long.toml");
+    let text = std::fs::read_to_string("studies/quick.toml")
+        .unwrap()
+        .replace(
+            "duration = 0.02",
+            &format!("duration = {}", duration + 1e-6),
+        );
+    std::fs::write(&study, text).unwrap();
+    let (code, stdout, stderr) = kedsweep(&["plan", study.to_str().unwrap(), "--json"]);
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(code, 0);
+    let left: Vec<&serde_json::Value> = json["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|v| v["index"] == w["index"])
+        .collect();
+    assert!(left.is_empty(), "{left:?} {stderr}");
 }
 
 #[test]

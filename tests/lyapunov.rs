@@ -3,6 +3,7 @@
 
 use std::sync::Arc;
 
+use kedsweep::chaos::convergence::{LleStatus, batch_means, status};
 use kedsweep::duffing::DuffingSystem;
 use kedsweep::solve::factor::SymbolicCache;
 use kedsweep::solve::newmark::{self, NewmarkSettings, NoObserver, Outcome, Workspace};
@@ -28,17 +29,6 @@ fn one_step_units(system: &impl System, h: f64, steps: u64) -> (NewmarkSettings,
         &SymbolicCache::default(),
     );
     (settings, ws)
-}
-
-/// Mean and standard error of the rate from blocks of the growth logarithms.
-fn rate_with_error(logs: &[f64], interval: f64, blocks: usize) -> (f64, f64) {
-    let per = logs.len() / blocks;
-    let rates: Vec<f64> = (0..blocks)
-        .map(|b| logs[b * per..(b + 1) * per].iter().sum::<f64>() / (per as f64 * interval))
-        .collect();
-    let mean = rates.iter().sum::<f64>() / blocks as f64;
-    let var = rates.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (blocks - 1) as f64;
-    (mean, (var / blocks as f64).sqrt())
 }
 
 #[test]
@@ -72,10 +62,12 @@ fn chaotic_duffing_gives_the_published_exponent_within_two_percent() {
     );
     assert_eq!(outcome, Outcome::Completed);
     let lambda = tangents.estimate().unwrap();
-    let (mean, error) = rate_with_error(&tangents.growth_logs, 10.0 * h, 25);
+    let se = batch_means(&tangents.growth_logs, 10.0 * h).unwrap();
+    let error = se.standard_error;
     println!(
-        "λ1 = {lambda:.5} 1/s over {:.0} s; block mean {mean:.5} ± {error:.5} (standard error, 25 blocks); refinements ≤ {}",
+        "λ1 = {lambda:.5} 1/s over {:.0} s; ± {error:.5} (standard error, {} batches); refinements ≤ {}",
         tangents.window(),
+        se.batches,
         tangents.max_refinements
     );
     assert!(
@@ -363,4 +355,133 @@ fn the_twin_trajectory_agrees_with_the_tangent_method_on_chaotic_and_periodic_du
         );
         assert_eq!(twin.window(), tangents.window(), "the same window");
     }
+}
+
+/// λ₁ of the chaotic Duffing oscillator (F = 0.3, h = 2π/200) over `periods` forcing
+/// periods after a 20 s transient, from tangent seed `seed`.
+fn duffing_tangents(periods: u64, seed: u64) -> Tangents {
+    let h = 2.0 * std::f64::consts::PI / 200.0;
+    let mut system = DuffingSystem {
+        params: DuffingParams::default(),
+        nonlinear: true,
+    };
+    let (settings, mut ws) = one_step_units(&system, h, 200 * periods);
+    let mut tangents = Tangents::new(
+        1,
+        1,
+        TangentSettings {
+            renorm_steps: 10,
+            transient: 20.0,
+            seed,
+        },
+    );
+    let (outcome, _) = newmark::integrate_with_tangents(
+        &mut system,
+        &settings,
+        &mut ws,
+        &mut NoObserver,
+        Some((&[1.0], &[0.0])),
+        &mut tangents,
+    );
+    assert_eq!(outcome, Outcome::Completed);
+    tangents
+}
+
+#[test]
+fn the_batch_means_interval_covers_the_duffing_exponent_over_independent_seeds() {
+    // 20 tangent seeds, each with its own initial state (x(0) from the seed: independent
+    // windows of the attractor), 1000 periods each. The 95 % interval λ₁ ± t_{B−1} SE
+    // should cover 0.158 (the Newmark map's 0.1578–0.1581) in ~19 of 20; fewer than 16
+    // has probability < 0.3 % for a true 95 % interval, so the test fails on a real
+    // underestimate of the error, not on chance.
+    let h = 2.0 * std::f64::consts::PI / 200.0;
+    let mut covered = 0;
+    let (mut estimates, mut errors) = (Vec::new(), Vec::new());
+    for seed in 0..20u64 {
+        let mut system = DuffingSystem {
+            params: DuffingParams {
+                initial_displacement: 0.1 * seed as f64 - 1.0,
+                ..DuffingParams::default()
+            },
+            nonlinear: true,
+        };
+        let (settings, mut ws) = one_step_units(&system, h, 200 * 1000);
+        let mut tangents = Tangents::new(
+            1,
+            1,
+            TangentSettings {
+                renorm_steps: 10,
+                transient: 20.0,
+                seed,
+            },
+        );
+        let x0 = [system.params.initial_displacement];
+        let (outcome, _) = newmark::integrate_with_tangents(
+            &mut system,
+            &settings,
+            &mut ws,
+            &mut NoObserver,
+            Some((&x0, &[0.0])),
+            &mut tangents,
+        );
+        assert_eq!(outcome, Outcome::Completed);
+        let lle = tangents.estimate().unwrap();
+        let se = batch_means(&tangents.growth_logs, 10.0 * h).unwrap();
+        covered += ((lle - 0.158).abs() <= se.half_width_95) as usize;
+        estimates.push(lle);
+        errors.push(se.standard_error);
+        println!(
+            "seed {seed}: λ₁ = {lle:.4} ± {:.4} ({} batches)",
+            se.half_width_95, se.batches
+        );
+    }
+    assert!(
+        covered >= 16,
+        "the 95 % interval covered 0.158 in {covered} of 20"
+    );
+    // The standard error is the spread of independent estimates: the mean SE against the
+    // sample standard deviation over the 20 seeds (itself uncertain by ~16 %: 0.6–1.6).
+    let mean = estimates.iter().sum::<f64>() / 20.0;
+    let spread = (estimates.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / 19.0).sqrt();
+    let se = errors.iter().sum::<f64>() / 20.0;
+    println!("covered {covered}/20; spread {spread:.5}, mean standard error {se:.5}");
+    assert!(
+        (0.6..1.6).contains(&(se / spread)),
+        "SE {se} against spread {spread}"
+    );
+}
+
+#[test]
+fn a_short_window_has_a_wide_error_bar_and_is_never_converged() {
+    // 30 periods (188 s after the transient: 10/0.158 = 63 s, so the window rule holds,
+    // but not the drift one necessarily) against 3000: the interval is several times
+    // wider, and 5 periods (31 s < 63 s) are window_short whatever the drift.
+    let h = 2.0 * std::f64::consts::PI / 200.0;
+    let interval = 10.0 * h;
+    let short = duffing_tangents(30, 3);
+    let long = duffing_tangents(3000, 3);
+    let (s, l) = (
+        batch_means(&short.growth_logs, interval).unwrap(),
+        batch_means(&long.growth_logs, interval).unwrap(),
+    );
+    println!(
+        "30 periods: ± {:.4}; 3000 periods: ± {:.4}",
+        s.half_width_95, l.half_width_95
+    );
+    assert!(s.half_width_95 > 5.0 * l.half_width_95, "{s:?} vs {l:?}");
+    let tiny = duffing_tangents(5, 3);
+    let n = tiny.growth_logs.len();
+    assert_eq!(
+        status(tiny.estimate(), n, interval, &tiny.running),
+        LleStatus::WindowShort
+    );
+    assert_eq!(
+        status(
+            long.estimate(),
+            long.growth_logs.len(),
+            interval,
+            &long.running
+        ),
+        LleStatus::Converged
+    );
 }

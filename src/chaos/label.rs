@@ -1,22 +1,33 @@
-//! A label per coordinate, `periodic | quasi-periodic | chaotic | decaying | unstable`,
-//! from the indicators by the rules of docs/INDICATORS.md, in this order:
+//! A label per coordinate, `periodic | quasi-periodic | chaotic | regular | decaying |
+//! unstable`, from the indicators by the decision table of docs/INDICATORS.md, the first
+//! row that holds:
 //!
-//! 1. `unstable`: the half-range of the last quarter exceeds 10× that of the first;
-//! 2. `decaying`: it is below 0.1× that of the first quarter;
-//! 3. `periodic`: at least 8 velocity-zero section points, falling on at most 4 distinct
-//!    values (to 1e−3 of the series' range) — a periodic orbit returns to a few points;
-//! 4. `chaotic`: the 0–1 test's K > 0.8 and the exponent (if known) positive;
-//! 5. `quasi-periodic`: otherwise, with at least 8 section points (K ≈ 0 for every
-//!    regular motion, so K alone cannot tell periodic from quasi-periodic);
-//! 6. none (not decidable): fewer than 8 section points and no chaos by K.
+//! | # | evidence | label |
+//! |---|---|---|
+//! | 1 | the half-range of the last quarter exceeds 10× that of the first | `unstable` |
+//! | 2 | it is below 0.1× that of the first (or the series is flat) | `decaying` |
+//! | 3 | 0–1 K > 0.8 and no exponent says λ₁ ≤ 0; or a converged λ₁ > 0 and no K | `chaotic` |
+//! | 4 | no converged λ₁ > 0, and ≥ 8 velocity-zero points on ≤ 4 values (to 1e−3 of the range), or lines holding ≥ 90 % of the oscillation, all harmonics of one f₀ | `periodic` |
+//! | 5 | a converged λ₁ < 0 (an asymptotically stable forced response) | `regular` |
+//! | 6 | no converged λ₁ > 0, lines holding ≥ 90 % of the oscillation, not harmonics of one f₀ | `quasi-periodic` |
+//! | 7 | no converged λ₁ > 0, and K < 0.2 | `regular` |
+//! | 8 | otherwise | none: not decidable |
+//!
+//! "Converged" is `chaos::convergence`'s rule; an exponent that is not converged (the
+//! series' Rosenstein estimate in `analyze`) only vetoes row 3.
 
 use std::fmt;
+
+use super::lines::Lines;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Label {
     Periodic,
     QuasiPeriodic,
     Chaotic,
+    /// Neither periodic nor quasi-periodic by positive evidence, but not chaotic: a
+    /// converged λ₁ < 0 or a 0–1 K near 0.
+    Regular,
     Decaying,
     Unstable,
 }
@@ -27,6 +38,7 @@ impl Label {
             Label::Periodic => "periodic",
             Label::QuasiPeriodic => "quasi-periodic",
             Label::Chaotic => "chaotic",
+            Label::Regular => "regular",
             Label::Decaying => "decaying",
             Label::Unstable => "unstable",
         }
@@ -37,6 +49,16 @@ impl fmt::Display for Label {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
     }
+}
+
+/// The exponent the rules may use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Exponent {
+    None,
+    /// Converged by `chaos::convergence`'s rule: rows 3–7.
+    Converged(f64),
+    /// Not converged (or of unknown quality): a veto on row 3 only.
+    Estimate(f64),
 }
 
 /// What the rules look at.
@@ -50,7 +72,8 @@ pub struct Evidence<'a> {
     /// The series' range (max − min).
     pub range: f64,
     pub k01: Option<f64>,
-    pub lle_per_s: Option<f64>,
+    pub lle: Exponent,
+    pub lines: Option<&'a Lines>,
 }
 
 /// How many values differ from their sorted predecessor by more than `tolerance`.
@@ -68,7 +91,7 @@ pub fn distinct(values: &[f64], tolerance: f64) -> usize {
     count
 }
 
-/// The label by the rules above.
+/// The label by the table above.
 pub fn label(e: &Evidence) -> Option<Label> {
     let (first, last) = (e.first_quarter_half_range, e.last_quarter_half_range);
     if first > 0.0 && last > 10.0 * first {
@@ -77,12 +100,31 @@ pub fn label(e: &Evidence) -> Option<Label> {
     if last < 0.1 * first || e.range == 0.0 {
         return Some(Label::Decaying);
     }
-    let enough = e.section_values.len() >= 8;
-    if enough && distinct(e.section_values, 1e-3 * e.range) <= 4 {
-        return Some(Label::Periodic);
-    }
-    if e.k01.is_some_and(|k| k > 0.8) && e.lle_per_s.is_none_or(|l| l > 0.0) {
+    let (positive, negative) = match e.lle {
+        Exponent::Converged(l) => (l > 0.0, l < 0.0),
+        _ => (false, false),
+    };
+    let vetoed = match e.lle {
+        Exponent::Converged(l) | Exponent::Estimate(l) => l <= 0.0,
+        Exponent::None => false,
+    };
+    if (e.k01.is_some_and(|k| k > 0.8) && !vetoed) || (positive && e.k01.is_none()) {
         return Some(Label::Chaotic);
     }
-    enough.then_some(Label::QuasiPeriodic)
+    if positive {
+        return None; // λ₁ > 0 with a K that does not agree
+    }
+    let returns = e.section_values.len() >= 8 && distinct(e.section_values, 1e-3 * e.range) <= 4;
+    let explained = e.lines.filter(|l| l.explain());
+    let harmonic = explained.is_some_and(|l| l.fundamental_hz().is_some());
+    if returns || harmonic {
+        return Some(Label::Periodic);
+    }
+    if negative {
+        return Some(Label::Regular);
+    }
+    if explained.is_some() {
+        return Some(Label::QuasiPeriodic);
+    }
+    e.k01.is_some_and(|k| k < 0.2).then_some(Label::Regular)
 }

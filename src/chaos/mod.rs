@@ -3,7 +3,9 @@
 //! (`series`), and the tangent method for discrete maps (`map_exponents`). The Newmark
 //! tangent-method exponents live with the integrator (`solve::tangent`).
 
+pub mod convergence;
 pub mod label;
+pub mod lines;
 pub mod map_exponents;
 pub mod rosenstein;
 pub mod sections;

@@ -146,38 +146,6 @@ pub(crate) mod tests {
     use super::*;
     use ndarray::Array1;
 
-    /// Lorenz (σ = 10, ρ = 28, β = 8/3) x(t) sampled at dt = 0.01 after a transient,
-    /// integrated by RK4 at a tenth of the sample step.
-    pub(crate) fn lorenz_x(samples: usize) -> Array1<f64> {
-        let f = |s: [f64; 3]| {
-            [
-                10.0 * (s[1] - s[0]),
-                s[0] * (28.0 - s[2]) - s[1],
-                s[0] * s[1] - 8.0 / 3.0 * s[2],
-            ]
-        };
-        let step = |s: [f64; 3], h: f64| {
-            let add = |a: [f64; 3], b: [f64; 3], c: f64| {
-                [a[0] + c * b[0], a[1] + c * b[1], a[2] + c * b[2]]
-            };
-            let k1 = f(s);
-            let k2 = f(add(s, k1, h / 2.0));
-            let k3 = f(add(s, k2, h / 2.0));
-            let k4 = f(add(s, k3, h));
-            std::array::from_fn(|i| s[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
-        };
-        let mut s = [1.0, 1.0, 1.0];
-        for _ in 0..10_000 {
-            s = step(s, 0.001);
-        }
-        Array1::from_iter((0..samples).map(|_| {
-            for _ in 0..10 {
-                s = step(s, 0.001);
-            }
-            s[0]
-        }))
-    }
-
     #[test]
     fn lorenz_x_gives_the_published_exponent_within_fifteen_percent() {
         // Published λ₁ of the Lorenz system: 0.906 (Sprott); the issue allows 15 %, the
@@ -185,7 +153,7 @@ pub(crate) mod tests {
         // curve has no clean linear part at 6000 samples: its local slope rises to ~1.5
         // just after the start (pairs aligning with the unstable direction), falls to
         // ~0.78 and then saturates; the 10–70 % rule averages that, and is not tuned here.
-        let r = rosenstein(lorenz_x(6000).view(), 0.01, 5).unwrap();
+        let r = rosenstein(crate::reference::lorenz_x(6000).view(), 0.01, 5).unwrap();
         println!(
             "λ = {:.3} 1/s, fit {:.2}–{:.2} s, delay {}",
             r.lle_per_s, r.fit_start_s, r.fit_end_s, r.delay

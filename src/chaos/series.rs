@@ -1,14 +1,16 @@
 //! Every time-series indicator of one coordinate: the samples after a 10 % transient,
 //! the dominant frequency, the velocity-zero section, the 0–1 test on the series
-//! down-sampled to an eighth of the mean period, Rosenstein's λ₁ and the label.
+//! down-sampled to an eighth of the mean period, Rosenstein's λ₁, the line spectrum and
+//! the label, and a note for each of them that could not be computed.
 
 use ndarray::{Array1, ArrayView1};
 
-use super::label::{Evidence, Label, label};
+use super::label::{Evidence, Exponent, Label, label};
+use super::lines::{Lines, lines};
 use super::rosenstein::{Rosenstein, rosenstein};
 use super::sections::velocity_zero;
 use super::spectrum::{dominant_frequency, mean_frequency};
-use super::zero_one::zero_one_k;
+use super::zero_one::{MIN_SAMPLES, zero_one_k};
 
 #[derive(Debug, Clone)]
 pub struct SeriesIndicators {
@@ -19,7 +21,10 @@ pub struct SeriesIndicators {
     pub section_points: usize,
     pub k01: Option<f64>,
     pub lle: Option<Rosenstein>,
+    pub lines: Option<Lines>,
     pub label: Option<Label>,
+    /// Why a value is empty, one sentence each ("k01: needs ≥ 100 samples …").
+    pub notes: Vec<String>,
 }
 
 fn half_range(x: &[f64]) -> f64 {
@@ -36,9 +41,9 @@ fn half_range(x: &[f64]) -> f64 {
 pub enum LabelExponent {
     /// Rosenstein's estimate from this series (`analyze`: the series is all there is).
     Series,
-    /// A given one — the sweep's tangent-method λ₁ when it converged, else none (MODEL.md
-    /// §9: labels use λ₁ only when `lle_converged`).
-    Given(Option<f64>),
+    /// A given one — the sweep's tangent-method λ₁, `Converged` only when
+    /// `lle_converged` (MODEL.md §9: labels use λ₁ only then).
+    Given(Exponent),
 }
 
 /// How to analyse a series.
@@ -104,12 +109,32 @@ pub fn analyze_series_with(
     // The 0–1 test on the series sampled every 1/8 of the mean period (the inverse of the
     // spectrum's mean frequency: a spectral peak may be a slow envelope, as Lorenz x's
     // lobe switching is), inside the 1/10–1/2 MODEL.md §9 asks.
-    let k01 = mean_frequency(x, dt).and_then(|f| {
+    let mean_hz = mean_frequency(x, dt);
+    let mut notes = Vec::new();
+    let k01 = mean_hz.and_then(|f| {
         let stride = ((1.0 / f / 8.0) / dt).round().max(1.0) as usize;
         let down: Array1<f64> = x.iter().step_by(stride).copied().collect();
-        zero_one_k(down.view(), options.c_count, options.seed)
+        let k = zero_one_k(down.view(), options.c_count, options.seed);
+        if k.is_none() {
+            notes.push(format!(
+                "k01: needs ≥ {MIN_SAMPLES} samples at 1/8 of the mean period ({:.4} s), has {}",
+                1.0 / f,
+                down.len()
+            ));
+        }
+        k
     });
+    if mean_hz.is_none() {
+        notes.push("k01: the series does not oscillate (no mean frequency)".into());
+    }
     let lle = rosenstein(x, dt, 5);
+    if lle.is_none() {
+        let periods = mean_hz.map_or(0.0, |f| samples as f64 * dt * f);
+        notes.push(format!(
+            "lle_series: Rosenstein needs ≥ 10 mean periods and ≥ 500 samples, has {periods:.1} and {samples}"
+        ));
+    }
+    let spectrum = lines(x, dt);
     let values: Vec<f64> = x.to_vec();
     let quarter = samples / 4;
     let range = 2.0 * half_range(&values);
@@ -119,18 +144,37 @@ pub fn analyze_series_with(
         section_values: &section,
         range,
         k01,
-        lle_per_s: match options.exponent {
-            LabelExponent::Series => lle.as_ref().map(|r| r.lle_per_s),
+        lle: match options.exponent {
+            LabelExponent::Series => lle
+                .as_ref()
+                .map_or(Exponent::None, |r| Exponent::Estimate(r.lle_per_s)),
             LabelExponent::Given(l) => l,
         },
+        lines: spectrum.as_ref(),
     };
+    let label = label(&evidence);
+    if label.is_none() {
+        notes.push(format!(
+            "label: not decidable ({} velocity-zero points, K {}, lines hold {} of the oscillation, λ₁ {})",
+            section.len(),
+            k01.map_or("—".into(), |k| format!("{k:.2}")),
+            spectrum.as_ref().map_or("—".into(), |l| format!("{:.0} %", 100.0 * l.fraction)),
+            match evidence.lle {
+                Exponent::Converged(l) => format!("{l:.3} 1/s converged"),
+                Exponent::Estimate(l) => format!("{l:.3} 1/s (an estimate)"),
+                Exponent::None => "not converged".into(),
+            }
+        ));
+    }
     Ok(SeriesIndicators {
         samples,
         dominant_freq_hz: dominant,
         section_points: section.len(),
         k01,
         lle,
-        label: label(&evidence),
+        lines: spectrum,
+        label,
+        notes,
     })
 }
 
@@ -175,7 +219,7 @@ mod tests {
 
     #[test]
     fn labels_lorenz_x_chaotic() {
-        let x = crate::chaos::rosenstein::tests::lorenz_x(8000);
+        let x = crate::reference::lorenz_x(8000);
         let t = Array1::from_iter((0..x.len()).map(|i| i as f64 * 0.01));
         let r = analyze_series(t.view(), x.view(), None, 1).unwrap();
         assert_eq!(r.label, Some(Label::Chaotic), "K {:?}", r.k01);

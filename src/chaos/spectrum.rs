@@ -9,7 +9,7 @@ use rustfft::num_complex::Complex;
 
 /// The FFT of `x` with its mean removed and a Hann window, or `None` for fewer than 8
 /// samples, a bad dt or non-finite values.
-fn windowed_spectrum(x: ArrayView1<f64>, dt: f64) -> Option<Vec<Complex<f64>>> {
+pub(super) fn windowed_spectrum(x: ArrayView1<f64>, dt: f64) -> Option<Vec<Complex<f64>>> {
     let n = x.len();
     if n < 8 || !dt.is_finite() || dt <= 0.0 || x.iter().any(|v| !v.is_finite()) {
         return None;
@@ -52,7 +52,7 @@ pub fn dominant_frequency(x: ArrayView1<f64>, dt: f64) -> Option<f64> {
 /// Where the peak of a log-parabola through three bin magnitudes lies, in bins from the
 /// middle one, within ±½. Only around a local maximum: bin 0 (a trend's leakage) may
 /// exceed the peak, and a parabola through a non-maximum points anywhere — below 0 Hz.
-fn peak_offset(before: f64, peak: f64, after: f64) -> f64 {
+pub(super) fn peak_offset(before: f64, peak: f64, after: f64) -> f64 {
     if !(before > 0.0 && after > 0.0 && before <= peak && after <= peak) {
         return 0.0;
     }

@@ -48,11 +48,14 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
     }
 }
 
-/// The 0–1 test's K of `phi` (at least 100 samples), the median over `c_count` values of
+/// The fewest samples the test takes.
+pub const MIN_SAMPLES: usize = 100;
+
+/// The 0–1 test's K of `phi` (at least `MIN_SAMPLES`), the median over `c_count` values of
 /// c drawn from `seed`. `None` for too short or non-finite input.
 pub fn zero_one_k(phi: ArrayView1<f64>, c_count: usize, seed: u64) -> Option<f64> {
     let phi: Vec<f64> = phi.iter().copied().collect();
-    if phi.len() < 100 || phi.iter().any(|x| !x.is_finite()) || c_count == 0 {
+    if phi.len() < MIN_SAMPLES || phi.iter().any(|x| !x.is_finite()) || c_count == 0 {
         return None;
     }
     let mean = phi.iter().sum::<f64>() / phi.len() as f64;
@@ -75,30 +78,19 @@ mod tests {
     use super::*;
     use ndarray::Array1;
 
-    fn logistic(r: f64, n: usize) -> Array1<f64> {
-        let mut x = 0.3;
-        for _ in 0..1000 {
-            x = r * x * (1.0 - x); // transient
-        }
-        Array1::from_iter((0..n).map(|_| {
-            x = r * x * (1.0 - x);
-            x
-        }))
-    }
-
     #[test]
     fn logistic_map_is_chaotic_at_r_4_and_regular_at_r_3_5() {
         // Gottwald & Melbourne (2009): K → 1 for chaos, → 0 for regular dynamics, with
         // finite-N scatter of a few percent at N = 2000.
-        let chaotic = zero_one_k(logistic(4.0, 2000).view(), 100, 1).unwrap();
-        let periodic = zero_one_k(logistic(3.5, 2000).view(), 100, 1).unwrap();
+        let chaotic = zero_one_k(crate::reference::logistic(4.0, 2000).view(), 100, 1).unwrap();
+        let periodic = zero_one_k(crate::reference::logistic(3.5, 2000).view(), 100, 1).unwrap();
         assert!(chaotic > 0.9, "r = 4: K = {chaotic}");
         assert!(periodic.abs() < 0.1, "r = 3.5: K = {periodic}");
     }
 
     #[test]
     fn the_seed_fixes_k_and_short_input_is_refused() {
-        let x = logistic(4.0, 500);
+        let x = crate::reference::logistic(4.0, 500);
         assert_eq!(zero_one_k(x.view(), 20, 7), zero_one_k(x.view(), 20, 7));
         assert_eq!(zero_one_k(Array1::zeros(50).view(), 20, 7), None);
     }

@@ -45,3 +45,9 @@ pub fn coefficients(
     let z = damping.ratio;
     Ok((2.0 * z * wa * wb / (wa + wb), 2.0 * z / (wa + wb)))
 }
+
+/// The decay rate ζω = (a_M + a_K ω²)/2 of an undamped mode of circular frequency
+/// `omega` under C = a_M M + a_K K (it grows with ω: the lowest mode decays slowest).
+pub fn modal_decay_rate(a_m: f64, a_k: f64, omega: f64) -> f64 {
+    0.5 * (a_m + a_k * omega * omega)
+}

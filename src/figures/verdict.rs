@@ -37,7 +37,13 @@ pub struct Evidence {
     pub sections: Option<f64>,
     pub lle_per_s: Option<f64>,
     pub lle_converged: Option<bool>,
+    /// `converged | window_short | drifting | off` (none in runs written before it).
+    pub lle_status: Option<String>,
+    /// Half-width of λ₁'s 95 % interval, 1/s.
+    pub lle_ci95_per_s: Option<f64>,
     pub lle_window_s: Option<f64>,
+    /// The cases table's `indicator_notes`.
+    pub notes: Option<String>,
     /// Whether the run stayed inside the model's validity (MODEL.md: joint displacement
     /// and rotation limits); `None` if not recorded.
     pub valid: Option<bool>,
@@ -58,7 +64,14 @@ impl Evidence {
             sections: finite(run.number(&format!("sections_{a}"), row)),
             lle_per_s: finite(run.number("lle_per_s", row)),
             lle_converged: run.cases.bools("lle_converged").and_then(|v| v[row]),
+            lle_status: Some(run.text("lle_status", row))
+                .filter(|s| !s.is_empty())
+                .map(str::to_string),
+            lle_ci95_per_s: finite(run.number("lle_ci95_per_s", row)),
             lle_window_s: finite(run.number("lle_window_s", row)),
+            notes: Some(run.text("indicator_notes", row))
+                .filter(|s| !s.is_empty())
+                .map(str::to_string),
             valid: run.cases.bools("valid").and_then(|v| v[row]),
             max_joint_displacement_ratio: finite(run.number("max_joint_displacement_ratio", row)),
         }
@@ -71,14 +84,31 @@ impl Evidence {
                 let window = self
                     .lle_window_s
                     .map_or(String::new(), |w| format!(" over {w:.2} s"));
-                let converged = if self.lle_converged == Some(true) {
-                    "converged"
-                } else {
-                    "finite-time, not converged"
+                let error = self
+                    .lle_ci95_per_s
+                    .map_or(String::new(), |e| format!(" ± {e:.3} (95 %)"));
+                let converged = match (self.converged(), self.lle_status.as_deref()) {
+                    (true, _) => "converged".to_string(),
+                    (false, Some(status)) => format!("{status}: a finite-time rate"),
+                    (false, None) => "finite-time, not converged".into(),
                 };
-                format!("λ₁ = {l:.3} 1/s{window} ({converged})")
+                format!("λ₁ = {l:.3}{error} 1/s{window} ({converged})")
             }
         }
+    }
+
+    fn converged(&self) -> bool {
+        self.lle_converged == Some(true)
+    }
+
+    /// This coordinate's notes of the cases table (`x: …`), or all of them.
+    fn notes_on(&self, axis: &str) -> Option<String> {
+        let notes = self.notes.as_deref()?;
+        let mine: Vec<&str> = notes
+            .split("; ")
+            .filter(|n| n.starts_with(&format!("{axis}: ")))
+            .collect();
+        (!mine.is_empty()).then(|| mine.join("; "))
     }
 
     fn k(&self) -> String {
@@ -107,12 +137,13 @@ fn invalid(e: &Evidence) -> Option<Judgement> {
 }
 
 /// The verdict on "the motion is `expected`" for one case's coordinate.
-pub fn judge_motion(expected: Motion, e: &Evidence) -> Judgement {
+pub fn judge_motion(expected: Motion, e: &Evidence, axis: &str) -> Judgement {
     if let Some(invalid) = invalid(e) {
         return invalid;
     }
     if expected == Motion::Chaotic
         && e.label.as_deref() != Some("chaotic")
+        && e.converged()
         && e.lle_per_s.is_some_and(|l| l < 0.0)
     {
         let label = e.label.as_deref().unwrap_or("none");
@@ -126,10 +157,13 @@ pub fn judge_motion(expected: Motion, e: &Evidence) -> Judgement {
         );
     }
     let Some(label) = e.label.as_deref() else {
-        let n = e.sections.map_or("no".into(), |n| format!("{n}"));
+        let why = e.notes_on(axis).unwrap_or_else(|| {
+            let n = e.sections.map_or("no".into(), |n| format!("{n}"));
+            format!("{n} velocity-zero section points in the window")
+        });
         return judge(
             Verdict::NotDecidable,
-            format!("no label: {n} velocity-zero section points in the window (8 needed)"),
+            format!("no label ({why}); {}", e.exponent()),
         );
     };
     if label == "unstable" {
@@ -138,10 +172,16 @@ pub fn judge_motion(expected: Motion, e: &Evidence) -> Judgement {
             "label unstable: the amplitude grows through the window (a start-up transient, not yet a motion with a class)".into(),
         );
     }
-    let regular = matches!(label, "periodic" | "quasi-periodic" | "decaying");
+    let regular = matches!(
+        label,
+        "periodic" | "quasi-periodic" | "regular" | "decaying"
+    );
     let evidence = format!("label {label}; {}; {}", e.k(), e.exponent());
     let verdict = match expected {
         Motion::Chaotic if label == "chaotic" => Verdict::Agrees,
+        // Every other label rests on positive evidence of regular motion (the decision
+        // table of docs/INDICATORS.md): it contradicts chaos.
+        Motion::Chaotic if regular => Verdict::Disagrees,
         Motion::Chaotic => {
             if e.k01.is_some_and(|k| k < 0.5) {
                 Verdict::Disagrees
@@ -218,7 +258,7 @@ pub fn judge_claim(figure: &Figure, claim: &Claim, pair: &Pair) -> Judgement {
                         let e = Evidence::of(pair.run, pair.rows[v], axis);
                         (
                             figure.variants[v].legend.to_string(),
-                            judge_motion(motion, &e),
+                            judge_motion(motion, &e, AXES[axis].2),
                         )
                     })
                     .collect(),
@@ -292,7 +332,12 @@ mod tests {
             sections: Some(20.0),
             lle_per_s: lle,
             lle_converged: Some(false),
+            lle_status: Some("window_short".into()),
+            lle_ci95_per_s: Some(0.3),
             lle_window_s: Some(0.9),
+            notes: Some(
+                "lle: window short; x: k01: needs ≥ 100 samples; y: label: not decidable".into(),
+            ),
             valid: Some(true),
             max_joint_displacement_ratio: Some(0.01),
         }
@@ -302,55 +347,76 @@ mod tests {
     fn motion_rules() {
         let chaotic = evidence(Some("chaotic"), Some(0.95), Some(0.4));
         assert_eq!(
-            judge_motion(Motion::Chaotic, &chaotic).verdict,
+            judge_motion(Motion::Chaotic, &chaotic, "x").verdict,
             Verdict::Agrees
         );
         assert_eq!(
-            judge_motion(Motion::Regular, &chaotic).verdict,
+            judge_motion(Motion::Regular, &chaotic, "x").verdict,
             Verdict::Disagrees
         );
-        let quasi = evidence(Some("quasi-periodic"), None, Some(-1.6));
+        // A finite-time λ₁ < 0 (window_short) refutes nothing; a converged one refutes chaos.
+        let mut quasi = evidence(Some("quasi-periodic"), None, Some(-1.6));
+        let j = judge_motion(Motion::Chaotic, &quasi, "x");
         assert_eq!(
-            judge_motion(Motion::Chaotic, &quasi).verdict,
-            Verdict::Disagrees
+            j.verdict,
+            Verdict::Disagrees,
+            "a line spectrum is not chaos: {}",
+            j.reason
+        );
+        assert!(
+            j.reason.contains("window_short: a finite-time rate"),
+            "{}",
+            j.reason
         );
         assert_eq!(
-            judge_motion(Motion::QuasiPeriodic, &quasi).verdict,
+            judge_motion(Motion::QuasiPeriodic, &quasi, "x").verdict,
             Verdict::Agrees
         );
         assert_eq!(
-            judge_motion(Motion::Periodic, &quasi).verdict,
+            judge_motion(Motion::Periodic, &quasi, "x").verdict,
             Verdict::Disagrees
         );
         assert_eq!(
-            judge_motion(Motion::Regular, &quasi).verdict,
+            judge_motion(Motion::Regular, &quasi, "x").verdict,
             Verdict::Agrees
         );
-        // A regular label with a positive finite-time exponent and no 0–1 test: undecided.
-        let unsure = evidence(Some("quasi-periodic"), None, Some(0.2));
+        let regular = evidence(Some("regular"), None, Some(-0.6));
         assert_eq!(
-            judge_motion(Motion::Chaotic, &unsure).verdict,
+            judge_motion(Motion::Regular, &regular, "x").verdict,
+            Verdict::Agrees
+        );
+        // Without a label a finite-time exponent decides nothing; the reason is the note.
+        let mut none = evidence(None, None, Some(-1.0));
+        let j = judge_motion(Motion::Chaotic, &none, "x");
+        assert_eq!(j.verdict, Verdict::NotDecidable);
+        assert!(
+            j.reason.contains("x: k01: needs ≥ 100 samples") && !j.reason.contains("y:"),
+            "{}",
+            j.reason
+        );
+        none.lle_converged = Some(true);
+        none.lle_status = Some("converged".into());
+        let j = judge_motion(Motion::Chaotic, &none, "x");
+        assert_eq!(j.verdict, Verdict::Disagrees, "{}", j.reason);
+        assert!(j.reason.contains("(converged)"), "{}", j.reason);
+        assert_eq!(
+            judge_motion(Motion::Periodic, &none, "x").verdict,
             Verdict::NotDecidable
         );
-        // Without a label a negative exponent still refutes chaos, but decides nothing else.
-        let none = evidence(None, None, Some(-1.0));
+        quasi.lle_converged = Some(true);
         assert_eq!(
-            judge_motion(Motion::Chaotic, &none).verdict,
+            judge_motion(Motion::Chaotic, &quasi, "x").verdict,
             Verdict::Disagrees
-        );
-        assert_eq!(
-            judge_motion(Motion::Periodic, &none).verdict,
-            Verdict::NotDecidable
         );
         let none = evidence(None, None, None);
         assert_eq!(
-            judge_motion(Motion::Chaotic, &none).verdict,
+            judge_motion(Motion::Chaotic, &none, "x").verdict,
             Verdict::NotDecidable
         );
         // Outside the model's validity nothing is decided, not even by a positive λ₁.
         let mut outside = evidence(Some("chaotic"), Some(0.95), Some(2.8));
         outside.valid = Some(false);
-        let j = judge_motion(Motion::Chaotic, &outside);
+        let j = judge_motion(Motion::Chaotic, &outside, "x");
         assert_eq!(j.verdict, Verdict::NotDecidable);
         assert!(j.reason.contains("validity"), "{}", j.reason);
     }

@@ -82,7 +82,9 @@ pub fn to_toml(study: &Study) -> String {
     lyapunov.insert("enabled".into(), Toml::Boolean(l.enabled));
     lyapunov.insert("vectors".into(), Toml::Integer(l.vectors as i64));
     lyapunov.insert("renorm_steps".into(), Toml::Integer(l.renorm_steps as i64));
-    lyapunov.insert("transient".into(), Toml::Float(l.transient));
+    if let Some(transient) = l.transient {
+        lyapunov.insert("transient".into(), Toml::Float(transient));
+    }
     lyapunov.insert("twin".into(), Toml::Boolean(l.twin));
     lyapunov.insert("d0".into(), Toml::Float(l.d0));
     lyapunov.insert("series".into(), Toml::Boolean(l.series));

@@ -15,11 +15,12 @@ use arrow_array::{ArrayRef, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
 
 use super::columns::{column_name, column_type, dictionary};
+use crate::chaos::convergence::LleStatus;
 use crate::study::Case;
 use crate::study::params::ModelKind;
 use crate::study::registry::{self, PARAMS};
 use crate::study::value::Value;
-use crate::sweep::result::{CaseResult, Status};
+use crate::sweep::result::{CaseResult, Lyapunov, Status};
 
 /// Version of the table layouts; bumped when a column changes.
 pub const SCHEMA_VERSION: &str = "3";
@@ -179,6 +180,12 @@ fn case_fields() -> Vec<Field> {
     f.push(f64_field("lle_window_s", true));
     f.push(f64_field("lle_twin_per_s", true));
     f.push(f64_field("lle_series_per_s", true));
+    f.push(Field::new("lle_status", dictionary(), true));
+    f.push(f64_field("lle_stderr_per_s", true));
+    f.push(f64_field("lle_ci95_per_s", true));
+    f.push(Field::new("lle_batches", DataType::Int64, true));
+    f.push(f64_field("lle_transient_s", true));
+    f.push(f64_field("lle_twin_minus_tangent_per_s", true));
     for axis in ["x", "y", "z"] {
         f.push(f64_field(&format!("k01_{axis}"), true));
         f.push(f64_field(&format!("dominant_freq_{axis}_hz"), true));
@@ -189,7 +196,29 @@ fn case_fields() -> Vec<Field> {
             true,
         ));
     }
+    f.push(Field::new("indicator_notes", DataType::Utf8, true));
     f
+}
+
+/// Why indicator values of a case are empty or not converged: the tangent λ₁'s, then each
+/// coordinate's ("x: k01: needs …").
+fn indicator_notes(r: &CaseResult) -> Vec<String> {
+    let mut notes: Vec<String> = r
+        .lyapunov
+        .iter()
+        .filter_map(|l| l.note.as_ref().map(|n| format!("lle: {n}")))
+        .collect();
+    for c in &r.coordinates {
+        match &c.indicators {
+            Some(i) => notes.extend(i.notes.iter().map(|n| format!("{}: {n}", c.name))),
+            None if r.status == Status::Ok => notes.push(format!(
+                "{}: too few samples for any series indicator",
+                c.name
+            )),
+            None => {}
+        }
+    }
+    notes
 }
 
 /// The cases table of finished cases.
@@ -259,7 +288,7 @@ pub fn cases_batch(
         values.push((ran && mech).then_some(Value::Bool(valid)));
         let lya = r.lyapunov.as_ref();
         values.push(lya.and_then(|l| l.lle_per_s).map(Value::Real));
-        values.push(lya.and_then(|l| l.converged).map(Value::Bool));
+        values.push(lya.and_then(Lyapunov::converged).map(Value::Bool));
         values.push(
             lya.filter(|l| l.window_s > 0.0)
                 .map(|l| Value::Real(l.window_s)),
@@ -271,6 +300,18 @@ pub fn cases_batch(
             .filter_map(|c| c.indicators.as_ref()?.lle.as_ref().map(|l| l.lle_per_s))
             .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
         values.push(series_lle.map(Value::Real));
+        values.push(Some(Value::Text(
+            lya.map_or(LleStatus::Off, |l| l.status).name().into(),
+        )));
+        let error = lya.and_then(|l| l.standard_error);
+        values.push(error.map(|e| Value::Real(e.standard_error)));
+        values.push(error.map(|e| Value::Real(e.half_width_95)));
+        values.push(error.map(|e| Value::Integer(e.batches as i64)));
+        values.push(lya.map(|l| Value::Real(l.transient_s)));
+        values.push(
+            lya.and_then(|l| Some(l.twin_per_s? - l.lle_per_s?))
+                .map(Value::Real),
+        );
         for axis in ["x", "y", "z"] {
             let c = r.coordinates.iter().find(|c| c.name == axis);
             let ind = c.and_then(|c| c.indicators.as_ref());
@@ -282,6 +323,8 @@ pub fn cases_batch(
             );
             values.push(c.map(|c| Value::Integer(c.section.len() as i64)));
         }
+        let notes = indicator_notes(r);
+        values.push((!notes.is_empty()).then(|| Value::Text(notes.join("; "))));
         for (column, value) in t.columns.iter_mut().zip(values) {
             column.push(value);
         }

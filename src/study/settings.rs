@@ -16,8 +16,9 @@ pub struct LyapunovSettings {
     pub vectors: usize,
     /// Steps between renormalisations (10).
     pub renorm_steps: usize,
-    /// Time before the logarithms are summed, s (0.1 for the mechanism).
-    pub transient: f64,
+    /// Time before the logarithms are summed, s; `None`: each case's own default,
+    /// min(2/(ζ₁ω₁), duration/2) (MODEL.md §9, `chaos::convergence::default_transient`).
+    pub transient: Option<f64>,
     /// Also run a perturbed twin trajectory (false).
     pub twin: bool,
     /// Twin separation relative to the state norm (1e−8).
@@ -90,12 +91,8 @@ pub fn read_indicators(
     let at = KeyPath::default().key("indicators");
     let lya = raw.and_then(|r| r.lyapunov.as_ref());
     let lk = at.clone().key("lyapunov");
-    let transient_default = match model {
-        ModelKind::Mechanism => 0.1,
-        ModelKind::Duffing => 100.0 * std::f64::consts::PI,
-    };
-    let transient = lya.and_then(|l| l.transient).unwrap_or(transient_default);
-    if !(transient.is_finite() && transient >= 0.0) {
+    let transient = lya.and_then(|l| l.transient);
+    if let Some(transient) = transient.filter(|t| !(t.is_finite() && *t >= 0.0)) {
         return Err(StudyError::at(
             source,
             &lk.clone().key("transient"),

@@ -15,6 +15,8 @@ use std::time::{Duration, Instant};
 use ndarray::ArrayView2;
 use rayon::prelude::*;
 
+use crate::chaos::convergence::{self, LleStatus};
+use crate::chaos::label::Exponent;
 use crate::chaos::sections::velocity_zero;
 use crate::chaos::series::{LabelExponent, SeriesOptions, analyze_series_with};
 use crate::fem::modal;
@@ -105,53 +107,71 @@ pub enum RunError {
     Threads { threads: usize, message: String },
 }
 
+/// A case's seed: its id read as hex.
+fn seed_of(case: &Case) -> u64 {
+    u64::from_str_radix(&case.case_id, 16).unwrap_or(0)
+}
+
 /// The tangent settings of a case, its seed from the case id.
-fn tangents_for(case: &Case, study: &Study, n_dof: usize) -> Option<Tangents> {
+fn tangents_for(case: &Case, study: &Study, n_dof: usize, transient: f64) -> Option<Tangents> {
     let l = &study.indicators.lyapunov;
     l.enabled.then(|| {
-        let seed = u64::from_str_radix(&case.case_id, 16).unwrap_or(0);
         Tangents::new(
             n_dof,
             l.vectors,
             TangentSettings {
                 renorm_steps: l.renorm_steps as u64,
-                transient: l.transient,
-                seed,
+                transient,
+                seed: seed_of(case),
             },
         )
     })
 }
 
 /// The twin of a case when `lyapunov.twin` asks for it, seeded like the tangents.
-fn twin_for(case: &Case, study: &Study, n_dof: usize) -> Option<Twin> {
+fn twin_for(case: &Case, study: &Study, n_dof: usize, transient: f64) -> Option<Twin> {
     let l = &study.indicators.lyapunov;
     (l.enabled && l.twin).then(|| {
-        let seed = u64::from_str_radix(&case.case_id, 16).unwrap_or(0);
         Twin::new(
             n_dof,
             TwinSettings {
                 renorm_steps: l.renorm_steps as u64,
-                transient: l.transient,
+                transient,
                 d0: l.d0,
-                seed,
+                seed: seed_of(case),
             },
         )
     })
 }
 
-/// λ₁ and whether it settled: it moved less than max(5 % of |λ₁|, 0.05 1/s) over the last
-/// quarter of the window (MODEL.md §9).
-fn lyapunov_of(t: &Tangents, twin: Option<&Twin>) -> Lyapunov {
+/// λ₁, its status by the rule of `chaos::convergence` and its batch-means error.
+fn lyapunov_of(t: &Tangents, twin: Option<&Twin>, transient_s: f64) -> Lyapunov {
     let lle = t.estimate();
-    let converged = lle.and_then(|l| {
-        let (t_end, _) = *t.running.last()?;
-        let from = t_end - 0.25 * t.window();
-        let (_, earlier) = *t.running.iter().find(|(s, _)| *s >= from)?;
-        Some((l - earlier).abs() < (0.05 * l.abs()).max(0.05))
-    });
+    let n = t.growth_logs.len();
+    let interval = if n > 0 { t.window() / n as f64 } else { 0.0 };
+    let status = convergence::status(lle, n, interval, &t.running);
+    let note = match (status, lle) {
+        (LleStatus::WindowShort, None) => {
+            Some("no window counted: the run ended before the transient".to_string())
+        }
+        (LleStatus::WindowShort, Some(l)) => Some(format!(
+            "window {:.3} s ({n} renormalisations) is shorter than max(10/|λ₁|, 100 renormalisations) = {:.3} s: a finite-time rate",
+            t.window(),
+            convergence::minimum_window(l, interval)
+        )),
+        (LleStatus::Drifting, Some(l)) => Some(format!(
+            "the running λ₁ moved {:.3} 1/s over the last quarter of the window, more than max(5 % of |λ₁|, 0.05 1/s) = {:.3}",
+            convergence::drift(&t.running, t.window()).unwrap_or(f64::NAN),
+            (convergence::DRIFT_FRACTION * l.abs()).max(convergence::DRIFT_FLOOR_PER_S)
+        )),
+        _ => None,
+    };
     Lyapunov {
         lle_per_s: lle,
-        converged,
+        status,
+        standard_error: convergence::batch_means(&t.growth_logs, interval),
+        note,
+        transient_s,
         window_s: t.window(),
         running: t.running.clone(),
         twin_per_s: twin.and_then(Twin::estimate),
@@ -167,9 +187,10 @@ fn coordinates_of(
     seed: u64,
     lyapunov: Option<&Lyapunov>,
 ) -> Vec<Coordinate> {
-    let exponent = lyapunov
-        .filter(|l| l.converged == Some(true))
-        .and_then(|l| l.lle_per_s);
+    let exponent = match lyapunov.and_then(|l| Some((l.lle_per_s?, l.status))) {
+        Some((l, LleStatus::Converged)) => Exponent::Converged(l),
+        _ => Exponent::None,
+    };
     let options = SeriesOptions {
         seed,
         c_count: study.indicators.zero_one_c_count,
@@ -211,8 +232,11 @@ pub fn run_one(
             (modes.len() == 6).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
         });
         let n_dof = model.as_ref().map_or(1, |m| m.n_dof());
-        let mut tangents = tangents_for(case, study, n_dof);
-        let mut twin = twin_for(case, study, n_dof);
+        let f1_hz = frequencies_hz.map(|f: [f64; 6]| f[0]);
+        let rate = simulate::decay_rate_at(case, model.as_ref(), f1_hz);
+        let transient = simulate::transient_of(case, study.indicators.lyapunov.transient, rate);
+        let mut tangents = tangents_for(case, study, n_dof, transient);
+        let mut twin = twin_for(case, study, n_dof, transient);
         let mut recorder = Recorder::new(study.output.every);
         let run = simulate::run_case_with_tangents(
             case,
@@ -228,10 +252,12 @@ pub fn run_one(
             run,
             frequencies_hz,
             recorder,
-            tangents.as_ref().map(|t| lyapunov_of(t, twin.as_ref())),
+            tangents
+                .as_ref()
+                .map(|t| lyapunov_of(t, twin.as_ref(), transient)),
         )
     }));
-    let seed = u64::from_str_radix(&case.case_id, 16).unwrap_or(0);
+    let seed = seed_of(case);
     match attempt {
         Ok((run, frequencies_hz, record, lyapunov)) => {
             let (status, message) = CaseResult::status_of(&run.outcome);

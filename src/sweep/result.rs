@@ -2,6 +2,7 @@
 //! natural frequencies at t = 0 and the recorder's series and extremes.
 
 use super::record::Recorder;
+use crate::chaos::convergence::{LleStatus, StandardError};
 use crate::simulate::CaseRun;
 use crate::solve::newmark::Outcome;
 
@@ -28,8 +29,14 @@ impl Status {
 pub struct Lyapunov {
     /// λ₁, 1/s (none if the run ended before a window was counted).
     pub lle_per_s: Option<f64>,
-    /// Moved less than max(5 % of |λ₁|, 0.05 1/s) over the last quarter of the window.
-    pub converged: Option<bool>,
+    /// The rule of `chaos::convergence` (MODEL.md §9): window and drift.
+    pub status: LleStatus,
+    /// Batch means of the window's log-stretches (none below 20 renormalisations).
+    pub standard_error: Option<StandardError>,
+    /// Why the status is not `converged`, in words with the numbers.
+    pub note: Option<String>,
+    /// The transient this case used, s (the study's or the case's default).
+    pub transient_s: f64,
     pub window_s: f64,
     /// (t, running λ₁).
     pub running: Vec<(f64, f64)>,
@@ -63,6 +70,13 @@ pub struct CaseResult {
     pub coordinates: Vec<Coordinate>,
     /// The study's Poincaré sections (`[indicators] sections`).
     pub sections: Vec<super::sections::Section>,
+}
+
+impl Lyapunov {
+    /// `lle_converged`: none without an estimate.
+    pub fn converged(&self) -> Option<bool> {
+        self.lle_per_s.map(|_| self.status == LleStatus::Converged)
+    }
 }
 
 impl CaseResult {
