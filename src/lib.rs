@@ -11,7 +11,8 @@
 //! - [`solve`]: the factorisation, Newmark with modified Newton, and what rides along a
 //!   step (tangent-method Lyapunov vectors, the twin);
 //! - [`simulate`] runs one case, [`sweep`] runs a study's cases in parallel and records
-//!   them, [`chaos`] computes the indicators, [`output`] writes and reads Parquet;
+//!   them, [`chaos`] computes the indicators and decides what they mean (the λ₁
+//!   convergence rule, the label decision table), [`output`] writes and reads Parquet;
 //! - the commands on top: [`cli`], [`modes`], [`analyze`], [`status`], [`figures`]
 //!   (the paper's figures and REPRODUCTION.md), [`check`] (golden data);
 //! - small shared pieces: [`vec3`], [`rng`], [`reference`](mod@reference) (closed-form test problems).

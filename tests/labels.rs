@@ -84,6 +84,25 @@ fn series_signals_get_the_label_their_evidence_supports() {
         dt,
     );
     assert_label("damped free decay", &decay, Some(Label::Decaying));
+    // A decaying vibration riding on a slow drift (the paper cases' start-up transient):
+    // one harmonic line explains it, but its amplitude falls to 0.26 between the first and
+    // last quarter: not steady, so neither periodic nor quasi-periodic.
+    let riding = analyse(
+        signal(
+            |t| -0.003 * t + 0.02 * (-0.1 * t).exp() * (2.0 * PI * 2.0 * t).sin(),
+            2000,
+            dt,
+        ),
+        dt,
+    );
+    assert!(
+        riding.lines.as_ref().is_some_and(|l| l.explain())
+            && riding.label != Some(Label::Periodic)
+            && riding.label != Some(Label::QuasiPeriodic),
+        "a decaying vibration on a drift: {:?}, lines {:?}",
+        riding.label,
+        riding.lines
+    );
 }
 
 #[test]

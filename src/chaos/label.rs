@@ -7,9 +7,9 @@
 //! | 1 | the half-range of the last quarter exceeds 10× that of the first | `unstable` |
 //! | 2 | it is below 0.1× that of the first (or the series is flat) | `decaying` |
 //! | 3 | 0–1 K > 0.8 and no exponent says λ₁ ≤ 0; or a converged λ₁ > 0 and no K | `chaotic` |
-//! | 4 | no converged λ₁ > 0, and ≥ 8 velocity-zero points on ≤ 4 values (to 1e−3 of the range), or lines holding ≥ 90 % of the oscillation, all harmonics of one f₀ | `periodic` |
+//! | 4 | no converged λ₁ > 0, a steady amplitude (the velocity's half-range over the last quarter ≥ 0.5× the first's: the velocity, so that a slow drift of the displacement does not hide a decaying vibration), and ≥ 8 velocity-zero points on ≤ 4 values (to 1e−3 of the range) or lines holding ≥ 90 % of the oscillation, all harmonics of one f₀ | `periodic` |
 //! | 5 | a converged λ₁ < 0 (an asymptotically stable forced response) | `regular` |
-//! | 6 | no converged λ₁ > 0, lines holding ≥ 90 % of the oscillation, not harmonics of one f₀ | `quasi-periodic` |
+//! | 6 | no converged λ₁ > 0, a steady amplitude, lines holding ≥ 90 % of the oscillation, not harmonics of one f₀ | `quasi-periodic` |
 //! | 7 | no converged λ₁ > 0, and K < 0.2 | `regular` |
 //! | 8 | otherwise | none: not decidable |
 //!
@@ -19,6 +19,9 @@
 use std::fmt;
 
 use super::lines::Lines;
+
+/// The last quarter's half-range at least this share of the first's: a steady amplitude.
+pub const STEADY: f64 = 0.5;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Label {
@@ -67,6 +70,9 @@ pub struct Evidence<'a> {
     /// Half-ranges of the first and last quarter of the series (after its transient).
     pub first_quarter_half_range: f64,
     pub last_quarter_half_range: f64,
+    /// Half-ranges of the velocity over the first and last quarter.
+    pub first_quarter_velocity_half_range: f64,
+    pub last_quarter_velocity_half_range: f64,
     /// The velocity-zero section values of the coordinate.
     pub section_values: &'a [f64],
     /// The series' range (max − min).
@@ -114,16 +120,19 @@ pub fn label(e: &Evidence) -> Option<Label> {
     if positive {
         return None; // λ₁ > 0 with a K that does not agree
     }
+    // A periodic or quasi-periodic motion keeps its amplitude; one that loses half of it
+    // in the window is a transient (a start-up vibration), whatever its spectrum.
+    let steady = e.last_quarter_velocity_half_range >= STEADY * e.first_quarter_velocity_half_range;
     let returns = e.section_values.len() >= 8 && distinct(e.section_values, 1e-3 * e.range) <= 4;
     let explained = e.lines.filter(|l| l.explain());
     let harmonic = explained.is_some_and(|l| l.fundamental_hz().is_some());
-    if returns || harmonic {
+    if steady && (returns || harmonic) {
         return Some(Label::Periodic);
     }
     if negative {
         return Some(Label::Regular);
     }
-    if explained.is_some() {
+    if steady && explained.is_some() {
         return Some(Label::QuasiPeriodic);
     }
     e.k01.is_some_and(|k| k < 0.2).then_some(Label::Regular)

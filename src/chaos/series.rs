@@ -111,6 +111,9 @@ pub fn analyze_series_with(
     // lobe switching is), inside the 1/10–1/2 MODEL.md §9 asks.
     let mean_hz = mean_frequency(x, dt);
     let mut notes = Vec::new();
+    if dominant.is_none() {
+        notes.push("dominant_freq: the series is flat".into());
+    }
     let k01 = mean_hz.and_then(|f| {
         let stride = ((1.0 / f / 8.0) / dt).round().max(1.0) as usize;
         let down: Array1<f64> = x.iter().step_by(stride).copied().collect();
@@ -138,9 +141,12 @@ pub fn analyze_series_with(
     let values: Vec<f64> = x.to_vec();
     let quarter = samples / 4;
     let range = 2.0 * half_range(&values);
+    let speeds: Vec<f64> = v.to_vec();
     let evidence = Evidence {
         first_quarter_half_range: half_range(&values[..quarter.max(1)]),
         last_quarter_half_range: half_range(&values[samples - quarter.max(1)..]),
+        first_quarter_velocity_half_range: half_range(&speeds[..quarter.max(1)]),
+        last_quarter_velocity_half_range: half_range(&speeds[samples - quarter.max(1)..]),
         section_values: &section,
         range,
         k01,

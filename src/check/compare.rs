@@ -19,7 +19,7 @@ pub struct Tolerance {
 }
 
 /// The compared numbers and their tolerances.
-pub const NUMBERS: [(&str, Tolerance); 21] = {
+pub const NUMBERS: [(&str, Tolerance); 23] = {
     const DEFLECTION: Tolerance = Tolerance {
         abs: 0.0,
         rel: 1e-4,
@@ -37,6 +37,22 @@ pub const NUMBERS: [(&str, Tolerance); 21] = {
             Tolerance {
                 abs: 0.05,
                 rel: 0.05,
+            },
+        ),
+        // Its 95 % half-width: a spread of batch rates, as stable as the rate itself.
+        (
+            "lle_ci95_per_s",
+            Tolerance {
+                abs: 0.05,
+                rel: 0.1,
+            },
+        ),
+        // The default transient: min(2/(ζ₁ω₁), duration/2), from the modes at t = 0.
+        (
+            "lle_transient_s",
+            Tolerance {
+                abs: 0.0,
+                rel: 1e-6,
             },
         ),
         // Rosenstein on a 1 s series: a slope fitted over an automatic region.
@@ -158,7 +174,9 @@ fn relative_rms(golden: &[f64], now: &[f64]) -> f64 {
 fn compare_case(g: &GoldenCase, now: &GoldenCase, out: &mut Comparison) {
     for t in TEXTS {
         out.compared += 1;
-        let (a, b) = (&g.texts[t], &now.texts[t]);
+        // A quantity the golden set predates is a change too (and --update records it).
+        let absent = "(not in the golden set)".to_string();
+        let (a, b) = (g.texts.get(t).unwrap_or(&absent), &now.texts[t]);
         if a != b {
             out.changes.push(Change {
                 case: g.label.clone(),

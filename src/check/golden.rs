@@ -14,7 +14,7 @@ use crate::figures::run::Run;
 pub const SERIES_POINTS: usize = 100;
 
 /// The text quantities compared exactly.
-pub const TEXTS: [&str; 4] = ["status", "label_x", "label_y", "label_z"];
+pub const TEXTS: [&str; 5] = ["status", "lle_status", "label_x", "label_y", "label_z"];
 
 /// The series columns compared by relative RMS.
 pub const SERIES: [&str; 6] = ["x_m", "y_m", "z_m", "vx_m_s", "vy_m_s", "vz_m_s"];

@@ -76,10 +76,19 @@ fn lle_text(run: &Run, row: usize) -> String {
         return String::new();
     }
     let converged = run.cases.bools("lle_converged").and_then(|v| v[row]) == Some(true);
-    format!(
-        ", λ₁ = {l:.2} 1/s{}",
-        if converged { "" } else { " (not converged)" }
-    )
+    let ci = run.number("lle_ci95_per_s", row);
+    let error = if ci.is_finite() {
+        format!(" ± {ci:.2}")
+    } else {
+        String::new()
+    };
+    let status = run.text("lle_status", row);
+    let why = match (converged, status.is_empty()) {
+        (true, _) => String::new(),
+        (false, true) => " (not converged)".into(),
+        (false, false) => format!(" ({status})"),
+    };
+    format!(", λ₁ = {l:.2}{error} 1/s{why}")
 }
 
 fn start_name(run: &Run) -> &'static str {

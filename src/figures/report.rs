@@ -63,14 +63,28 @@ fn indicator_table(figure: &Figure, sources: &[Source], index: usize) -> String 
     row(&mut out, "window [s]", &|run, r| {
         number(run.number("duration_s", r), 2)
     });
-    row(&mut out, "λ₁ tangent [1/s]", &|run, r| {
+    row(&mut out, "λ₁ tangent ± 95 % [1/s]", &|run, r| {
         let converged = run.cases.bools("lle_converged").and_then(|v| v[r]);
-        let mark = if converged == Some(true) {
-            ""
-        } else {
-            " (not converged)"
+        let status = run.text("lle_status", r);
+        let mark = match (converged == Some(true), status.is_empty()) {
+            (true, _) => String::new(),
+            (false, true) => " (not converged)".into(),
+            (false, false) => format!(" ({status})"),
         };
-        format!("{}{mark}", number(run.number("lle_per_s", r), 3))
+        let ci = run.number("lle_ci95_per_s", r);
+        let error = if ci.is_finite() {
+            format!(" ± {}", number(ci, 3))
+        } else {
+            String::new()
+        };
+        format!("{}{error}{mark}", number(run.number("lle_per_s", r), 3))
+    });
+    row(&mut out, "λ₁ window after transient [s]", &|run, r| {
+        format!(
+            "{} after {}",
+            number(run.number("lle_window_s", r), 2),
+            number(run.number("lle_transient_s", r), 2)
+        )
     });
     row(&mut out, "λ₁ Rosenstein [1/s]", &|run, r| {
         number(run.number("lle_series_per_s", r), 3)
@@ -272,20 +286,24 @@ const RULES: &str = "## How to read it
 
 Each figure compares two cases of one trajectory. The tables give, per case and run, the
 indicators of `docs/INDICATORS.md`: the tangent-method λ₁ of the whole mechanism state
-(with its window and whether the running estimate converged), Rosenstein's λ₁ from the
+(with its 95 % interval from batch means, its window and transient, and its status by the
+convergence rule: `converged` needs a window ≥ max(10/|λ₁|, 100 renormalisations) and a
+settled running estimate; `window_short` is a finite-time rate), Rosenstein's λ₁ from the
 platform series, and per coordinate the label, the 0–1 test's K, the dominant frequency and
 the RMS of the elastic displacement. The model is fixed by MODEL.md: nothing here was tuned
 to agree with the paper.
 
 Verdicts (`src/figures/verdict.rs`):
-- **chaotic**: agrees if the label is `chaotic` (K > 0.8 and λ₁ not negative); disagrees if
-  λ₁ < 0, with or without a label (nearby motions converge over the window — a finite-time
-  exponent if not converged, which still contradicts \"long-term unpredictability\" on that
-  window), or if K < 0.5; otherwise not decidable.
+- **chaotic**: agrees if the label is `chaotic`; disagrees if a converged λ₁ < 0, if the
+  label is periodic, quasi-periodic, regular or decaying (each rests on positive evidence of
+  regular motion: docs/INDICATORS.md's decision table), or if K < 0.5; otherwise not
+  decidable. A finite-time rate (`window_short`, `drifting`) refutes nothing.
 - **periodic / quasi-periodic**: agrees if the label says so; **regular** (the paper's word for
-  some cases) agrees with periodic, quasi-periodic or decaying; any other label disagrees.
-- No label (fewer than 8 velocity-zero section points) or `unstable` (the amplitude still
-  grows: a start-up transient): not decidable.
+  some cases) agrees with periodic, quasi-periodic, regular or decaying; any other label
+  disagrees.
+- No label (no row of the decision table holds; the reason is the case's
+  `indicator_notes`) or `unstable` (the amplitude still grows: a start-up transient): not
+  decidable.
 - A case outside the model's validity (`valid = false`: joint displacement or platform
   rotation beyond MODEL.md's limits): every claim about it is not decidable.
 - **effect of a parameter**: the relative RMS distance of the two cases' displacement series

@@ -166,6 +166,12 @@ fn lyapunov_of(t: &Tangents, twin: Option<&Twin>, transient_s: f64) -> Lyapunov 
         )),
         _ => None,
     };
+    let twin_per_s = twin.and_then(Twin::estimate);
+    let note = match (twin.is_some() && twin_per_s.is_none(), note) {
+        (true, Some(n)) => Some(format!("{n}; twin: no window counted")),
+        (true, None) => Some("twin: no window counted".to_string()),
+        (false, n) => n,
+    };
     Lyapunov {
         lle_per_s: lle,
         status,
@@ -174,7 +180,7 @@ fn lyapunov_of(t: &Tangents, twin: Option<&Twin>, transient_s: f64) -> Lyapunov 
         transient_s,
         window_s: t.window(),
         running: t.running.clone(),
-        twin_per_s: twin.and_then(Twin::estimate),
+        twin_per_s,
     }
 }
 
