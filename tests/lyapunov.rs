@@ -357,9 +357,9 @@ fn the_twin_trajectory_agrees_with_the_tangent_method_on_chaotic_and_periodic_du
     }
 }
 
-/// λ₁ of the chaotic Duffing oscillator (F = 0.3, h = 2π/200) over `periods` forcing
-/// periods after a 20 s transient, from tangent seed `seed`.
-fn duffing_tangents(periods: u64, seed: u64) -> Tangents {
+/// λ₁ of the chaotic Duffing oscillator (F = 0.3, h = 2π/200) from x(0) = `x0` over
+/// `periods` forcing periods after a 20 s transient, from tangent seed `seed`.
+fn duffing_tangents(periods: u64, seed: u64, x0: f64) -> Tangents {
     let h = 2.0 * std::f64::consts::PI / 200.0;
     let mut system = DuffingSystem {
         params: DuffingParams::default(),
@@ -380,7 +380,7 @@ fn duffing_tangents(periods: u64, seed: u64) -> Tangents {
         &settings,
         &mut ws,
         &mut NoObserver,
-        Some((&[1.0], &[0.0])),
+        Some((&[x0], &[0.0])),
         &mut tangents,
     );
     assert_eq!(outcome, Outcome::Completed);
@@ -398,33 +398,7 @@ fn the_batch_means_interval_covers_the_duffing_exponent_over_independent_seeds()
     let mut covered = 0;
     let (mut estimates, mut errors) = (Vec::new(), Vec::new());
     for seed in 0..20u64 {
-        let mut system = DuffingSystem {
-            params: DuffingParams {
-                initial_displacement: 0.1 * seed as f64 - 1.0,
-                ..DuffingParams::default()
-            },
-            nonlinear: true,
-        };
-        let (settings, mut ws) = one_step_units(&system, h, 200 * 1000);
-        let mut tangents = Tangents::new(
-            1,
-            1,
-            TangentSettings {
-                renorm_steps: 10,
-                transient: 20.0,
-                seed,
-            },
-        );
-        let x0 = [system.params.initial_displacement];
-        let (outcome, _) = newmark::integrate_with_tangents(
-            &mut system,
-            &settings,
-            &mut ws,
-            &mut NoObserver,
-            Some((&x0, &[0.0])),
-            &mut tangents,
-        );
-        assert_eq!(outcome, Outcome::Completed);
+        let tangents = duffing_tangents(1000, seed, 0.1 * seed as f64 - 1.0);
         let lle = tangents.estimate().unwrap();
         let se = batch_means(&tangents.growth_logs, 10.0 * h).unwrap();
         covered += ((lle - 0.158).abs() <= se.half_width_95) as usize;
@@ -458,8 +432,8 @@ fn a_short_window_has_a_wide_error_bar_and_is_never_converged() {
     // wider, and 5 periods (31 s < 63 s) are window_short whatever the drift.
     let h = 2.0 * std::f64::consts::PI / 200.0;
     let interval = 10.0 * h;
-    let short = duffing_tangents(30, 3);
-    let long = duffing_tangents(3000, 3);
+    let short = duffing_tangents(30, 3, 1.0);
+    let long = duffing_tangents(3000, 3, 1.0);
     let (s, l) = (
         batch_means(&short.growth_logs, interval).unwrap(),
         batch_means(&long.growth_logs, interval).unwrap(),
@@ -469,7 +443,7 @@ fn a_short_window_has_a_wide_error_bar_and_is_never_converged() {
         s.half_width_95, l.half_width_95
     );
     assert!(s.half_width_95 > 5.0 * l.half_width_95, "{s:?} vs {l:?}");
-    let tiny = duffing_tangents(5, 3);
+    let tiny = duffing_tangents(5, 3, 1.0);
     let n = tiny.growth_logs.len();
     assert_eq!(
         status(tiny.estimate(), n, interval, &tiny.running),
