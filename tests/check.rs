@@ -29,7 +29,7 @@ fn the_paper_study_matches_its_committed_golden_data_and_a_perturbed_model_drift
     let dir = tempfile::tempdir().unwrap();
     let study = paper_with(
         dir.path(),
-        "\n[materials.steel]\nyoungs_modulus = 2.121e11\nshear_modulus = 8.08e10\ndensity = 7850\n",
+        "\n[materials.steel]\nyoungs_modulus = 2.121e11\nshear_modulus = 8.08e10\ndensity = 7850\nyield_strength = 355e6\n",
     );
     let before: Vec<u8> = std::fs::read(Path::new(GOLDEN).join("cases.csv")).unwrap();
     let (code, stdout, err) = kedsweep(&[

@@ -515,7 +515,7 @@ fn stiff_massless_limbs_leave_a_rigid_platform_on_axial_springs() {
     // pinned limbs carry no transverse load). E alone scales every frequency alike, so
     // it is the limb-to-platform inertia ratio that isolates this limit.
     let c = case(
-        "[materials.light]\nyoungs_modulus = 2.1e11\nshear_modulus = 8.0e10\ndensity = 7.801e-3\n[mechanism]\nmaterial = \"light\"\n",
+        "[materials.light]\nyoungs_modulus = 2.1e11\nshear_modulus = 8.0e10\ndensity = 7.801e-3\nyield_strength = 355e6\n[mechanism]\nmaterial = \"light\"\n",
     );
     let model = MechanismModel::new(&c).unwrap();
     let pose = model.pose(0.2);

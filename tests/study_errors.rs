@@ -92,16 +92,26 @@ fn physical_checks_name_the_value_and_the_valid_range() {
     );
     let e = error("name = \"x\"\n[simulation]\nduration = -1.0\n");
     assert!(e.contains("simulation.duration: -1 is not a valid"), "{e}");
-    for (key, line) in [("youngs_modulus", 3), ("shear_modulus", 4), ("density", 5)] {
-        let mut values = ["1e11", "4e10", "7800"];
-        let bad = ["youngs_modulus", "shear_modulus", "density"]
-            .iter()
-            .position(|k| *k == key)
-            .unwrap();
+    for (key, line) in [
+        ("youngs_modulus", 3),
+        ("shear_modulus", 4),
+        ("density", 5),
+        ("yield_strength", 6),
+    ] {
+        let mut values = ["1e11", "4e10", "7800", "3e8"];
+        let bad = [
+            "youngs_modulus",
+            "shear_modulus",
+            "density",
+            "yield_strength",
+        ]
+        .iter()
+        .position(|k| *k == key)
+        .unwrap();
         values[bad] = "-1.0";
         let text = format!(
-            "name = \"x\"\n[materials.soft]\nyoungs_modulus = {}\nshear_modulus = {}\ndensity = {}\n",
-            values[0], values[1], values[2]
+            "name = \"x\"\n[materials.soft]\nyoungs_modulus = {}\nshear_modulus = {}\ndensity = {}\nyield_strength = {}\n",
+            values[0], values[1], values[2], values[3]
         );
         let e = error(&text);
         assert!(e.starts_with(&format!("bad.toml:{line}:")), "{e}");
@@ -110,6 +120,11 @@ fn physical_checks_name_the_value_and_the_valid_range() {
             "{e}"
         );
     }
+    // A user material says at what stress it yields: there is no safe default.
+    let e = error(
+        "name = \"x\"\n[materials.soft]\nyoungs_modulus = 1e11\nshear_modulus = 4e10\ndensity = 7800\n",
+    );
+    assert!(e.contains("yield_strength"), "{e}");
     let e = error("name = \"x\"\n[[case]]\nmechanism.cylinder_elements = 0\n");
     assert!(
         e.contains("case[0].mechanism.cylinder_elements: 0 is not a valid")

@@ -142,6 +142,7 @@ description = "same cases, other spelling"
 youngs_modulus = 2.1e11
 shear_modulus = 8.0e10
 density = 7801
+yield_strength = 355e6
 [trajectories.circle]
 x = 1.2
 y = "-0.15 * cos(2 * t)"

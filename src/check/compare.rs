@@ -19,7 +19,7 @@ pub struct Tolerance {
 }
 
 /// The compared numbers and their tolerances.
-pub const NUMBERS: [(&str, Tolerance); 23] = {
+pub const NUMBERS: [(&str, Tolerance); 24] = {
     const DEFLECTION: Tolerance = Tolerance {
         abs: 0.0,
         rel: 1e-4,
@@ -74,6 +74,8 @@ pub const NUMBERS: [(&str, Tolerance); 23] = {
         ("max_abs_z_m", DEFLECTION),
         ("max_rotation_rad", DEFLECTION),
         ("max_joint_displacement_ratio", DEFLECTION),
+        // σ_y / max σ_eq: a stress, as stable as the deflections it comes from.
+        ("min_yield_margin", DEFLECTION),
         // The modal analysis at t = 0: a linear eigenproblem, round-off only.
         (
             "f1_hz",

@@ -27,6 +27,11 @@ impl Section {
             polar_moment: pi * diameter.powi(4) / 32.0,
         }
     }
+
+    /// c = d/2 of the solid circle of this area, m.
+    pub fn outer_radius(&self) -> f64 {
+        (self.area / std::f64::consts::PI).sqrt()
+    }
 }
 
 /// One beam element: its length, material and section.

@@ -18,5 +18,6 @@ pub mod modal;
 pub mod model;
 pub mod pass;
 pub mod statics;
+pub mod stress;
 pub mod system;
 pub mod tangent_change;

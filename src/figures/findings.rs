@@ -58,14 +58,31 @@ pub(super) fn findings(sources: &[Source]) -> String {
                 .iter()
                 .map(|&r| s.run.labels()[r].as_str())
                 .collect();
+            let yielded = invalid_rows
+                .iter()
+                .filter(|&&r| s.run.cases.bools("yielded").and_then(|v| v[r]) == Some(true))
+                .count();
             format!(
-                " Outside the validity: {} (platform rotation {}–{} rad, joint displacement {}–{} % of the shortest limb).",
+                " Outside the validity: {} (platform rotation {}–{} rad, joint displacement {}–{} % of the shortest limb; {yielded} with a yielded limb).",
                 labels.join(", "),
                 number(r0, 3),
                 number(r1, 3),
                 number(100.0 * j0, 1),
                 number(100.0 * j1, 1)
             )
+        };
+        let margin = rows
+            .iter()
+            .map(|&r| s.run.number("min_yield_margin", r))
+            .filter(|m| m.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        let margin = if margin.is_finite() {
+            format!(
+                " The smallest yield margin σ_y/σ_eq over the limbs is {}.",
+                number(margin, 2)
+            )
+        } else {
+            String::new()
         };
         let rosenstein = rows
             .iter()
@@ -105,7 +122,7 @@ pub(super) fn findings(sources: &[Source]) -> String {
         };
         let _ = writeln!(
             out,
-            "- {}: {} cases ({invalid} outside the model's validity); tangent λ₁ from {} to {} 1/s, {} of them positive ({positive_invalid} of those outside the validity), {} converged; the 0–1 test computable on {} of {} coordinates; Rosenstein's λ₁ up to {}.{modes}{outside}",
+            "- {}: {} cases ({invalid} outside the model's validity); tangent λ₁ from {} to {} 1/s, {} of them positive ({positive_invalid} of those outside the validity), {} converged; the 0–1 test computable on {} of {} coordinates; Rosenstein's λ₁ up to {}.{modes}{margin}{outside}",
             s.name,
             rows.len(),
             number(lo, 3),
@@ -150,8 +167,9 @@ frequency (docs/MODEL.md, time-unit convergence), visible as a fringe on the sta
 /// What the validity flag means for the verdicts (after the computed count of positive
 /// exponents).
 const VALIDITY: &str = "The validity limits (MODEL.md: joint displacements up to \
-`validity_limit` of the shortest limb, platform rotations up to `rotation_limit_rad`) bound \
-where the small-deflection model is meant to hold: a case beyond them keeps running and is \
+`validity_limit` of the shortest limb, platform rotations up to `rotation_limit_rad`, and no \
+limb above its yield strength: the model is elastic) bound where the small-deflection model \
+is meant to hold: a case beyond them keeps running and is \
 flagged, and every claim about it is \"not decidable\" — for the diameter figures that \
 includes the effect claim.
 ";

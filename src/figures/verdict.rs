@@ -48,6 +48,8 @@ pub struct Evidence {
     /// and rotation limits); `None` if not recorded.
     pub valid: Option<bool>,
     pub max_joint_displacement_ratio: Option<f64>,
+    /// The cases table's `invalid_reason` (none in runs written before it).
+    pub invalid_reason: Option<String>,
 }
 
 fn finite(x: f64) -> Option<f64> {
@@ -74,6 +76,9 @@ impl Evidence {
                 .map(str::to_string),
             valid: run.cases.bools("valid").and_then(|v| v[row]),
             max_joint_displacement_ratio: finite(run.number("max_joint_displacement_ratio", row)),
+            invalid_reason: Some(run.text("invalid_reason", row))
+                .filter(|s| !s.is_empty())
+                .map(str::to_string),
         }
     }
 
@@ -126,12 +131,14 @@ fn judge(verdict: Verdict, reason: String) -> Judgement {
 /// Not decidable: the case left the model's validity, so its motion says nothing.
 fn invalid(e: &Evidence) -> Option<Judgement> {
     (e.valid == Some(false)).then(|| {
-        let ratio = e
-            .max_joint_displacement_ratio
-            .map_or(String::new(), |r| format!(" (max joint displacement ratio {r:.3})"));
+        let ratio = match (&e.invalid_reason, e.max_joint_displacement_ratio) {
+            (Some(why), _) => format!(" ({why})"),
+            (None, Some(r)) => format!(" (max joint displacement ratio {r:.3})"),
+            (None, None) => String::new(),
+        };
         judge(
             Verdict::NotDecidable,
-            format!("the case leaves the model's validity{ratio}: the small-deflection model does not hold there"),
+            format!("the case leaves the model's validity{ratio}: the small-deflection elastic model does not hold there"),
         )
     })
 }
@@ -340,6 +347,7 @@ mod tests {
             ),
             valid: Some(true),
             max_joint_displacement_ratio: Some(0.01),
+            invalid_reason: None,
         }
     }
 
@@ -419,6 +427,13 @@ mod tests {
         let j = judge_motion(Motion::Chaotic, &outside, "x");
         assert_eq!(j.verdict, Verdict::NotDecidable);
         assert!(j.reason.contains("validity"), "{}", j.reason);
+        outside.invalid_reason = Some("limb 1 yields at 0.0210 s".into());
+        let j = judge_motion(Motion::Chaotic, &outside, "x");
+        assert!(
+            j.reason.contains("(limb 1 yields at 0.0210 s)"),
+            "{}",
+            j.reason
+        );
     }
 
     #[test]

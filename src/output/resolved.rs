@@ -64,6 +64,7 @@ pub fn to_toml(study: &Study) -> String {
             t.insert("youngs_modulus".into(), Toml::Float(m.youngs_modulus));
             t.insert("shear_modulus".into(), Toml::Float(m.shear_modulus));
             t.insert("density".into(), Toml::Float(m.density));
+            t.insert("yield_strength".into(), Toml::Float(m.yield_strength));
             materials.insert(name.clone(), Toml::Table(t));
         }
         let trajectories = section(&mut root, "trajectories");

@@ -21,6 +21,7 @@ use crate::study::params::ModelKind;
 use crate::study::registry::{self, PARAMS};
 use crate::study::value::Value;
 use crate::sweep::result::{CaseResult, Lyapunov, Status};
+use crate::sweep::validity::Validity;
 
 /// Version of the table layouts; bumped when a column changes.
 pub const SCHEMA_VERSION: &str = "3";
@@ -139,7 +140,12 @@ fn case_fields() -> Vec<Field> {
             .iter()
             .map(|p| Field::new(column_name(p), column_type(p), true)),
     );
-    for name in ["youngs_modulus_pa", "shear_modulus_pa", "density_kg_m3"] {
+    for name in [
+        "youngs_modulus_pa",
+        "shear_modulus_pa",
+        "density_kg_m3",
+        "yield_strength_pa",
+    ] {
         f.push(f64_field(name, true));
     }
     f.push(Field::new("status", dictionary(), false));
@@ -174,7 +180,12 @@ fn case_fields() -> Vec<Field> {
     }
     f.push(f64_field("max_joint_displacement_ratio", true));
     f.push(f64_field("max_rotation_rad", true));
+    f.push(f64_field("min_yield_margin", true));
+    f.push(Field::new("yielded", DataType::Boolean, true));
+    f.push(f64_field("first_yield_time_s", true));
+    f.push(Field::new("first_yield_limb", DataType::Int64, true));
     f.push(Field::new("valid", DataType::Boolean, true));
+    f.push(Field::new("invalid_reason", DataType::Utf8, true));
     f.push(f64_field("lle_per_s", true));
     f.push(Field::new("lle_converged", DataType::Boolean, true));
     f.push(f64_field("lle_window_s", true));
@@ -246,6 +257,7 @@ pub fn cases_batch(
         values.push(m.map(|m| Value::Real(m.youngs_modulus)));
         values.push(m.map(|m| Value::Real(m.shear_modulus)));
         values.push(m.map(|m| Value::Real(m.density)));
+        values.push(m.map(|m| Value::Real(m.yield_strength)));
         let s = &r.run.stats;
         values.push(Some(Value::Text(r.status.name().into())));
         values.push(Some(Value::Text(r.message.clone())));
@@ -282,10 +294,20 @@ pub fn cases_batch(
         }
         values.push((ran && mech).then_some(Value::Real(r.record.max_joint_displacement_ratio)));
         values.push((ran && mech).then_some(Value::Real(r.record.max_rotation_rad)));
-        let valid = r.status == Status::Ok
-            && r.record.max_joint_displacement_ratio <= p.mechanism.validity_limit
-            && r.record.max_rotation_rad <= p.mechanism.rotation_limit;
-        values.push((ran && mech).then_some(Value::Bool(valid)));
+        let validity = Validity::of(case, r);
+        values.push((ran && mech).then_some(Value::Real(validity.min_yield_margin)));
+        values.push((ran && mech).then_some(Value::Bool(validity.first_yield.is_some())));
+        values.push(validity.first_yield.map(|(t, _)| Value::Real(t)));
+        values.push(
+            validity
+                .first_yield
+                .map(|(_, limb)| Value::Integer(limb as i64)),
+        );
+        values.push((ran && mech).then_some(Value::Bool(validity.valid(r.status))));
+        values.push(
+            (ran && mech && !validity.reasons.is_empty())
+                .then(|| Value::Text(validity.reasons.join("; "))),
+        );
         let lya = r.lyapunov.as_ref();
         values.push(lya.and_then(|l| l.lle_per_s).map(Value::Real));
         values.push(lya.and_then(Lyapunov::converged).map(Value::Bool));
@@ -442,11 +464,21 @@ pub fn limbs_batch(
         "max_compression_time_s",
         "min_buckling_margin",
         "min_buckling_margin_time_s",
+        "max_stress_pa",
+        "max_stress_time_s",
+        "max_shear_stress_pa",
+        "max_shear_stress_time_s",
+        "max_equivalent_stress_pa",
+        "max_equivalent_stress_time_s",
+        "min_yield_margin",
+        "min_yield_margin_time_s",
     ] {
         fields.push(f64_field(name, false));
     }
+    fields.push(f64_field("first_yield_time_s", true));
     let mut t = Table::new(fields);
     for (case, r) in rows {
+        let yield_strength = case.material.map_or(f64::NAN, |m| m.yield_strength);
         for (i, l) in r.record.limbs.iter().enumerate() {
             let values = [
                 Value::Text(case.case_id.clone()),
@@ -457,10 +489,20 @@ pub fn limbs_batch(
                 Value::Real(l.max_compression_time_s),
                 Value::Real(l.min_buckling_margin),
                 Value::Real(l.min_buckling_margin_time_s),
+                Value::Real(l.max_stress_pa),
+                Value::Real(l.max_stress_time_s),
+                Value::Real(l.max_shear_stress_pa),
+                Value::Real(l.max_shear_stress_time_s),
+                Value::Real(l.max_equivalent_stress_pa),
+                Value::Real(l.max_equivalent_stress_time_s),
+                Value::Real(l.min_yield_margin(yield_strength)),
+                Value::Real(l.max_equivalent_stress_time_s),
             ];
             for (column, value) in t.columns.iter_mut().zip(values) {
                 column.push(Some(value));
             }
+            let last = t.columns.len() - 1;
+            t.columns[last].push(l.first_yield_time_s.map(Value::Real));
         }
     }
     t.finish(metadata)

@@ -35,7 +35,8 @@ pub struct Case {
 impl Case {
     /// Every resolved parameter that applies to this case's model, by dotted path.
     /// The material's constants follow `material` as `material.youngs_modulus` (Pa),
-    /// `material.shear_modulus` (Pa) and `material.density` (kg/m³).
+    /// `material.shear_modulus` (Pa), `material.density` (kg/m³) and
+    /// `material.yield_strength` (Pa).
     pub fn parameters(&self) -> Vec<(&'static str, Value)> {
         let mut out: Vec<(&'static str, Value)> = applicable(&self.params)
             .map(|p| (p.path, (p.get)(&self.params)))
@@ -49,6 +50,7 @@ impl Case {
                 ("material.youngs_modulus", Value::Real(m.youngs_modulus)),
                 ("material.shear_modulus", Value::Real(m.shear_modulus)),
                 ("material.density", Value::Real(m.density)),
+                ("material.yield_strength", Value::Real(m.yield_strength)),
             ];
             out.splice(at..at, constants);
         }
@@ -370,10 +372,11 @@ pub fn case_id(p: &CaseParams, material: Option<&Material>, motion: Option<&str>
     if let Some(m) = material {
         let r = |x: f64| Value::Real(x).canonical();
         text.push_str(&format!(
-            "material={},{},{}\n",
+            "material={},{},{},{}\n",
             r(m.youngs_modulus),
             r(m.shear_modulus),
-            r(m.density)
+            r(m.density),
+            r(m.yield_strength)
         ));
     }
     if let Some(motion) = motion {

@@ -376,6 +376,11 @@ fn materials(source: &SourceMap, raw: &RawStudy) -> Result<BTreeMap<String, Mate
             ),
             ("shear_modulus", m.shear_modulus, "shear modulus G in Pa"),
             ("density", m.density, "density ρ in kg/m³"),
+            (
+                "yield_strength",
+                m.yield_strength,
+                "yield strength σ_y in Pa (e.g. 355e6 for S355 steel)",
+            ),
         ] {
             if !(value.is_finite() && value > 0.0) {
                 return Err(StudyError::at(
@@ -392,6 +397,7 @@ fn materials(source: &SourceMap, raw: &RawStudy) -> Result<BTreeMap<String, Mate
                 youngs_modulus: m.youngs_modulus,
                 shear_modulus: m.shear_modulus,
                 density: m.density,
+                yield_strength: m.yield_strength,
             },
         );
     }

@@ -9,10 +9,14 @@ pub struct Material {
     pub shear_modulus: f64,
     /// ρ, kg/m³.
     pub density: f64,
+    /// σ_y, Pa: the stress of the limbs' yield check (docs/MODEL.md §4, "Stresses").
+    pub yield_strength: f64,
 }
 
 /// `(name, material)`: steel from the paper §4.1, aluminium our choice (a typical
-/// wrought alloy).
+/// wrought alloy). Yield strengths are specified minimums: steel as S355 (EN 10025-2,
+/// R_eH = 355 MPa for t ≤ 16 mm), aluminium as 6061-T6 (ASTM B221, 240 MPa) — the
+/// values a designer checks against, not typical test values (≈ 10–15 % higher).
 pub const MATERIALS: [(&str, Material); 2] = [
     (
         "steel",
@@ -20,6 +24,7 @@ pub const MATERIALS: [(&str, Material); 2] = [
             youngs_modulus: 2.1e11,
             shear_modulus: 8.0e10,
             density: 7801.0,
+            yield_strength: 355e6,
         },
     ),
     (
@@ -28,6 +33,7 @@ pub const MATERIALS: [(&str, Material); 2] = [
             youngs_modulus: 7.0e10,
             shear_modulus: 2.6e10,
             density: 2700.0,
+            yield_strength: 240e6,
         },
     ),
 ];

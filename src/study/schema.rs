@@ -108,6 +108,7 @@ pub struct RawMaterial {
     pub youngs_modulus: f64,
     pub shear_modulus: f64,
     pub density: f64,
+    pub yield_strength: f64,
 }
 
 /// A pose component: an expression in `t`, or a plain number.

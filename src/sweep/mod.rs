@@ -7,6 +7,7 @@ pub mod progress;
 pub mod record;
 pub mod result;
 pub mod sections;
+pub mod validity;
 
 use std::path::PathBuf;
 use std::sync::mpsc;

@@ -1,7 +1,7 @@
 //! What the sweep keeps of one case while it runs: the platform series every
 //! `output.every` steps (as an ndarray at the boundary), the extremes and RMS of the
-//! platform displacement, the validity measures of MODEL.md §4 and each limb's force
-//! extremes with their times. Memory is one case's series.
+//! platform displacement, the validity measures of MODEL.md §4 and each limb's force and
+//! stress extremes with their times. Memory is one case's series.
 
 use ndarray::Array2;
 
@@ -25,6 +25,25 @@ pub struct LimbExtremes {
     /// Smallest P_cr/(−N) while in compression (+∞ if never compressed), and when.
     pub min_buckling_margin: f64,
     pub min_buckling_margin_time_s: f64,
+    /// Largest normal stress |N|/A + E c |κ| over the limb's elements, Pa, and when.
+    pub max_stress_pa: f64,
+    pub max_stress_time_s: f64,
+    /// Largest torsional shear T c/J, Pa, and when.
+    pub max_shear_stress_pa: f64,
+    pub max_shear_stress_time_s: f64,
+    /// Largest von Mises stress √(σ² + 3τ²), Pa, and when; σ_y over it is the smallest
+    /// yield margin.
+    pub max_equivalent_stress_pa: f64,
+    pub max_equivalent_stress_time_s: f64,
+    /// The first time σ_eq exceeded σ_y, s.
+    pub first_yield_time_s: Option<f64>,
+}
+
+impl LimbExtremes {
+    /// σ_y / max σ_eq (+∞ unstressed).
+    pub fn min_yield_margin(&self, yield_strength: f64) -> f64 {
+        yield_strength / self.max_equivalent_stress_pa
+    }
 }
 
 impl Default for LimbExtremes {
@@ -36,6 +55,13 @@ impl Default for LimbExtremes {
             max_compression_time_s: 0.0,
             min_buckling_margin: f64::INFINITY,
             min_buckling_margin_time_s: 0.0,
+            max_stress_pa: 0.0,
+            max_stress_time_s: 0.0,
+            max_shear_stress_pa: 0.0,
+            max_shear_stress_time_s: 0.0,
+            max_equivalent_stress_pa: 0.0,
+            max_equivalent_stress_time_s: 0.0,
+            first_yield_time_s: None,
         }
     }
 }
@@ -148,6 +174,7 @@ impl Recorder {
                 .cylinder
                 .second_moment
                 .min(sections.piston.second_moment);
+        let yield_strength = sections.material.yield_strength;
         for (limb, extremes) in frozen.limbs.iter().zip(&mut self.limbs) {
             // Euler load of the whole limb, pinned–pinned, with the weaker section.
             let p_cr = std::f64::consts::PI.powi(2) * ei / (limb.length * limb.length);
@@ -164,6 +191,25 @@ impl Recorder {
                         extremes.min_buckling_margin,
                         extremes.min_buckling_margin_time_s,
                     ) = (p_cr / -n, t);
+                }
+                let stress = e.matrices.stress(d, nonlinear);
+                if stress.normal > extremes.max_stress_pa {
+                    (extremes.max_stress_pa, extremes.max_stress_time_s) = (stress.normal, t);
+                }
+                if stress.shear > extremes.max_shear_stress_pa {
+                    (
+                        extremes.max_shear_stress_pa,
+                        extremes.max_shear_stress_time_s,
+                    ) = (stress.shear, t);
+                }
+                if stress.equivalent > extremes.max_equivalent_stress_pa {
+                    (
+                        extremes.max_equivalent_stress_pa,
+                        extremes.max_equivalent_stress_time_s,
+                    ) = (stress.equivalent, t);
+                }
+                if stress.equivalent > yield_strength && extremes.first_yield_time_s.is_none() {
+                    extremes.first_yield_time_s = Some(t);
                 }
             });
         }
