@@ -369,8 +369,13 @@ fn run_sweep(study: &Study, flags: RunFlags) -> Result<(), i32> {
     };
     let summary = crate::sweep::run(study, &options).map_err(bad_input)?;
     eprintln!(
-        "kedsweep: {} ok, {} diverged, {} failed{} in {:.1} s → {}",
+        "kedsweep: {} ok, {}{} diverged, {} failed{} in {:.1} s → {}",
         summary.ok,
+        if summary.buckled > 0 {
+            format!("{} buckled at their static start, ", summary.buckled)
+        } else {
+            String::new()
+        },
         summary.diverged,
         summary.failed,
         if summary.skipped > 0 {

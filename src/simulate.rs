@@ -5,6 +5,7 @@
 
 use crate::chaos::convergence;
 use crate::duffing::DuffingSystem;
+use crate::fem::buckling::ModeSplit;
 use crate::fem::model::MechanismModel;
 use crate::fem::system::MechanismSystem;
 use crate::fem::{damping, modal};
@@ -27,6 +28,8 @@ pub struct CaseRun {
     /// Rayleigh coefficients used (mechanism).
     pub a_m: f64,
     pub a_k: f64,
+    /// Where the buckling mode lives, when the static start found the mechanism buckled.
+    pub buckling_mode: Option<ModeSplit>,
 }
 
 /// The workspace for `system`'s structure: `workspace` itself when it fits, else a new one.
@@ -67,6 +70,7 @@ impl CaseRun {
             n_dof: 0,
             a_m: f64::NAN,
             a_k: f64::NAN,
+            buckling_mode: None,
         }
     }
 }
@@ -123,6 +127,7 @@ pub fn run_case_with_tangents<O: Observer<MechanismSystem> + Observer<DuffingSys
                 n_dof: 1,
                 a_m: p.damping / p.mass,
                 a_k: 0.0,
+                buckling_mode: None,
             }
         }
         ModelKind::Mechanism => match MechanismSystem::new(case) {
@@ -143,12 +148,17 @@ pub fn run_case_with_tangents<O: Observer<MechanismSystem> + Observer<DuffingSys
                     None,
                     riders,
                 );
+                let buckling_mode = match &outcome {
+                    Outcome::Buckled { mode, .. } => Some(ModeSplit::of(&system.model, mode)),
+                    _ => None,
+                };
                 CaseRun {
                     outcome,
                     stats,
                     n_dof,
                     a_m,
                     a_k,
+                    buckling_mode,
                 }
             }
         },

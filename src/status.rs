@@ -77,7 +77,7 @@ pub fn read(out: &Path, shards: Option<usize>) -> Result<RunStatus, StatusError>
         let s = &mut list[case.index % n];
         s.cases += 1;
         match dir.done.get(&case.case_id).map(String::as_str) {
-            Some("ok") => s.ok += 1,
+            Some("ok") | Some("buckled") => s.ok += 1,
             Some(_) => s.failed += 1,
             None => s.missing += 1,
         }

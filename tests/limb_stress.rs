@@ -107,11 +107,18 @@ fn quick(
     name: &str,
     extra: &str,
 ) -> (kedsweep::output::read::Table, kedsweep::output::read::Table) {
+    sweep(
+        name,
+        &(std::fs::read_to_string("studies/quick.toml").unwrap() + extra),
+    )
+}
+
+/// Runs the study `text`: its cases and limbs tables.
+fn sweep(name: &str, text: &str) -> (kedsweep::output::read::Table, kedsweep::output::read::Table) {
     let dir = std::env::temp_dir().join(format!("kedsweep-stress-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let study = dir.join("study.toml");
-    let text = std::fs::read_to_string("studies/quick.toml").unwrap() + extra;
     std::fs::write(&study, text).unwrap();
     let out = dir.join("out");
     common::run_study(&study, &out);
@@ -187,4 +194,73 @@ fn a_sweep_reports_stresses_margins_and_a_yield_as_invalid() {
     for (m, s) in margins.iter().zip(mises) {
         assert!(relative(*m, low / s) < 1e-12);
     }
+}
+
+#[test]
+fn stop_on_yield_ends_the_case_at_the_first_yield_with_its_reason() {
+    // The soft material of the test above, `simulation.stop_on_yield = true`: each case
+    // ends ok at its first yield, before the 20 ms, and says so.
+    let (steel, limbs) = quick("steel-again", "");
+    let low = 0.5
+        * limbs
+            .numbers("max_equivalent_stress_pa")
+            .unwrap()
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+    assert!(
+        steel
+            .numbers("end_time_s")
+            .unwrap()
+            .iter()
+            .all(|&t| t > 0.0199)
+    );
+    let soft = format!(
+        "\n[materials.soft]\nyoungs_modulus = 2.1e11\nshear_modulus = 8.0e10\ndensity = 7801\nyield_strength = {low:e}\n[mechanism]\nmaterial = \"soft\"\n"
+    );
+    let stopping = std::fs::read_to_string("studies/quick.toml")
+        .unwrap()
+        .replace("[simulation]\n", "[simulation]\nstop_on_yield = true\n")
+        + &soft;
+    let (cases, _) = sweep("stop", &stopping);
+    let status = cases.texts("status").unwrap();
+    let messages = cases.texts("message").unwrap();
+    let ends = cases.numbers("end_time_s").unwrap();
+    let first = cases.numbers("first_yield_time_s").unwrap();
+    for k in 0..status.len() {
+        assert_eq!(status[k], "ok", "{}", messages[k]);
+        assert!(
+            messages[k].contains("stopped at the first yield"),
+            "{}",
+            messages[k]
+        );
+        assert_eq!(ends[k], first[k], "it ends at the step that yielded");
+        assert_eq!(cases.bools("yielded").unwrap()[k], Some(true));
+        assert!(ends[k] < 0.02);
+    }
+}
+
+#[test]
+fn a_mechanism_that_buckles_under_its_own_load_is_buckled_not_failed() {
+    // eq21, steel, d = 12 mm, 120 kg from the static start: the tangent stiffness is
+    // indefinite at the static state (the slender UPU limb under the heavy platform).
+    let dir = std::env::temp_dir().join(format!("kedsweep-buckled-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = dir.join("study.toml");
+    std::fs::write(
+        &study,
+        "name = \"buckle\"\n[mechanism]\ntrajectory = \"eq21\"\ndiameter = 0.012\nplatform_mass = 120.0\n[simulation]\nduration = 0.01\ninitial = \"static\"\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    common::run_study(&study, &out); // exit code 0: a finding, not a failure
+    let cases = read_table(&out.join("cases")).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(cases.texts("status").unwrap()[0], "buckled");
+    let message = &cases.texts("message").unwrap()[0];
+    assert!(
+        message.contains("lowest eigenvalue -") && message.contains("limb "),
+        "{message}"
+    );
 }

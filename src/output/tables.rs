@@ -284,7 +284,7 @@ pub fn cases_batch(
         for k in 0..6 {
             values.push(r.frequencies_hz.map(|f| Value::Real(f[k])));
         }
-        let ran = r.record.end_time_s > 0.0;
+        let ran = r.record.recorded();
         let rms = r.record.rms();
         for (k, &m) in r.record.max_abs.iter().enumerate() {
             values.push((ran && (mech || k == 0)).then_some(Value::Real(m)));

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 pub use super::constants::NewmarkConstants;
 use super::factor::FactorKind;
-use super::matrix::Pattern;
+use super::matrix::{Pattern, SymMatrix};
 use super::stats::IntegrationStats;
 use super::system::{Dynamic, System};
 use super::tangent::Pending;
@@ -67,6 +67,13 @@ pub trait Observer<S: ?Sized> {
     fn initial(&mut self, _state: &State, _system: &S) {}
     /// The converged state after step `step` (1-based) at time `t`.
     fn step(&mut self, step: u64, t: f64, state: &State, system: &S);
+    /// End the integration here (checked after the initial state and each step; the
+    /// outcome is `Completed`,
+    /// at an earlier time). The sweep's recorder asks it at a limb's first yield when
+    /// `simulation.stop_on_yield`.
+    fn stop(&self) -> bool {
+        false
+    }
 }
 
 /// An observer that records nothing.
@@ -89,6 +96,13 @@ pub enum Outcome {
     /// The case could not start or a factorisation failed.
     Failed {
         message: String,
+    },
+    /// The static start found the tangent stiffness indefinite: the structure buckles
+    /// under its own t = 0 load. The lowest eigenvalue of K_T and its eigenvector (unit
+    /// norm), for the case layer to say which part buckles.
+    Buckled {
+        lowest_eigenvalue: f64,
+        mode: Vec<f64>,
     },
 }
 
@@ -263,6 +277,9 @@ fn run<S: System, O: Observer<S>>(
         t.start(system, ws); // while the factorisation holds M
     }
     observer.initial(&ws.state, system);
+    if observer.stop() {
+        return Outcome::Completed;
+    }
 
     let nonlinear = system.nonlinear();
     for step in 0..settings.steps {
@@ -313,6 +330,9 @@ fn run<S: System, O: Observer<S>>(
         stats.max_solves_per_step = stats.max_solves_per_step.max(solves);
         std::mem::swap(&mut ws.state, &mut ws.next);
         observer.step(step + 1, t_next, &ws.state, system);
+        if observer.stop() {
+            break;
+        }
     }
     Outcome::Completed
 }
@@ -514,6 +534,21 @@ fn newton<S: System>(
     }
 }
 
+/// The lowest eigenpair of an indefinite tangent stiffness (dense: once per case).
+fn buckled(tangent: &SymMatrix) -> Outcome {
+    match tangent.to_dense().self_adjoint_eigen(faer::Side::Lower) {
+        Ok(eigen) => Outcome::Buckled {
+            lowest_eigenvalue: eigen.S().column_vector()[0],
+            mode: eigen.U().col(0).iter().copied().collect(),
+        },
+        Err(e) => Outcome::Failed {
+            message: format!(
+                "static start: the tangent stiffness is not positive definite and its eigenvalues could not be computed: {e:?}"
+            ),
+        },
+    }
+}
+
 /// q solving f_int(q) = Q(0) by Newton on K_T from q = 0 (into `ws.state.q`).
 fn static_start<S: System>(
     system: &S,
@@ -537,18 +572,7 @@ fn static_start<S: System>(
             })?;
         stats.factorizations_initial += 1;
         if kind != FactorKind::Llt {
-            let lowest = ws
-                .tangent
-                .to_dense()
-                .self_adjoint_eigenvalues(faer::Side::Lower)
-                .ok()
-                .and_then(|v| v.first().copied())
-                .unwrap_or(f64::NAN);
-            return Err(Outcome::Failed {
-                message: format!(
-                    "static start: the tangent stiffness is not positive definite (lowest eigenvalue {lowest:.6e})"
-                ),
-            });
+            return Err(buckled(&ws.tangent));
         }
         if norm(&ws.residual) <= tolerance {
             return Ok(());

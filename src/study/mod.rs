@@ -290,7 +290,8 @@ fn base_params(
             initial,
             nonlinear,
             gravity,
-            solver
+            solver,
+            stop_on_yield
         ]
     );
     written!(

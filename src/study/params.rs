@@ -176,6 +176,9 @@ pub struct SimulationParams {
     /// Gravity in {A}, m/s² ((−9.81, 0, 0): x is the base normal).
     pub gravity: Vec<f64>,
     pub solver: Solver,
+    /// End a mechanism case at its first limb yield (false): its motion beyond cannot
+    /// happen in an elastic limb.
+    pub stop_on_yield: bool,
 }
 
 impl SimulationParams {
@@ -190,6 +193,7 @@ impl SimulationParams {
             nonlinear: true,
             gravity: vec![-9.81, 0.0, 0.0],
             solver: Solver::Sparse,
+            stop_on_yield: false,
         };
         match model {
             ModelKind::Mechanism => mechanism,

@@ -88,6 +88,7 @@ pub struct RawSimulation {
     pub nonlinear: Option<bool>,
     pub gravity: Option<Vec<f64>>,
     pub solver: Option<String>,
+    pub stop_on_yield: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -80,6 +80,8 @@ pub struct RunOptions {
 #[derive(Debug, Clone, Default)]
 pub struct Summary {
     pub ok: usize,
+    /// Cases that buckled at their static start (a finding: not a failure).
+    pub buckled: usize,
     pub diverged: usize,
     pub failed: usize,
     /// Cases of this shard found already written.
@@ -244,7 +246,8 @@ pub fn run_one(
         let transient = simulate::transient_of(case, study.indicators.lyapunov.transient, rate);
         let mut tangents = tangents_for(case, study, n_dof, transient);
         let mut twin = twin_for(case, study, n_dof, transient);
-        let mut recorder = Recorder::new(study.output.every);
+        let mut recorder = Recorder::new(study.output.every)
+            .stopping_on_yield(case.params.simulation.stop_on_yield);
         let run = simulate::run_case_with_tangents(
             case,
             workspace,
@@ -267,7 +270,14 @@ pub fn run_one(
     let seed = seed_of(case);
     match attempt {
         Ok((run, frequencies_hz, record, lyapunov)) => {
-            let (status, message) = CaseResult::status_of(&run.outcome);
+            let (status, mut message) = CaseResult::status_of(&run);
+            if let (Status::Ok, true, Some((limb, t))) =
+                (status, record.stopped_on_yield(), record.first_yield())
+            {
+                message = format!(
+                    "stopped at the first yield (simulation.stop_on_yield): limb {limb} at {t:.4} s"
+                );
+            }
             let series = record.series();
             let model = case.params.model;
             let coordinates = coordinates_of(series.view(), model, study, seed, lyapunov.as_ref());
@@ -394,7 +404,7 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
         .filter(|c| match out.done.get(&c.case_id) {
             Some(status) => {
                 summary.skipped += 1;
-                summary.skipped_not_ok += (status != "ok") as usize;
+                summary.skipped_not_ok += !matches!(status.as_str(), "ok" | "buckled") as usize;
                 false
             }
             None => true,
@@ -443,10 +453,11 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
         for result in rx {
             match result.status {
                 Status::Ok => summary.ok += 1,
+                Status::Buckled => summary.buckled += 1,
                 Status::Diverged => summary.diverged += 1,
                 Status::Failed => summary.failed += 1,
             }
-            progress.case(result.status != Status::Ok);
+            progress.case(matches!(result.status, Status::Diverged | Status::Failed));
             batch.push(result);
             if batch.len() >= options.batch_cases || last_flush.elapsed() >= options.batch_interval
             {

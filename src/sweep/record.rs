@@ -82,6 +82,8 @@ pub struct Recorder {
     pub limbs: Vec<LimbExtremes>,
     /// The last time reached, s.
     pub end_time_s: f64,
+    /// Ask the integrator to stop at the first yield (`simulation.stop_on_yield`).
+    stop_on_yield: bool,
 }
 
 impl Recorder {
@@ -96,7 +98,28 @@ impl Recorder {
             max_rotation_rad: 0.0,
             limbs: Vec::new(),
             end_time_s: 0.0,
+            stop_on_yield: false,
         }
+    }
+
+    /// The same, ending the integration at the first limb yield when `stop`.
+    pub fn stopping_on_yield(mut self, stop: bool) -> Self {
+        self.stop_on_yield = stop;
+        self
+    }
+
+    /// (limb 1–5, time) of the first yield, if any limb yielded.
+    pub fn first_yield(&self) -> Option<(usize, f64)> {
+        self.limbs
+            .iter()
+            .enumerate()
+            .filter_map(|(i, l)| Some((i + 1, l.first_yield_time_s?)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
+    /// Whether the integration stopped at a yield (before the duration).
+    pub fn stopped_on_yield(&self) -> bool {
+        self.stop_on_yield && self.first_yield().is_some()
     }
 
     /// The series so far, one row per sample.
@@ -104,6 +127,11 @@ impl Recorder {
         let rows = self.rows.len() / SERIES_COLUMNS;
         Array2::from_shape_vec((rows, SERIES_COLUMNS), self.rows.clone())
             .expect("rows of SERIES_COLUMNS")
+    }
+
+    /// Whether any state was recorded (the initial one counts).
+    pub fn recorded(&self) -> bool {
+        self.samples > 0
     }
 
     /// RMS of x, y, z over every step, m.
@@ -222,6 +250,9 @@ impl Observer<MechanismSystem> for Recorder {
     }
     fn step(&mut self, step: u64, t: f64, s: &State, system: &MechanismSystem) {
         self.mechanism(step, t, s, system);
+    }
+    fn stop(&self) -> bool {
+        self.stopped_on_yield()
     }
 }
 

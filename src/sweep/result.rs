@@ -6,10 +6,12 @@ use crate::chaos::convergence::{LleStatus, StandardError};
 use crate::simulate::CaseRun;
 use crate::solve::newmark::Outcome;
 
-/// `ok | diverged | failed`.
+/// `ok | buckled | diverged | failed`. `buckled` is a physical finding, not an error:
+/// the static start found the tangent stiffness indefinite under the t = 0 load.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
     Ok,
+    Buckled,
     Diverged,
     Failed,
 }
@@ -18,6 +20,7 @@ impl Status {
     pub fn name(self) -> &'static str {
         match self {
             Status::Ok => "ok",
+            Status::Buckled => "buckled",
             Status::Diverged => "diverged",
             Status::Failed => "failed",
         }
@@ -80,8 +83,19 @@ impl Lyapunov {
 }
 
 impl CaseResult {
-    pub fn status_of(outcome: &Outcome) -> (Status, String) {
-        match outcome {
+    pub fn status_of(run: &CaseRun) -> (Status, String) {
+        match &run.outcome {
+            Outcome::Buckled {
+                lowest_eigenvalue, ..
+            } => (
+                Status::Buckled,
+                format!(
+                    "buckled under the t = 0 load: the static tangent stiffness is indefinite (lowest eigenvalue {lowest_eigenvalue:.4e}); the mode: {}",
+                    run.buckling_mode
+                        .as_ref()
+                        .map_or("not located".into(), |m| m.words())
+                ),
+            ),
             Outcome::Completed => (Status::Ok, String::new()),
             Outcome::Diverged {
                 time,

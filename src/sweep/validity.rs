@@ -27,12 +27,7 @@ impl Validity {
             .iter()
             .map(|l| l.min_yield_margin(yield_strength))
             .fold(f64::INFINITY, f64::min);
-        let first_yield = rec
-            .limbs
-            .iter()
-            .enumerate()
-            .filter_map(|(i, l)| Some((l.first_yield_time_s?, i + 1)))
-            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let first_yield = rec.first_yield().map(|(limb, t)| (t, limb));
         let mut reasons = Vec::new();
         if rec.max_joint_displacement_ratio > p.validity_limit {
             reasons.push(format!(

@@ -388,6 +388,17 @@ pub static PARAMS: &[Param] = &[
         set: |p, v| p.simulation.nonlinear = v == Value::Bool(true),
     },
     Param {
+        path: "simulation.stop_on_yield",
+        toml_path: "simulation.stop_on_yield",
+        model: MECH,
+        check: Check::Bool,
+        unit: "",
+        doc: "end a case at its first limb yield (docs/MODEL.md §4, Stresses)",
+        physics: true,
+        get: |p| Value::Bool(p.simulation.stop_on_yield),
+        set: |p, v| p.simulation.stop_on_yield = v == Value::Bool(true),
+    },
+    Param {
         path: "simulation.gravity",
         toml_path: "simulation.gravity",
         model: MECH,
