@@ -70,6 +70,23 @@ fn note(run: &Run, row: usize, axis: usize) -> String {
     s
 }
 
+/// λ₁ with its interval and status, then the validity when the case left it.
+fn case_text(run: &Run, row: usize) -> String {
+    let mut text = lle_text(run, row);
+    if run.cases.bools("valid").and_then(|v| v[row]) == Some(false) {
+        let why = run.text("invalid_reason", row);
+        text.push_str(&format!(
+            "; OUTSIDE THE VALIDITY{}",
+            if why.is_empty() {
+                String::new()
+            } else {
+                format!(": {why}")
+            }
+        ));
+    }
+    text
+}
+
 fn lle_text(run: &Run, row: usize) -> String {
     let l = run.number("lle_per_s", row);
     if !l.is_finite() {
@@ -149,7 +166,7 @@ fn draw_paper_figures(
                         "{}: {}{}",
                         f.variants[v].legend,
                         run.labels()[r],
-                        lle_text(run, r)
+                        case_text(run, r)
                     ),
                     colour: COLOURS[v],
                     phases: &pair.phases[v],
@@ -190,7 +207,7 @@ fn draw_case_sheets(
         let phases = run.phases(row)?;
         let label = &run.labels()[row];
         let rows = [Row {
-            title: format!("{label} ({}){}", run.case_ids()[row], lle_text(run, row)),
+            title: format!("{label} ({}){}", run.case_ids()[row], case_text(run, row)),
             colour: COLOURS[0],
             phases: &phases,
             notes: std::array::from_fn(|k| note(run, row, k)),
