@@ -43,9 +43,14 @@ impl ElementMatrices {
     /// The element's stresses at the deformation δ: N as the element computes it (with
     /// the nonlinear strain when `nonlinear`), bending at both ends.
     pub fn stress(&self, delta: &Vec12, nonlinear: bool) -> ElementStress {
+        self.stress_at(delta, self.axial_force(delta, nonlinear))
+    }
+
+    /// The same with the axial force N already computed (the recorder has it).
+    pub fn stress_at(&self, delta: &Vec12, axial_force: f64) -> ElementStress {
         let e = &self.element;
         let c = e.section.outer_radius();
-        let axial = self.axial_force(delta, nonlinear).abs() / e.section.area;
+        let axial = axial_force.abs() / e.section.area;
         let bending = [0.0, 1.0]
             .map(|xi| {
                 let [kv, kw] = curvature(delta, e.length, xi);

@@ -220,7 +220,7 @@ impl Recorder {
                         extremes.min_buckling_margin_time_s,
                     ) = (p_cr / -n, t);
                 }
-                let stress = e.matrices.stress(d, nonlinear);
+                let stress = e.matrices.stress_at(d, n);
                 if stress.normal > extremes.max_stress_pa {
                     (extremes.max_stress_pa, extremes.max_stress_time_s) = (stress.normal, t);
                 }
