@@ -23,6 +23,23 @@ fn the_paper_study_matches_its_committed_golden_data_and_a_perturbed_model_drift
         kedsweep(&["check", "studies/paper.toml", "--golden", GOLDEN, "--quiet"]);
     assert_eq!(code, 0, "{stdout}\n{err}");
     assert!(stdout.contains(" 0 drifted"), "{stdout}");
+    // The run matched the golden data, so its yield margins are these (issue 20): the
+    // baseline far from yield, the d = 10 mm cases from rest closer but not yielded
+    // within 1 s (they leave the kinematic validity instead).
+    let golden = std::fs::read_to_string(Path::new(GOLDEN).join("cases.csv")).unwrap();
+    let mut rows = golden.lines();
+    let head: Vec<&str> = rows.next().unwrap().split(',').collect();
+    let column = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (label, margin) = (column("label"), column("min_yield_margin"));
+    for row in rows {
+        let cells: Vec<&str> = row.split(',').collect();
+        let m: f64 = cells[margin].parse().unwrap();
+        match cells[label] {
+            "eq21-steel-d0.020-m36.64" => assert!(m > 20.0, "baseline margin {m}"),
+            l if l.contains("-d0.010-") => assert!((1.0..15.0).contains(&m), "{l}: {m}"),
+            l => assert!(m > 1.0, "{l}: {m}"),
+        }
+    }
 
     // 1 % stiffer steel (E = 2.121e11 Pa instead of 2.1e11): every deflection moves by
     // about 1 %, a hundred times the 1e-4 tolerance.
