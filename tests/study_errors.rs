@@ -124,7 +124,12 @@ fn physical_checks_name_the_value_and_the_valid_range() {
     let e = error(
         "name = \"x\"\n[materials.soft]\nyoungs_modulus = 1e11\nshear_modulus = 4e10\ndensity = 7800\n",
     );
-    assert!(e.contains("yield_strength"), "{e}");
+    assert!(
+        e.starts_with("bad.toml:2:")
+            && e.contains("material `soft` has no yield_strength")
+            && e.contains("355e6"),
+        "{e}"
+    );
     let e = error("name = \"x\"\n[[case]]\nmechanism.cylinder_elements = 0\n");
     assert!(
         e.contains("case[0].mechanism.cylinder_elements: 0 is not a valid")

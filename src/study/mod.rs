@@ -379,10 +379,20 @@ fn materials(source: &SourceMap, raw: &RawStudy) -> Result<BTreeMap<String, Mate
             ("density", m.density, "density ρ in kg/m³"),
             (
                 "yield_strength",
-                m.yield_strength,
+                m.yield_strength.unwrap_or(f64::NAN),
                 "yield strength σ_y in Pa (e.g. 355e6 for S355 steel)",
             ),
         ] {
+            if key == "yield_strength" && m.yield_strength.is_none() {
+                return Err(StudyError::at(
+                    source,
+                    &at.clone(),
+                    format!(
+                        "material `{name}` has no yield_strength (the limbs' yield check needs it)"
+                    ),
+                )
+                .valid(format!("a {what}, > 0")));
+            }
             if !(value.is_finite() && value > 0.0) {
                 return Err(StudyError::at(
                     source,
@@ -398,7 +408,7 @@ fn materials(source: &SourceMap, raw: &RawStudy) -> Result<BTreeMap<String, Mate
                 youngs_modulus: m.youngs_modulus,
                 shear_modulus: m.shear_modulus,
                 density: m.density,
-                yield_strength: m.yield_strength,
+                yield_strength: m.yield_strength.unwrap_or(f64::NAN),
             },
         );
     }

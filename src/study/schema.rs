@@ -109,7 +109,8 @@ pub struct RawMaterial {
     pub youngs_modulus: f64,
     pub shear_modulus: f64,
     pub density: f64,
-    pub yield_strength: f64,
+    /// Required, but read as optional so that its absence gets our own message.
+    pub yield_strength: Option<f64>,
 }
 
 /// A pose component: an expression in `t`, or a plain number.
