@@ -305,7 +305,9 @@ Verdicts (`src/figures/verdict.rs`):
   `indicator_notes`) or `unstable` (the amplitude still grows: a start-up transient): not
   decidable.
 - A case outside the model's validity (`valid = false`: joint displacement or platform
-  rotation beyond MODEL.md's limits): every claim about it is not decidable.
+  rotation beyond MODEL.md's limits, or a limb above its yield strength — the model is
+  elastic; the reason is the case's `invalid_reason`): every claim about it is not
+  decidable.
 - **effect of a parameter**: the relative RMS distance of the two cases' displacement series
   (largest over x, y, z). Our reading of the paper's words: \"a certain effect\" ≥ 5 %, \"an
   obvious effect\" ≥ 20 %, \"a very obvious effect\" ≥ 50 %.
