@@ -121,18 +121,10 @@ fn a_series_too_short_for_any_evidence_says_why() {
     }
 }
 
-/// Runs `toml` as a study in a temporary directory and returns the cases table.
-fn sweep(name: &str, toml: &str) -> kedsweep::output::read::Table {
-    let dir = std::env::temp_dir().join(format!("kedsweep-labels-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let study = dir.join("study.toml");
-    std::fs::write(&study, toml).unwrap();
-    let out = dir.join("out");
-    common::run_study(&study, &out);
-    let table = read_table(&out.join("cases")).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
-    table
+/// Runs `toml` as a study and returns its cases table.
+fn sweep(toml: &str) -> kedsweep::output::read::Table {
+    let (_dir, out) = common::run_study_text(toml);
+    read_table(&out.join("cases")).unwrap()
 }
 
 #[test]
@@ -141,7 +133,6 @@ fn duffing_labels_and_lle_status_follow_the_tangent_exponent() {
     // (3770 s ≫ 10/0.1); F = 0.3: chaos, λ₁ ≈ 0.158. The default transient: min(2/(c/2m),
     // duration/2) = 20 s.
     let cases = sweep(
-        "duffing",
         r#"
 name = "labels-duffing"
 model = "duffing"
@@ -174,7 +165,6 @@ fn a_damped_forced_eq22_response_is_regular_or_periodic_never_quasi_periodic() {
     // 0–1 test cannot run on 4 s of a 0.5 Hz motion, and no coordinate may be called
     // quasi-periodic or chaotic (issue 19: every one was `quasi-periodic` before).
     let cases = sweep(
-        "eq22",
         r#"
 name = "labels-eq22"
 [mechanism]

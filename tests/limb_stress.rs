@@ -102,32 +102,20 @@ fn the_largest_stress_of_the_field_is_at_an_end() {
     }
 }
 
+type Tables = (kedsweep::output::read::Table, kedsweep::output::read::Table);
+
 /// The quick study (eq21, steel, d = 20 and 40 mm, 20 ms) with `extra` appended.
-fn quick(
-    name: &str,
-    extra: &str,
-) -> (kedsweep::output::read::Table, kedsweep::output::read::Table) {
-    sweep(
-        name,
-        &(std::fs::read_to_string("studies/quick.toml").unwrap() + extra),
-    )
+fn quick(extra: &str) -> Tables {
+    sweep(&(std::fs::read_to_string("studies/quick.toml").unwrap() + extra))
 }
 
 /// Runs the study `text`: its cases and limbs tables.
-fn sweep(name: &str, text: &str) -> (kedsweep::output::read::Table, kedsweep::output::read::Table) {
-    let dir = std::env::temp_dir().join(format!("kedsweep-stress-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let study = dir.join("study.toml");
-    std::fs::write(&study, text).unwrap();
-    let out = dir.join("out");
-    common::run_study(&study, &out);
-    let tables = (
+fn sweep(text: &str) -> Tables {
+    let (_dir, out) = common::run_study_text(text);
+    (
         read_table(&out.join("cases")).unwrap(),
         read_table(&out.join("limbs")).unwrap(),
-    );
-    let _ = std::fs::remove_dir_all(&dir);
-    tables
+    )
 }
 
 #[test]
@@ -135,7 +123,7 @@ fn a_sweep_reports_stresses_margins_and_a_yield_as_invalid() {
     // Steel (S355): the 20 ms start has a margin far above 1. A user material with the
     // same constants and a yield strength of half the smallest case's peak stress
     // yields in every case, and the case is invalid with the limb and time in its reason.
-    let (cases, limbs) = quick("steel", "");
+    let (cases, limbs) = quick("");
     let margins = cases.numbers("min_yield_margin").unwrap();
     assert!(margins.iter().all(|&m| m > 10.0), "{margins:?}");
     assert!(
@@ -169,7 +157,7 @@ fn a_sweep_reports_stresses_margins_and_a_yield_as_invalid() {
     let soft = format!(
         "\n[materials.soft]\nyoungs_modulus = 2.1e11\nshear_modulus = 8.0e10\ndensity = 7801\nyield_strength = {low:e}\n[mechanism]\nmaterial = \"soft\"\n"
     );
-    let (cases, limbs) = quick("soft", &soft);
+    let (cases, limbs) = quick(&soft);
     assert!(
         cases
             .bools("yielded")
@@ -200,7 +188,7 @@ fn a_sweep_reports_stresses_margins_and_a_yield_as_invalid() {
 fn stop_on_yield_ends_the_case_at_the_first_yield_with_its_reason() {
     // The soft material of the test above, `simulation.stop_on_yield = true`: each case
     // ends ok at its first yield, before the 20 ms, and says so.
-    let (steel, limbs) = quick("steel-again", "");
+    let (steel, limbs) = quick("");
     let low = 0.5
         * limbs
             .numbers("max_equivalent_stress_pa")
@@ -222,7 +210,7 @@ fn stop_on_yield_ends_the_case_at_the_first_yield_with_its_reason() {
         .unwrap()
         .replace("[simulation]\n", "[simulation]\nstop_on_yield = true\n")
         + &soft;
-    let (cases, _) = sweep("stop", &stopping);
+    let (cases, _) = sweep(&stopping);
     let status = cases.texts("status").unwrap();
     let messages = cases.texts("message").unwrap();
     let ends = cases.numbers("end_time_s").unwrap();
@@ -244,19 +232,9 @@ fn stop_on_yield_ends_the_case_at_the_first_yield_with_its_reason() {
 fn a_mechanism_that_buckles_under_its_own_load_is_buckled_not_failed() {
     // eq21, steel, d = 12 mm, 120 kg from the static start: the tangent stiffness is
     // indefinite at the static state (the slender UPU limb under the heavy platform).
-    let dir = std::env::temp_dir().join(format!("kedsweep-buckled-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let study = dir.join("study.toml");
-    std::fs::write(
-        &study,
+    let (cases, _) = sweep(
         "name = \"buckle\"\n[mechanism]\ntrajectory = \"eq21\"\ndiameter = 0.012\nplatform_mass = 120.0\n[simulation]\nduration = 0.01\ninitial = \"static\"\n",
-    )
-    .unwrap();
-    let out = dir.join("out");
-    common::run_study(&study, &out); // exit code 0: a finding, not a failure
-    let cases = read_table(&out.join("cases")).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
+    ); // exit code 0: a finding, not a failure
     assert_eq!(cases.texts("status").unwrap()[0], "buckled");
     let message = &cases.texts("message").unwrap()[0];
     assert!(

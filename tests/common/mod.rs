@@ -27,3 +27,15 @@ pub fn run_study(study: &std::path::Path, out: &std::path::Path) {
     ]);
     assert_eq!(code, 0, "{stderr}");
 }
+
+/// Writes `text` as a study in a fresh temporary directory and runs it (every case must
+/// end ok or buckled): the directory (kept alive by the caller) and the run's OUT.
+#[allow(dead_code)]
+pub fn run_study_text(text: &str) -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let study = dir.path().join("study.toml");
+    std::fs::write(&study, text).expect("the study is written");
+    let out = dir.path().join("out");
+    run_study(&study, &out);
+    (dir, out)
+}
