@@ -146,6 +146,16 @@ fn bad_input(e: impl std::fmt::Display) -> i32 {
     EXIT_BAD_INPUT
 }
 
+/// `--threads N`: N ≥ 1 (none: all cores).
+fn threads_of(threads: Option<usize>) -> Result<Option<usize>, i32> {
+    match threads {
+        Some(0) => Err(bad_input(
+            "--threads 0: give at least 1 thread (or leave it out for all cores)",
+        )),
+        t => Ok(t),
+    }
+}
+
 fn load(path: &std::path::Path, max_cases: Option<u64>) -> Result<Study, i32> {
     let options = LoadOptions {
         max_cases: max_cases.unwrap_or(LoadOptions::default().max_cases),
@@ -273,10 +283,7 @@ pub fn run(cli: Cli) -> i32 {
             threads,
             quiet,
         } => load(&study, None).and_then(|study| {
-            if threads == Some(0) {
-                eprintln!("error: --threads 0: give at least 1 thread");
-                return Err(EXIT_BAD_INPUT);
-            }
+            let threads = threads_of(threads)?;
             let options = crate::check::CheckOptions {
                 golden,
                 update,
@@ -353,9 +360,7 @@ fn run_sweep(study: &Study, flags: RunFlags) -> Result<(), i32> {
         .transpose()
         .map_err(bad_input)?
         .unwrap_or(crate::sweep::Shard::ALL);
-    if threads == Some(0) {
-        return Err(bad_input("--threads 0: give at least 1"));
-    }
+    let threads = threads_of(threads)?;
     let out = out.unwrap_or_else(|| PathBuf::from("results").join(&study.name));
     let options = crate::sweep::RunOptions {
         out: out.clone(),

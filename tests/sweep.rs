@@ -522,3 +522,35 @@ fn status_reports_each_shard_and_the_list_to_resubmit() {
         "{stderr}"
     );
 }
+
+#[test]
+fn zero_threads_is_bad_input_with_one_message_for_run_and_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    for args in [
+        vec![
+            "run",
+            "studies/quick.toml",
+            "--threads",
+            "0",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        vec![
+            "check",
+            "studies/paper.toml",
+            "--golden",
+            "tests/golden/paper",
+            "--threads",
+            "0",
+        ],
+    ] {
+        let (code, _, stderr) = kedsweep(&args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("--threads 0: give at least 1 thread"),
+            "{stderr}"
+        );
+    }
+    assert!(!out.exists(), "nothing is written for bad input");
+}

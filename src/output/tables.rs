@@ -20,7 +20,7 @@ use crate::study::Case;
 use crate::study::params::ModelKind;
 use crate::study::registry::{self, PARAMS};
 use crate::study::value::Value;
-use crate::sweep::result::{CaseResult, Lyapunov, Status};
+use crate::sweep::result::{CaseResult, Lyapunov, REPORTED_MODES, Status};
 use crate::sweep::validity::Validity;
 
 /// Version of the table layouts; bumped when a column changes.
@@ -169,7 +169,7 @@ fn case_fields() -> Vec<Field> {
     f.push(Field::new("n_dof", DataType::Int32, false));
     f.push(f64_field("a_m_per_s", true));
     f.push(f64_field("a_k_s", true));
-    for k in 1..=6 {
+    for k in 1..=REPORTED_MODES {
         f.push(f64_field(&format!("f{k}_hz"), true));
     }
     for axis in ["x", "y", "z"] {
@@ -281,7 +281,7 @@ pub fn cases_batch(
         let finite = |x: f64| x.is_finite().then_some(Value::Real(x));
         values.push(finite(r.run.a_m));
         values.push(finite(r.run.a_k));
-        for k in 0..6 {
+        for k in 0..REPORTED_MODES {
             values.push(r.frequencies_hz.map(|f| Value::Real(f[k])));
         }
         let ran = r.record.recorded();

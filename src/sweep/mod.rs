@@ -31,7 +31,7 @@ use crate::solve::twin::{Twin, TwinSettings};
 use crate::study::{Case, ModelKind, Study};
 use progress::Progress;
 use record::Recorder;
-use result::{CaseResult, Coordinate, Lyapunov, Status};
+use result::{CaseResult, Coordinate, Lyapunov, REPORTED_MODES, Status};
 
 /// `--shard I/N`: the cases with `index mod N = I`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -237,11 +237,11 @@ pub fn run_one(
         let model = mechanism.then(|| MechanismModel::new(case).ok()).flatten();
         let frequencies_hz = model.as_ref().and_then(|model| {
             let frozen = model.freeze(&model.pose(0.0));
-            let modes = modal::modes(model, &frozen, None, 6).ok()?;
-            (modes.len() == 6).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
+            let modes = modal::modes(model, &frozen, None, REPORTED_MODES).ok()?;
+            (modes.len() == REPORTED_MODES).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
         });
         let n_dof = model.as_ref().map_or(1, |m| m.n_dof());
-        let f1_hz = frequencies_hz.map(|f: [f64; 6]| f[0]);
+        let f1_hz = frequencies_hz.map(|f: [f64; REPORTED_MODES]| f[0]);
         let rate = simulate::decay_rate_at(case, model.as_ref(), f1_hz);
         let transient = simulate::transient_of(case, study.indicators.lyapunov.transient, rate);
         let mut tangents = tangents_for(case, study, n_dof, transient);

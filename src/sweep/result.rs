@@ -6,6 +6,9 @@ use crate::chaos::convergence::{LleStatus, StandardError};
 use crate::simulate::CaseRun;
 use crate::solve::newmark::Outcome;
 
+/// The natural frequencies at t = 0 a case reports (`f1_hz` … `f6_hz`).
+pub const REPORTED_MODES: usize = 6;
+
 /// `ok | buckled | diverged | failed`. `buckled` is a physical finding, not an error:
 /// the static start found the tangent stiffness indefinite under the t = 0 load.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -64,7 +67,7 @@ pub struct CaseResult {
     pub message: String,
     pub run: CaseRun,
     /// f1…f6 at t = 0 (mechanism).
-    pub frequencies_hz: Option<[f64; 6]>,
+    pub frequencies_hz: Option<[f64; REPORTED_MODES]>,
     pub record: Recorder,
     /// The whole case: setup, modes, integration.
     pub wall_time_s: f64,
