@@ -82,6 +82,32 @@ pub fn status(
     }
 }
 
+/// Why `status` is not `converged`, in words with the numbers (none when it is, or off).
+pub fn explain(
+    status: LleStatus,
+    lle: Option<f64>,
+    renormalisations: usize,
+    renorm_interval_s: f64,
+    running: &[(f64, f64)],
+) -> Option<String> {
+    let window = renormalisations as f64 * renorm_interval_s;
+    match (status, lle) {
+        (LleStatus::WindowShort, None) => {
+            Some("no window counted: the run ended before the transient".to_string())
+        }
+        (LleStatus::WindowShort, Some(l)) => Some(format!(
+            "window {window:.3} s ({renormalisations} renormalisations) is shorter than max(10/|λ₁|, 100 renormalisations) = {:.3} s: a finite-time rate",
+            minimum_window(l, renorm_interval_s)
+        )),
+        (LleStatus::Drifting, Some(l)) => Some(format!(
+            "the running λ₁ moved {:.3} 1/s over the last quarter of the window, more than max(5 % of |λ₁|, 0.05 1/s) = {:.3}",
+            drift(running, window).unwrap_or(f64::NAN),
+            (DRIFT_FRACTION * l.abs()).max(DRIFT_FLOOR_PER_S)
+        )),
+        _ => None,
+    }
+}
+
 /// How far the running estimate moved over the last quarter of the window.
 pub fn drift(running: &[(f64, f64)], window_s: f64) -> Option<f64> {
     let &(t_end, last) = running.last()?;

@@ -153,22 +153,7 @@ fn lyapunov_of(t: &Tangents, twin: Option<&Twin>, transient_s: f64) -> Lyapunov 
     let n = t.growth_logs.len();
     let interval = if n > 0 { t.window() / n as f64 } else { 0.0 };
     let status = convergence::status(lle, n, interval, &t.running);
-    let note = match (status, lle) {
-        (LleStatus::WindowShort, None) => {
-            Some("no window counted: the run ended before the transient".to_string())
-        }
-        (LleStatus::WindowShort, Some(l)) => Some(format!(
-            "window {:.3} s ({n} renormalisations) is shorter than max(10/|λ₁|, 100 renormalisations) = {:.3} s: a finite-time rate",
-            t.window(),
-            convergence::minimum_window(l, interval)
-        )),
-        (LleStatus::Drifting, Some(l)) => Some(format!(
-            "the running λ₁ moved {:.3} 1/s over the last quarter of the window, more than max(5 % of |λ₁|, 0.05 1/s) = {:.3}",
-            convergence::drift(&t.running, t.window()).unwrap_or(f64::NAN),
-            (convergence::DRIFT_FRACTION * l.abs()).max(convergence::DRIFT_FLOOR_PER_S)
-        )),
-        _ => None,
-    };
+    let note = convergence::explain(status, lle, n, interval, &t.running);
     let twin_per_s = twin.and_then(Twin::estimate);
     let note = match (twin.is_some() && twin_per_s.is_none(), note) {
         (true, Some(n)) => Some(format!("{n}; twin: no window counted")),
