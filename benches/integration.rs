@@ -9,21 +9,21 @@ use std::path::Path;
 use std::sync::Arc;
 
 use divan::Bencher;
+use kedsweep::case::integrate;
 use kedsweep::fem::system::MechanismSystem;
-use kedsweep::simulate;
 use kedsweep::solve::factor::{Factorisation, MAX_RHS, SymbolicCache};
 use kedsweep::solve::matrix::{Pattern, SymMatrix};
 use kedsweep::solve::newmark::NoObserver;
 use kedsweep::solve::system::System;
 use kedsweep::solve::tangent::{TangentSettings, Tangents};
-use kedsweep::study::{Case, LoadOptions, Study};
+use kedsweep::study::{LoadOptions, ResolvedCase, Study};
 
 fn main() {
     faer::set_global_parallelism(faer::Par::Seq);
     divan::main();
 }
 
-fn case(extra: &str) -> Case {
+fn case(extra: &str) -> ResolvedCase {
     let text = format!("name = \"bench\"\n{extra}");
     Study::from_text(Path::new("bench.toml"), text, &LoadOptions::default())
         .expect("bench study")
@@ -43,9 +43,9 @@ fn baseline_one_second(bencher: Bencher, variant: &str) {
     let c = case(&format!(
         "[simulation]\nnonlinear = {nonlinear}\nsolver = \"{solver}\"\n"
     ));
-    let shared = simulate::Shared::default();
+    let shared = integrate::Shared::default();
     let mut ws = None;
-    bencher.bench_local(|| simulate::run_case(&c, &mut ws, &shared, &mut NoObserver));
+    bencher.bench_local(|| integrate::integrate(&c, &mut ws, &shared, &mut NoObserver));
 }
 
 /// The tangent λ₁ (MODEL.md §9, one vector, the default) against the plain nonlinear
@@ -53,7 +53,7 @@ fn baseline_one_second(bencher: Bencher, variant: &str) {
 #[divan::bench(args = ["without", "with"], sample_count = 3, sample_size = 1)]
 fn lyapunov_one_second(bencher: Bencher, variant: &str) {
     let c = case("");
-    let shared = simulate::Shared::default();
+    let shared = integrate::Shared::default();
     let mut ws = None;
     bencher.bench_local(|| {
         let mut tangents = (variant == "with").then(|| {
@@ -64,11 +64,11 @@ fn lyapunov_one_second(bencher: Bencher, variant: &str) {
             };
             Tangents::new(180, 1, settings)
         });
-        let riders = simulate::Riders {
+        let riders = integrate::Riders {
             tangents: tangents.as_mut(),
             twin: None,
         };
-        simulate::run_case_with_tangents(&c, &mut ws, &shared, &mut NoObserver, riders)
+        integrate::integrate_with(&c, None, &mut ws, &shared, &mut NoObserver, riders)
     });
 }
 
@@ -79,15 +79,16 @@ fn mesh_per_200_steps<const DENSE: bool>(bencher: Bencher, elements: usize) {
     let c = case(&format!(
         "[simulation]\nduration = 0.02\nsolver = \"{solver}\"\n[mechanism]\ncylinder_elements = {elements}\npiston_elements = {elements}\n"
     ));
-    let shared = simulate::Shared::default();
+    let shared = integrate::Shared::default();
     let mut ws = None;
-    bencher.bench_local(|| simulate::run_case(&c, &mut ws, &shared, &mut NoObserver));
+    bencher.bench_local(|| integrate::integrate(&c, &mut ws, &shared, &mut NoObserver));
 }
 
 /// K* of the baseline at t = 0.5 s.
 fn effective(dense: bool) -> (Arc<Pattern>, SymMatrix) {
     let c = case("");
-    let mut system = MechanismSystem::new(&c).expect("baseline");
+    let mut system =
+        MechanismSystem::new(&c.mechanism().unwrap(), &c.params.damping).expect("baseline");
     system.begin_unit(0.5);
     let pattern = Arc::new(Pattern::from_entries(system.n_dof(), system.structure()));
     let (mut m, mut k) = (
@@ -143,7 +144,8 @@ fn solve<const DENSE: bool>(bencher: Bencher, rhs: usize) {
 #[divan::bench(args = ["mul", "mul_two", "mul_two_paired", "internal_force", "tangent_mul", "load"])]
 fn kernel(bencher: Bencher, what: &str) {
     let c = case("");
-    let mut system = MechanismSystem::new(&c).expect("baseline");
+    let mut system =
+        MechanismSystem::new(&c.mechanism().unwrap(), &c.params.damping).expect("baseline");
     system.begin_unit(0.5);
     let n = system.n_dof();
     let (_, e) = effective(false);

@@ -4,7 +4,42 @@
 
 use crate::solve::matrix::{Accumulate, SymMatrix};
 use crate::solve::system::System;
-use crate::study::params::DuffingParams;
+
+/// `m x'' + c x' + k1 x + k3 x³ = F cos(Ω t)` (MODEL.md §10).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DuffingParams {
+    /// m, kg (1).
+    pub mass: f64,
+    /// c, N·s/m (0.2).
+    pub damping: f64,
+    /// k1, N/m (−1).
+    pub linear_stiffness: f64,
+    /// k3, N/m³ (1).
+    pub cubic_stiffness: f64,
+    /// F, N (0.3).
+    pub forcing_amplitude: f64,
+    /// Ω, rad/s (1).
+    pub forcing_frequency: f64,
+    /// x(0), m (0).
+    pub initial_displacement: f64,
+    /// x'(0), m/s (0).
+    pub initial_velocity: f64,
+}
+
+impl Default for DuffingParams {
+    fn default() -> Self {
+        DuffingParams {
+            mass: 1.0,
+            damping: 0.2,
+            linear_stiffness: -1.0,
+            cubic_stiffness: 1.0,
+            forcing_amplitude: 0.3,
+            forcing_frequency: 1.0,
+            initial_displacement: 0.0,
+            initial_velocity: 0.0,
+        }
+    }
+}
 
 #[derive(Debug, Clone)]
 pub struct DuffingSystem {

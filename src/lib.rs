@@ -20,6 +20,7 @@
 //! `docs/MODEL.md` is the model; `README.md` the user's guide.
 
 pub mod analyze;
+pub mod case;
 pub mod chaos;
 pub mod check;
 pub mod cli;
@@ -32,7 +33,6 @@ pub mod output;
 pub mod plan;
 pub mod reference;
 pub mod rng;
-pub mod simulate;
 pub mod solve;
 pub mod status;
 pub mod study;

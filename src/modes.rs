@@ -4,9 +4,8 @@
 use std::fmt::Write as _;
 
 use crate::fem::modal::{self, Mode};
-use crate::fem::model::MechanismModel;
 use crate::fem::statics;
-use crate::study::{Case, Study};
+use crate::study::{ResolvedCase, Study};
 
 /// What `modes` computed for one case.
 pub struct ModesReport {
@@ -19,7 +18,7 @@ pub struct ModesReport {
 }
 
 /// Picks a case by index or by case id.
-pub fn select<'a>(study: &'a Study, which: Option<&str>) -> Result<&'a Case, String> {
+pub fn select<'a>(study: &'a Study, which: Option<&str>) -> Result<&'a ResolvedCase, String> {
     let Some(which) = which else {
         return study
             .cases
@@ -44,9 +43,18 @@ pub fn select<'a>(study: &'a Study, which: Option<&str>) -> Result<&'a Case, Str
 }
 
 /// Modes of `case` at time `t`, with K_L or, `preloaded`, K_T at the static deflection.
-pub fn compute(case: &Case, t: f64, count: usize, preloaded: bool) -> Result<ModesReport, String> {
-    let model = MechanismModel::new(case)
-        .map_err(|e| format!("{e}: modes are computed for the mechanism"))?;
+pub fn compute(
+    case: &ResolvedCase,
+    t: f64,
+    count: usize,
+    preloaded: bool,
+) -> Result<ModesReport, String> {
+    let model = crate::case::integrate::model_of(case).ok_or_else(|| {
+        format!(
+            "case {} is not a 4-ups-upu case: modes are computed for the mechanism",
+            case.label
+        )
+    })?;
     let (lo, hi) = model.geometry.stroke();
     let pose = model.pose(t);
     if let Some((i, l)) = pose

@@ -5,7 +5,6 @@ use std::fmt::Write as _;
 use rayon::prelude::*;
 
 use crate::chaos::convergence;
-use crate::simulate;
 use crate::study::Study;
 use crate::study::registry::PARAMS;
 
@@ -131,8 +130,8 @@ pub fn short_windows(study: &Study) -> Vec<ShortWindow> {
         .cases
         .par_iter()
         .filter_map(|case| {
-            let rate = simulate::slowest_decay_rate(case)?;
-            let transient_s = simulate::transient_of(case, l.transient, Some(rate));
+            let rate = crate::case::integrate::slowest_decay_rate(case)?;
+            let transient_s = crate::case::integrate::transient_of(case, l.transient, Some(rate));
             let sim = &case.params.simulation;
             let window_s = sim.duration - transient_s;
             let needed_s = convergence::minimum_window(rate, l.renorm_steps as f64 * sim.dt);

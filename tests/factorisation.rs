@@ -132,7 +132,11 @@ fn baseline() -> MechanismSystem {
         &LoadOptions::default(),
     )
     .unwrap();
-    MechanismSystem::new(&study.cases[0]).unwrap()
+    MechanismSystem::new(
+        &study.cases[0].mechanism().unwrap(),
+        &study.cases[0].params.damping,
+    )
+    .unwrap()
 }
 
 #[test]

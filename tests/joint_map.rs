@@ -14,17 +14,17 @@ use kedsweep::fem::{modal, statics};
 use kedsweep::rng::SplitMix64;
 use kedsweep::solve::matrix::{Pattern, SymMatrix};
 use kedsweep::solve::system::{Dynamic, System};
-use kedsweep::study::{Case, LoadOptions, Study};
+use kedsweep::study::{LoadOptions, ResolvedCase, Study};
 use kedsweep::vec3;
 
-fn case(extra: &str) -> Case {
+fn case(extra: &str) -> ResolvedCase {
     let text = format!("name = \"t\"\n{extra}");
     let study = Study::from_text(Path::new("t.toml"), text, &LoadOptions::default()).unwrap();
     study.cases[0].clone()
 }
 
 /// Steel, 36.64 kg, paper inertia, full gravity, d = 10 mm, on a paper trajectory.
-fn slender(trajectory: &str) -> Case {
+fn slender(trajectory: &str) -> ResolvedCase {
     case(&format!(
         "[mechanism]\ntrajectory = \"{trajectory}\"\ndiameter = 0.010\n"
     ))
@@ -33,7 +33,7 @@ fn slender(trajectory: &str) -> Case {
 /// The same mechanism frozen at a paper trajectory's t = 0 pose: a constant trajectory
 /// (no rigid motion, so the load is gravity alone). Issue 21's values are for these
 /// frozen poses; on the moving trajectory the t = 0 rigid inertia adds to the load.
-fn frozen_at_start(trajectory: &str) -> Case {
+fn frozen_at_start(trajectory: &str) -> ResolvedCase {
     let (x, y, z, angle) = match trajectory {
         "eq21" => ("1.2", "-0.15", "0", "-pi/36"),
         "eq23" => ("1.25", "0", "0", "0"),
@@ -68,8 +68,14 @@ fn preloaded(model: &MechanismModel, t: f64) -> (f64, f64) {
 /// 0.0318 rad within 1 % (a geometrically exact model: 0.607 Hz, 0.567 Hz, 0.0315 rad).
 #[test]
 fn slender_limbs_soften_the_preloaded_twist_as_the_independent_model_says() {
-    let (f23, _) = preloaded(&MechanismModel::new(&frozen_at_start("eq23")).unwrap(), 0.0);
-    let (f21, rot21) = preloaded(&MechanismModel::new(&frozen_at_start("eq21")).unwrap(), 0.0);
+    let (f23, _) = preloaded(
+        &MechanismModel::new(&frozen_at_start("eq23").mechanism().unwrap()),
+        0.0,
+    );
+    let (f21, rot21) = preloaded(
+        &MechanismModel::new(&frozen_at_start("eq21").mechanism().unwrap()),
+        0.0,
+    );
     println!("eq23 f1 {f23:.5} Hz; eq21 f1 {f21:.5} Hz, |θ_0| {rot21:.5} rad");
     assert!((f23 / 0.606 - 1.0).abs() <= 0.005, "eq23 f1 {f23} Hz");
     assert!((f21 / 0.563 - 1.0).abs() <= 0.005, "eq21 f1 {f21} Hz");
@@ -85,7 +91,7 @@ fn slender_limbs_soften_the_preloaded_twist_as_the_independent_model_says() {
 #[test]
 fn the_first_order_switch_is_the_model_before_the_revision() {
     let first_order = |trajectory: &str| {
-        let mut model = MechanismModel::new(&frozen_at_start(trajectory)).unwrap();
+        let mut model = MechanismModel::new(&frozen_at_start(trajectory).mechanism().unwrap());
         model.joint_map = JointMap::FirstOrder;
         model
     };
@@ -100,7 +106,11 @@ fn the_first_order_switch_is_the_model_before_the_revision() {
         "first-order eq21 |θ_0| {rot21} rad"
     );
     // A linear case never carries the quadratic map.
-    let linear = MechanismModel::new(&case("[simulation]\nnonlinear = false\n")).unwrap();
+    let linear = MechanismModel::new(
+        &case("[simulation]\nnonlinear = false\n")
+            .mechanism()
+            .unwrap(),
+    );
     assert!(!linear.second_order());
 }
 
@@ -148,7 +158,7 @@ fn joint_columns(model: &MechanismModel) -> Vec<usize> {
 #[test]
 fn tangent_is_the_jacobian_of_the_net_force_at_every_joint_kind() {
     for trajectory in ["eq21", "eq23"] {
-        let model = MechanismModel::new(&slender(trajectory)).unwrap();
+        let model = MechanismModel::new(&slender(trajectory).mechanism().unwrap());
         let pose = model.pose(0.3);
         let frozen = model.freeze(&pose);
         let loads = model.joint_loads(&frozen, &pose);
@@ -222,7 +232,7 @@ fn dense_mul(k: &Mat<f64>, x: &[f64]) -> Vec<f64> {
 #[test]
 fn products_residual_and_tangent_change_agree_with_the_assembled_tangent() {
     let c = slender("eq21");
-    let mut system = MechanismSystem::new(&c).unwrap();
+    let mut system = MechanismSystem::new(&c.mechanism().unwrap(), &c.params.damping).unwrap();
     let n = system.n_dof();
     system.begin_unit(0.2);
     let q_ref = state(&system.model, 3);
@@ -301,9 +311,15 @@ fn dense_values(k: &Mat<f64>) -> Vec<f64> {
 
 /// λ₁ of the tangent method and of the twin over the same window, both started along the
 /// same seeded direction (the twin's seed is the tangent's xor "tWIN").
-fn tangent_and_twin<S: System>(system: &mut S, c: &Case, seed: u64, transient: f64) -> (f64, f64) {
+fn tangent_and_twin<S: System>(
+    system: &mut S,
+    c: &ResolvedCase,
+    seed: u64,
+    transient: f64,
+) -> (f64, f64) {
     use kedsweep::solve::factor::SymbolicCache;
-    use kedsweep::solve::newmark::{self, NewmarkSettings, Outcome, Riders, Workspace};
+    use kedsweep::solve::newmark::{self, Outcome, Riders, Workspace};
+    use kedsweep::solve::settings::NewmarkSettings;
     use kedsweep::solve::tangent::{TangentSettings, Tangents};
     use kedsweep::solve::twin::{Twin, TwinSettings};
     let settings = NewmarkSettings::from_simulation(&c.params.simulation);
@@ -363,7 +379,7 @@ fn the_tangent_follows_the_twin_on_the_slender_mechanism() {
     let c = case(
         "[mechanism]\ntrajectory = \"eq21\"\ndiameter = 0.010\n[simulation]\nduration = 3.0\n",
     );
-    let mut system = MechanismSystem::new(&c).unwrap();
+    let mut system = MechanismSystem::new(&c.mechanism().unwrap(), &c.params.damping).unwrap();
     assert!(system.model.second_order());
     let (tangent, twin) = tangent_and_twin(&mut system, &c, 11, 2.0);
     println!("tangent {tangent:.5}, twin {twin:.5} 1/s");

@@ -5,9 +5,9 @@ use std::path::Path;
 
 use kedsweep::mechanism::geometry::Geometry;
 use kedsweep::mechanism::kinematics::{Pose, pose};
+use kedsweep::mechanism::params::MechanismParams;
+use kedsweep::mechanism::presets::{TrajectoryText, paper_trajectories};
 use kedsweep::mechanism::trajectory::Trajectory;
-use kedsweep::study::params::MechanismParams;
-use kedsweep::study::presets::{TrajectoryText, paper_trajectories};
 use kedsweep::study::{LoadOptions, Study};
 use kedsweep::vec3::{self, V3};
 

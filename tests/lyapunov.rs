@@ -4,12 +4,14 @@
 use std::sync::Arc;
 
 use kedsweep::chaos::convergence::{LleStatus, batch_means, status};
+use kedsweep::duffing::DuffingParams;
 use kedsweep::duffing::DuffingSystem;
 use kedsweep::solve::factor::SymbolicCache;
-use kedsweep::solve::newmark::{self, NewmarkSettings, NoObserver, Outcome, Workspace};
+use kedsweep::solve::newmark::{self, NoObserver, Outcome, Workspace};
+use kedsweep::solve::settings::NewmarkSettings;
+use kedsweep::solve::settings::{Initial, Solver};
 use kedsweep::solve::system::System;
 use kedsweep::solve::tangent::{TangentSettings, Tangents};
-use kedsweep::study::params::{DuffingParams, Initial, Solver};
 
 /// Newmark settings with the trapezoidal rule, one step per time unit, from `Initial::Rest`
 /// (the tests pass their own initial state), and a sparse workspace for `system`.
@@ -94,7 +96,8 @@ fn linear_frozen_mechanism_decays_at_the_discrete_newmark_rate_of_its_slowest_mo
     )
     .unwrap();
     let case = &study.cases[0];
-    let mut system = MechanismSystem::new(case).unwrap();
+    let mut system =
+        MechanismSystem::new(&case.mechanism().unwrap(), &case.params.damping).unwrap();
     let h = 1e-3;
     // Each mode's rate (1/2h) ln|ρ|², ρ the eigenvalues of its Newmark amplification.
     let frozen = system.model.freeze(&system.model.pose(0.0));

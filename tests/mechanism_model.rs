@@ -14,10 +14,10 @@ use kedsweep::fem::statics;
 use kedsweep::fem::system::MechanismSystem;
 use kedsweep::rng::SplitMix64;
 use kedsweep::solve::system::{Dynamic, System};
-use kedsweep::study::{Case, LoadOptions, Study};
+use kedsweep::study::{LoadOptions, ResolvedCase, Study};
 use kedsweep::vec3::{self, V3};
 
-fn case(extra: &str) -> Case {
+fn case(extra: &str) -> ResolvedCase {
     let text = format!("name = \"t\"\n{extra}");
     let study = Study::from_text(Path::new("t.toml"), text, &LoadOptions::default()).unwrap();
     study.cases[0].clone()
@@ -29,7 +29,7 @@ fn dense(model: &MechanismModel, frozen: &Frozen) -> (Mat<f64>, Mat<f64>) {
 
 #[test]
 fn matrices_are_symmetric_block_arrow_with_banded_limb_blocks() {
-    let model = MechanismModel::new(&case("")).unwrap();
+    let model = MechanismModel::new(&case("").mechanism().unwrap());
     let frozen = model.freeze(&model.pose(0.3));
     let (m, k) = dense(&model, &frozen);
     let layout = &model.layout;
@@ -59,7 +59,7 @@ fn matrices_are_symmetric_block_arrow_with_banded_limb_blocks() {
 fn each_limb_carries_rho_a_times_cylinder_plus_piston_length() {
     for diameters in ["", "[mechanism]\npiston_diameter = 0.015\n"] {
         let c = case(diameters);
-        let model = MechanismModel::new(&c).unwrap();
+        let model = MechanismModel::new(&c.mechanism().unwrap());
         let frozen = model.freeze(&model.pose(0.7));
         let s = &model.sections;
         let rho = s.material.density;
@@ -108,7 +108,7 @@ fn total_energy(model: &MechanismModel, frozen: &Frozen, loads: &JointLoads, q: 
 fn system_internal_force_and_tangent_match_finite_differences() {
     for nonlinear in [true, false] {
         let c = case(&format!("[simulation]\nnonlinear = {nonlinear}\n"));
-        let model = MechanismModel::new(&c).unwrap();
+        let model = MechanismModel::new(&c.mechanism().unwrap());
         let pose = model.pose(0.4);
         let frozen = model.freeze(&pose);
         let loads = model.joint_loads(&frozen, &pose);
@@ -170,8 +170,8 @@ fn assert_close(name: &str, a: &[f64], b: &[f64], tol: f64) {
 
 /// The model with the first-order joint map `d_i = R_i q`, whose every element map is
 /// A_e = Λ R_i (the reference the per-step passes are checked against).
-fn first_order(c: &Case) -> MechanismModel {
-    let mut model = MechanismModel::new(c).unwrap();
+fn first_order(c: &ResolvedCase) -> MechanismModel {
+    let mut model = MechanismModel::new(&c.mechanism().unwrap());
     model.joint_map = JointMap::FirstOrder;
     model
 }
@@ -257,7 +257,7 @@ fn tangent_reference(model: &MechanismModel, frozen: &Frozen, q: &[f64], x: &[f6
 fn cached_tangent_change_matches_the_element_maps() {
     for nonlinear in [true, false] {
         let c = case(&format!("[simulation]\nnonlinear = {nonlinear}\n"));
-        let mut system = MechanismSystem::new(&c).unwrap();
+        let mut system = MechanismSystem::new(&c.mechanism().unwrap(), &c.params.damping).unwrap();
         // The first unit below re-freezes with the first-order map.
         system.model.joint_map = JointMap::FirstOrder;
         let n = system.n_dof();
@@ -303,7 +303,7 @@ fn cached_tangent_change_matches_the_element_maps() {
 /// where the length did not change are the ones a fresh freeze computes).
 #[test]
 fn refreeze_in_place_equals_a_fresh_freeze() {
-    let model = MechanismModel::new(&case("")).unwrap();
+    let model = MechanismModel::new(&case("").mechanism().unwrap());
     let n = model.n_dof();
     let q: Vec<f64> = (0..n).map(|i| 1e-4 * (i as f64).cos()).collect();
     let fresh = model.freeze(&model.pose(0.85));
@@ -408,7 +408,7 @@ fn base_reactions_balance_the_total_rigid_inertia_and_gravity_load() {
         ),
     ] {
         let c = case(extra);
-        let model = MechanismModel::new(&c).unwrap();
+        let model = MechanismModel::new(&c.mechanism().unwrap());
         let pose = model.pose(t);
         let frozen = model.freeze(&pose);
         let q = statics::static_deflection(&model, &frozen, &pose).unwrap();
@@ -479,10 +479,11 @@ fn linear_stiffness_is_positive_definite_along_the_paper_trajectories() {
     // frequency every 50 steps. MODEL.md §1: the lowest mode is the platform twist at
     // about 4.1–4.6 Hz along the paper trajectories; §11: f₁ ≥ 1 Hz.
     for trajectory in ["eq21", "eq22", "eq23"] {
-        let model = MechanismModel::new(&case(&format!(
-            "[mechanism]\ntrajectory = \"{trajectory}\"\n"
-        )))
-        .unwrap();
+        let model = MechanismModel::new(
+            &case(&format!("[mechanism]\ntrajectory = \"{trajectory}\"\n"))
+                .mechanism()
+                .unwrap(),
+        );
         let (mut f_min, mut f_max) = (f64::INFINITY, 0.0f64);
         for step in 0..=10_000 {
             let frozen = model.freeze(&model.pose(step as f64 * 1e-4));
@@ -517,7 +518,7 @@ fn stiff_massless_limbs_leave_a_rigid_platform_on_axial_springs() {
     let c = case(
         "[materials.light]\nyoungs_modulus = 2.1e11\nshear_modulus = 8.0e10\ndensity = 7.801e-3\nyield_strength = 355e6\n[mechanism]\nmaterial = \"light\"\n",
     );
-    let model = MechanismModel::new(&c).unwrap();
+    let model = MechanismModel::new(&c.mechanism().unwrap());
     let pose = model.pose(0.2);
     let frozen = model.freeze(&pose);
     let full: Vec<f64> = modal::modes(&model, &frozen, None, 6)
@@ -584,7 +585,7 @@ fn stiff_massless_limbs_leave_a_rigid_platform_on_axial_springs() {
 #[test]
 fn modal_damping_uses_the_two_lowest_frequencies_above_f_min() {
     let c = case("[damping]\nmode = \"modal\"\nratio = 0.03\nf_min_hz = 5.0\n");
-    let model = MechanismModel::new(&c).unwrap();
+    let model = MechanismModel::new(&c.mechanism().unwrap());
     let (a_m, a_k) = kedsweep::fem::damping::coefficients(&c.params.damping, &model).unwrap();
     let modes = modal::modes(&model, &model.freeze(&model.pose(0.0)), None, 3).unwrap();
     // f1 ≈ 4.26 Hz is below f_min = 5 Hz: the pair is modes 2 and 3.
@@ -599,7 +600,7 @@ fn modal_damping_uses_the_two_lowest_frequencies_above_f_min() {
         );
     }
     let none = case("[damping]\nmode = \"modal\"\nf_min_hz = 1e6\n");
-    let model = MechanismModel::new(&none).unwrap();
+    let model = MechanismModel::new(&none.mechanism().unwrap());
     let err = kedsweep::fem::damping::coefficients(&none.params.damping, &model).unwrap_err();
     assert!(
         err.to_string()

@@ -1,13 +1,15 @@
 //! Newmark (MODEL.md §8, §11) through the same integrator every case uses: closed forms,
 //! convergence orders, energy, discrete modal decay, Duffing against RK4, determinism.
 
+use kedsweep::case::integrate;
+use kedsweep::duffing::DuffingParams;
 use kedsweep::duffing::DuffingSystem;
 use kedsweep::reference::{Oscillator, rk4_step};
-use kedsweep::simulate;
 use kedsweep::solve::factor::SymbolicCache;
-use kedsweep::solve::newmark::{self, NewmarkSettings, Observer, Outcome, State, Workspace};
+use kedsweep::solve::newmark::{self, Observer, Outcome, State, Workspace};
+use kedsweep::solve::settings::NewmarkSettings;
+use kedsweep::solve::settings::{Initial, Solver};
 use kedsweep::solve::system::System;
-use kedsweep::study::params::{DuffingParams, Initial, Solver};
 
 /// Records q[0] (and q̇[0]) at every step.
 #[derive(Default)]
@@ -41,7 +43,7 @@ fn run<S: System>(system: &mut S, s: &NewmarkSettings) -> (Outcome, Trace) {
     let mut trace = Trace::default();
     let mut ws = None;
     let (outcome, _) =
-        simulate::integrate_system(system, s, &mut ws, &SymbolicCache::default(), &mut trace);
+        integrate::integrate_system(system, s, &mut ws, &SymbolicCache::default(), &mut trace);
     (outcome, trace)
 }
 

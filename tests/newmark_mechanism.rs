@@ -6,16 +6,15 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use kedsweep::case::integrate;
 use kedsweep::fem::modal;
 use kedsweep::fem::system::MechanismSystem;
-use kedsweep::simulate;
 use kedsweep::solve::factor::SymbolicCache;
-use kedsweep::solve::newmark::{
-    self, NewmarkConstants, NewmarkSettings, Observer, Outcome, State, Workspace,
-};
-use kedsweep::study::{Case, LoadOptions, Study};
+use kedsweep::solve::newmark::{self, NewmarkConstants, Observer, Outcome, State, Workspace};
+use kedsweep::solve::settings::NewmarkSettings;
+use kedsweep::study::{LoadOptions, ResolvedCase, Study};
 
-fn case(extra: &str) -> Case {
+fn case(extra: &str) -> ResolvedCase {
     let text = format!("name = \"t\"\n{extra}");
     Study::from_text(Path::new("t.toml"), text, &LoadOptions::default())
         .unwrap()
@@ -38,9 +37,9 @@ impl<S: ?Sized> Observer<S> for Platform {
     }
 }
 
-fn run(c: &Case) -> (simulate::CaseRun, Platform) {
+fn run(c: &ResolvedCase) -> (integrate::CaseRun, Platform) {
     let mut obs = Platform::default();
-    let run = simulate::run_case(c, &mut None, &simulate::Shared::default(), &mut obs);
+    let run = integrate::integrate(c, &mut None, &integrate::Shared::default(), &mut obs);
     (run, obs)
 }
 
@@ -51,7 +50,7 @@ fn free_vibration_at_a_frozen_pose_follows_the_discrete_newmark_recursion_of_eac
         "[trajectories.still]\nx = 1.2\ny = 0\nz = 0\n[mechanism]\ntrajectory = \"still\"\n\
          [simulation]\nnonlinear = false\ngravity = [0, 0, 0]\ninitial = \"rest\"\nduration = 0.2\n",
     );
-    let mut system = MechanismSystem::new(&c).unwrap();
+    let mut system = MechanismSystem::new(&c.mechanism().unwrap(), &c.params.damping).unwrap();
     let frozen = system.model.freeze(&system.model.pose(0.0));
     let modes = modal::modes(&system.model, &frozen, None, 2).unwrap();
     let (m, _) = modal::dense_mass_stiffness(&system.model, &frozen);
@@ -209,12 +208,12 @@ fn sparse_and_dense_paths_agree_and_repeated_runs_are_bit_identical() {
     // The same case twice, and after another case in a reused workspace: same bits.
     let (_, again) = run(&sparse);
     assert_eq!(a.last, again.last);
-    let shared = simulate::Shared::default();
+    let shared = integrate::Shared::default();
     let mut ws = None;
     let other = case("[simulation]\nduration = 0.05\n[mechanism]\ndiameter = 0.03\n");
-    simulate::run_case(&other, &mut ws, &shared, &mut Platform::default());
+    integrate::integrate(&other, &mut ws, &shared, &mut Platform::default());
     let mut reused = Platform::default();
-    simulate::run_case(&sparse, &mut ws, &shared, &mut reused);
+    integrate::integrate(&sparse, &mut ws, &shared, &mut reused);
     assert_eq!(a.last, reused.last);
     assert_eq!(
         shared.symbolic.len(),
@@ -227,11 +226,11 @@ fn sparse_and_dense_paths_agree_and_repeated_runs_are_bit_identical() {
 fn shared_kinematics_tables_change_no_bit_and_are_shared_by_trajectory() {
     let c = case("[simulation]\nduration = 0.03\n");
     // Without a table: the system evaluates the trajectory's expressions at every step.
-    let mut system = MechanismSystem::new(&c).unwrap();
+    let mut system = MechanismSystem::new(&c.mechanism().unwrap(), &c.params.damping).unwrap();
     assert!(system.model.jets.is_none());
     let settings = NewmarkSettings::from_simulation(&c.params.simulation);
     let mut direct = Platform::default();
-    simulate::integrate_system(
+    integrate::integrate_system(
         &mut system,
         &settings,
         &mut None,
@@ -239,13 +238,13 @@ fn shared_kinematics_tables_change_no_bit_and_are_shared_by_trajectory() {
         &mut direct,
     );
     // With one (run_case always shares them).
-    let shared = simulate::Shared::default();
+    let shared = integrate::Shared::default();
     let mut tabled = Platform::default();
-    simulate::run_case(&c, &mut None, &shared, &mut tabled);
+    integrate::integrate(&c, &mut None, &shared, &mut tabled);
     assert_eq!(direct.u, tabled.u);
     assert_eq!(direct.last, tabled.last);
     let other = case("[simulation]\nduration = 0.03\n[mechanism]\ndiameter = 0.03\n");
-    simulate::run_case(&other, &mut None, &shared, &mut Platform::default());
+    integrate::integrate(&other, &mut None, &shared, &mut Platform::default());
     assert_eq!(
         shared.kinematics.len(),
         1,

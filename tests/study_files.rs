@@ -67,7 +67,7 @@ fn paper_study_has_the_eighteen_distinct_cases_of_figs_3_to_11() {
     for case in &study.cases {
         assert_eq!(
             case.params.simulation.initial,
-            kedsweep::study::params::Initial::Rest
+            kedsweep::solve::settings::Initial::Rest
         );
     }
     // The static twin study differs only in the initial state, so every id differs.

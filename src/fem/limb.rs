@@ -11,8 +11,8 @@ use super::interior::FrameProducts;
 use super::joint::{self, JointQuadratic};
 use super::pass::{self, LocalNode};
 use crate::mechanism::kinematics::LimbMotion;
+use crate::mechanism::presets::Material;
 pub use crate::solve::matrix::Accumulate;
-use crate::study::presets::Material;
 use crate::vec3::{V3, cross};
 
 /// A limb frozen at a time unit's start.

@@ -20,9 +20,10 @@ use super::limb::{self, Accumulate, FrozenElement, FrozenLimb, LimbSections, Par
 use crate::mechanism::geometry::{Geometry, LIMBS};
 use crate::mechanism::kinematics::LimbMotion;
 use crate::mechanism::kinematics::{self, Pose};
+use crate::mechanism::params::MechanismParams;
+use crate::mechanism::presets::Material;
 use crate::mechanism::trajectory::{JetTable, Trajectory};
 use crate::solve::system::Dynamic;
-use crate::study::Case;
 use crate::vec3::{self, M3, V3, cross, mat_vec, sub};
 
 /// The model of one mechanism case: everything that does not change in time.
@@ -57,19 +58,22 @@ pub enum JointMap {
     SecondOrder,
 }
 
-/// Why a case has no mechanism model.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ModelError {
-    #[error("case {0} is not a 4-ups-upu case")]
-    NotMechanism(String),
+/// What a mechanism model is built from: the mechanism's parameters, its limb material
+/// and trajectory, and the two settings of the integration that the model itself uses.
+#[derive(Debug, Clone)]
+pub struct MechanismInputs<'a> {
+    pub mechanism: &'a MechanismParams,
+    pub material: Material,
+    pub trajectory: Arc<Trajectory>,
+    /// g in {A}, m/s².
+    pub gravity: V3,
+    /// Geometric nonlinearity of the limbs (MODEL.md §4).
+    pub nonlinear: bool,
 }
 
 impl MechanismModel {
-    pub fn new(case: &Case) -> Result<Self, ModelError> {
-        let (Some(material), Some(trajectory)) = (case.material, case.trajectory.clone()) else {
-            return Err(ModelError::NotMechanism(case.label.clone()));
-        };
-        let m = &case.params.mechanism;
+    pub fn new(inputs: &MechanismInputs) -> Self {
+        let m = inputs.mechanism;
         let geometry = Geometry::new(m);
         let inertia = m.effective_platform_inertia();
         let layout = DofLayout::new(
@@ -77,10 +81,9 @@ impl MechanismModel {
             m.piston_elements as usize,
             &geometry.kinds,
         );
-        let g = &case.params.simulation.gravity;
-        Ok(MechanismModel {
+        MechanismModel {
             sections: LimbSections {
-                material,
+                material: inputs.material,
                 cylinder: Section::solid_circle(m.diameter),
                 piston: Section::solid_circle(m.effective_piston_diameter()),
                 cylinder_length: m.cylinder_length,
@@ -94,12 +97,12 @@ impl MechanismModel {
                 [inertia[3], inertia[4], inertia[5]],
                 [inertia[6], inertia[7], inertia[8]],
             ],
-            nonlinear: case.params.simulation.nonlinear,
+            nonlinear: inputs.nonlinear,
             joint_map: JointMap::default(),
-            gravity: [g[0], g[1], g[2]],
-            trajectory,
+            gravity: inputs.gravity,
+            trajectory: inputs.trajectory.clone(),
             jets: None,
-        })
+        }
     }
 
     pub fn n_dof(&self) -> usize {

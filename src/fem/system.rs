@@ -10,22 +10,13 @@
 
 use std::cell::{Cell, RefCell};
 
+use super::damping::DampingParams;
 use super::damping::{self, DampingError};
 use super::ends::JointLoads;
-use super::model::{Frozen, MechanismModel, ModelError};
+use super::model::{Frozen, MechanismInputs, MechanismModel};
 use super::tangent_change::TangentChange;
 use crate::solve::matrix::SymMatrix;
 use crate::solve::system::{Dynamic, System};
-use crate::study::Case;
-
-/// Why a mechanism case cannot be set up.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SetupError {
-    #[error(transparent)]
-    Model(#[from] ModelError),
-    #[error(transparent)]
-    Damping(#[from] DampingError),
-}
 
 pub struct MechanismSystem {
     pub model: MechanismModel,
@@ -45,9 +36,17 @@ pub struct MechanismSystem {
 }
 
 impl MechanismSystem {
-    pub fn new(case: &Case) -> Result<Self, SetupError> {
-        let model = MechanismModel::new(case)?;
-        let (a_m, a_k) = damping::coefficients(&case.params.damping, &model)?;
+    /// The system at t = 0; fails only when modal damping finds too few modes.
+    pub fn new(inputs: &MechanismInputs, damping: &DampingParams) -> Result<Self, DampingError> {
+        Self::from_model(MechanismModel::new(inputs), damping)
+    }
+
+    /// The system of a model already built (e.g. for its modes).
+    pub fn from_model(
+        model: MechanismModel,
+        damping: &DampingParams,
+    ) -> Result<Self, DampingError> {
+        let (a_m, a_k) = damping::coefficients(damping, &model)?;
         let pose = model.pose(0.0);
         let frozen = model.freeze(&pose);
         let loads = model.joint_loads(&frozen, &pose);

@@ -1,7 +1,7 @@
 //! The mechanism's fixed geometry (MODEL.md §1, §3): base and platform joint centres,
 //! the base tangents that orient the limb frames, limb kinds and the limb stroke.
 
-use crate::study::params::MechanismParams;
+use super::params::MechanismParams;
 use crate::vec3::V3;
 
 /// Limb 1 is the UPU limb (its platform Hooke joint passes torsion); limbs 2–5 are UPS.

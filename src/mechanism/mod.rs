@@ -4,4 +4,6 @@
 pub mod expression;
 pub mod geometry;
 pub mod kinematics;
+pub mod params;
+pub mod presets;
 pub mod trajectory;

@@ -1,8 +1,7 @@
 //! A platform trajectory: the pose X, Y, Z, α, β as exact jets in t (MODEL.md §2).
 
-use crate::study::presets::TrajectoryText;
-
 use super::expression::{Expression, ExpressionError};
+use super::presets::TrajectoryText;
 
 /// Pose coordinate jets at one time: `[value, first, second derivative]` of each of
 /// X, Y, Z (m) and α, β (rad).

@@ -15,13 +15,13 @@ use arrow_array::{ArrayRef, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
 
 use super::columns::{column_name, column_type, dictionary};
+use crate::case::result::{CaseResult, Lyapunov, REPORTED_MODES, Status};
+use crate::case::validity::Validity;
 use crate::chaos::convergence::LleStatus;
-use crate::study::Case;
+use crate::study::ResolvedCase;
 use crate::study::params::ModelKind;
 use crate::study::registry::{self, PARAMS};
 use crate::study::value::Value;
-use crate::sweep::result::{CaseResult, Lyapunov, REPORTED_MODES, Status};
-use crate::sweep::validity::Validity;
 
 /// Version of the table layouts; bumped when a column changes.
 pub const SCHEMA_VERSION: &str = "3";
@@ -234,7 +234,7 @@ fn indicator_notes(r: &CaseResult) -> Vec<String> {
 
 /// The cases table of finished cases.
 pub fn cases_batch(
-    rows: &[(&Case, &CaseResult)],
+    rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
 ) -> RecordBatch {
     let mut t = Table::new(case_fields());
@@ -357,7 +357,7 @@ pub fn cases_batch(
 /// The sections table: the points of the study's Poincaré sections per case (default: the
 /// velocity-zero sections of x, y, z; the Duffing model: its stroboscopic section).
 pub fn sections_batch(
-    rows: &[(&Case, &CaseResult)],
+    rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
 ) -> RecordBatch {
     let fields = vec![
@@ -391,7 +391,7 @@ pub fn sections_batch(
 
 /// The lyapunov table: the running tangent-method λ₁ at each counted renormalisation.
 pub fn lyapunov_batch(
-    rows: &[(&Case, &CaseResult)],
+    rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
 ) -> RecordBatch {
     let fields = vec![
@@ -423,7 +423,7 @@ pub const SERIES_NAMES: [&str; 12] = [
 
 /// The series table: one row per case and sample.
 pub fn series_batch(
-    rows: &[(&Case, &CaseResult)],
+    rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
 ) -> RecordBatch {
     let mut fields = vec![
@@ -450,7 +450,7 @@ pub fn series_batch(
 
 /// The limbs table: per case and limb, force extremes and buckling margin.
 pub fn limbs_batch(
-    rows: &[(&Case, &CaseResult)],
+    rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
 ) -> RecordBatch {
     let mut fields = vec![

@@ -6,6 +6,7 @@ pub mod factor;
 pub mod matrix;
 pub mod newmark;
 pub mod row_cholesky;
+pub mod settings;
 pub mod stats;
 pub mod system;
 pub mod tangent;

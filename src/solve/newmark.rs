@@ -9,38 +9,12 @@ use std::time::Instant;
 pub use super::constants::NewmarkConstants;
 use super::factor::FactorKind;
 use super::matrix::{Pattern, SymMatrix};
+use super::settings::{Initial, NewmarkSettings};
 use super::stats::IntegrationStats;
 use super::system::{Dynamic, System};
 use super::tangent::Pending;
 use super::vector::norm;
 pub use super::workspace::Workspace;
-use crate::study::params::{Initial, SimulationParams, Solver};
-
-/// What the integrator needs from a case's settings.
-#[derive(Debug, Clone, PartialEq)]
-pub struct NewmarkSettings {
-    pub dt: f64,
-    pub steps: u64,
-    pub steps_per_unit: u64,
-    pub gamma: f64,
-    pub beta: f64,
-    pub initial: Initial,
-    pub solver: Solver,
-}
-
-impl NewmarkSettings {
-    pub fn from_simulation(s: &SimulationParams) -> Self {
-        NewmarkSettings {
-            dt: s.dt,
-            steps: s.steps(),
-            steps_per_unit: s.steps_per_unit(),
-            gamma: s.newmark_gamma,
-            beta: s.newmark_beta,
-            initial: s.initial,
-            solver: s.solver,
-        }
-    }
-}
 
 /// The elastic state (q, q̇, q̈) at one time.
 #[derive(Debug, Clone, PartialEq)]

@@ -7,8 +7,8 @@ use std::sync::Arc;
 use super::factor::{Factorisation, SymbolicCache};
 use super::matrix::{Pattern, SymMatrix};
 use super::newmark::State;
+use super::settings::Solver;
 use super::system::Dynamic;
-use crate::study::params::Solver;
 
 /// Everything an integration allocates, sized once for one structure and reused.
 pub struct Workspace {

@@ -7,18 +7,20 @@ use std::sync::Arc;
 
 use super::error::StudyError;
 use super::expand::Assignment;
-use super::params::{CaseParams, DampingMode, ModelKind};
-use super::presets::Material;
+use super::params::{CaseParams, ModelKind};
 use super::registry::{self, PARAMS};
 use super::source::{KeyPath, SourceMap};
 use super::value::Value;
+use crate::fem::damping::DampingMode;
+use crate::fem::model::MechanismInputs;
 use crate::mechanism::geometry::Geometry;
 use crate::mechanism::kinematics::stroke_violation;
+use crate::mechanism::presets::Material;
 use crate::mechanism::trajectory::Trajectory;
 
 /// One case of a study, ready to simulate.
 #[derive(Debug, Clone)]
-pub struct Case {
+pub struct ResolvedCase {
     /// Position in the study's expansion order, from 0.
     pub index: usize,
     /// 16 hex digits of a BLAKE3 hash of the canonical physics (see [`case_id`]).
@@ -32,7 +34,19 @@ pub struct Case {
     pub trajectory: Option<Arc<Trajectory>>,
 }
 
-impl Case {
+impl ResolvedCase {
+    /// What this case's mechanism model is built from; `None` for a Duffing case.
+    pub fn mechanism(&self) -> Option<MechanismInputs<'_>> {
+        let g = &self.params.simulation.gravity;
+        Some(MechanismInputs {
+            mechanism: &self.params.mechanism,
+            material: self.material?,
+            trajectory: self.trajectory.clone()?,
+            gravity: [g[0], g[1], g[2]],
+            nonlinear: self.params.simulation.nonlinear,
+        })
+    }
+
     /// Every resolved parameter that applies to this case's model, by dotted path.
     /// The material's constants follow `material` as `material.youngs_modulus` (Pa),
     /// `material.shear_modulus` (Pa), `material.density` (kg/m³) and
@@ -97,7 +111,10 @@ fn param_index(path: &str) -> usize {
 }
 
 /// Applies the assignments over the base and checks the result.
-pub(super) fn resolve(ctx: &mut Context, assignments: &[Assignment]) -> Result<Case, StudyError> {
+pub(super) fn resolve(
+    ctx: &mut Context,
+    assignments: &[Assignment],
+) -> Result<ResolvedCase, StudyError> {
     let source = ctx.source;
     let mut params = ctx.base.clone();
     for a in assignments {
@@ -146,7 +163,7 @@ pub(super) fn resolve(ctx: &mut Context, assignments: &[Assignment]) -> Result<C
         }
     };
     let case_id = case_id(&params, material.as_ref(), motion.as_deref());
-    Ok(Case {
+    Ok(ResolvedCase {
         index: 0,
         case_id,
         label: String::new(),

@@ -9,7 +9,6 @@ pub mod case;
 pub mod error;
 pub mod expand;
 pub mod params;
-pub mod presets;
 pub mod registry;
 pub mod schema;
 pub mod settings;
@@ -20,13 +19,13 @@ use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-pub use case::Case;
+pub use case::ResolvedCase;
 pub use error::StudyError;
 pub use params::{CaseParams, ModelKind};
 
 use crate::mechanism::expression::VALID_NAMES;
+use crate::mechanism::presets::{self, Material, TrajectoryText};
 use crate::mechanism::trajectory::Trajectory;
-use presets::{Material, TrajectoryText};
 use schema::{RawModel, RawStudy};
 use settings::{Indicators, Output};
 use source::{KeyPath, SourceMap};
@@ -63,7 +62,7 @@ pub struct Study {
     pub indicators: Indicators,
     pub output: Output,
     /// The cases, in expansion order, without duplicates.
-    pub cases: Vec<Case>,
+    pub cases: Vec<ResolvedCase>,
     /// Registry indices of the parameters whose value differs between cases.
     pub varied: Vec<usize>,
 }
@@ -447,7 +446,7 @@ fn trajectories(
 
 /// The parameters the study assigns whose value is not the same in every case (values
 /// derived from them, like a scaled platform inertia, are not listed).
-fn varied(cases: &[Case], assigned: &HashSet<usize>) -> Vec<usize> {
+fn varied(cases: &[ResolvedCase], assigned: &HashSet<usize>) -> Vec<usize> {
     let Some(first) = cases.first() else {
         return Vec::new();
     };

@@ -7,8 +7,9 @@ mod table;
 
 pub use table::PARAMS;
 
-use super::params::{CaseParams, DampingMode, ModelKind};
+use super::params::{CaseParams, ModelKind};
 use super::value::Value;
+use crate::fem::damping::DampingMode;
 
 /// What values a parameter takes.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,7 +2,9 @@
 //! them. A flat table, long by nature.
 
 use super::{Check, Param, damping_mode_name};
-use crate::study::params::{DampingMode, Initial, ModelKind, Solver};
+use crate::fem::damping::DampingMode;
+use crate::solve::settings::{Initial, Solver};
+use crate::study::params::ModelKind;
 use crate::study::value::Value;
 
 fn real(v: &Value) -> f64 {

@@ -5,7 +5,7 @@
 //! reproduction verdicts.
 
 use super::result::{CaseResult, Status};
-use crate::study::Case;
+use crate::study::ResolvedCase;
 
 /// Whether a mechanism case stayed inside the model's validity (MODEL.md §4): joint
 /// displacement, platform rotation, and no limb yielded (the model is elastic).
@@ -18,7 +18,7 @@ pub struct Validity {
 }
 
 impl Validity {
-    pub fn of(case: &Case, r: &CaseResult) -> Validity {
+    pub fn of(case: &ResolvedCase, r: &CaseResult) -> Validity {
         let p = &case.params.mechanism;
         let rec = &r.record;
         let yield_strength = case.material.map_or(f64::NAN, |m| m.yield_strength);

@@ -4,7 +4,7 @@
 //! coordinate, stroboscopic sections of every coordinate.
 
 use crate::chaos::sections::{self, Crossing};
-use crate::study::params::ModelKind;
+use crate::study::ModelKind;
 use crate::study::settings::{SectionSpec, coordinates};
 
 use ndarray::ArrayView2;

@@ -1,9 +1,9 @@
 //! What one finished case contributes to the output: its status, integration statistics,
 //! natural frequencies at t = 0 and the recorder's series and extremes.
 
+use super::integrate::CaseRun;
 use super::record::Recorder;
 use crate::chaos::convergence::{LleStatus, StandardError};
-use crate::simulate::CaseRun;
 use crate::solve::newmark::Outcome;
 
 /// The natural frequencies at t = 0 a case reports (`f1_hz` … `f6_hz`).

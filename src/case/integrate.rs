@@ -1,7 +1,7 @@
 //! One case from its parameters to its integrated motion: the same path for a single
-//! run, the tests and the sweep. Builds the case's system (mechanism or Duffing), a
-//! workspace for its structure (the symbolic factorisation from a shared cache), and
-//! integrates it, handing each step to an observer.
+//! run, the tests and the sweep. Builds the case's system (mechanism or Duffing) from a
+//! model built once, a workspace for its structure (the symbolic factorisation from a
+//! shared cache), and integrates it, handing each step to an observer.
 
 use crate::chaos::convergence;
 use crate::duffing::DuffingSystem;
@@ -12,11 +12,11 @@ use crate::fem::{damping, modal};
 use crate::mechanism::trajectory::KinematicsCache;
 use crate::solve::factor::SymbolicCache;
 pub use crate::solve::newmark::Riders;
-use crate::solve::newmark::{self, NewmarkSettings, Observer, Outcome, Workspace};
+use crate::solve::newmark::{self, Observer, Outcome, Workspace};
+use crate::solve::settings::{Initial, NewmarkSettings};
 use crate::solve::stats::IntegrationStats;
 use crate::solve::system::System;
-use crate::study::params::Initial;
-use crate::study::{Case, ModelKind};
+use crate::study::{ModelKind, ResolvedCase};
 use std::sync::Arc;
 
 /// The result of integrating one case.
@@ -84,18 +84,25 @@ pub struct Shared {
 }
 
 /// Integrates one case of a study.
-pub fn run_case<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
-    case: &Case,
+pub fn integrate<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
+    case: &ResolvedCase,
     workspace: &mut Option<Workspace>,
     shared: &Shared,
     observer: &mut O,
 ) -> CaseRun {
-    run_case_with_tangents(case, workspace, shared, observer, Riders::default())
+    integrate_with(case, None, workspace, shared, observer, Riders::default())
 }
 
-/// Integrates one case, with the tangent vectors and the twin (MODEL.md §9) when given.
-pub fn run_case_with_tangents<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
-    case: &Case,
+/// The mechanism model of a case (`None` for a Duffing case).
+pub fn model_of(case: &ResolvedCase) -> Option<MechanismModel> {
+    case.mechanism().map(|inputs| MechanismModel::new(&inputs))
+}
+
+/// Integrates one case with its mechanism `model` when already built (else it is built
+/// here), and the tangent vectors and the twin (MODEL.md §9) when given.
+pub fn integrate_with<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
+    case: &ResolvedCase,
+    model: Option<MechanismModel>,
     workspace: &mut Option<Workspace>,
     shared: &Shared,
     observer: &mut O,
@@ -130,9 +137,13 @@ pub fn run_case_with_tangents<O: Observer<MechanismSystem> + Observer<DuffingSys
                 buckling_mode: None,
             }
         }
-        ModelKind::Mechanism => match MechanismSystem::new(case) {
-            Err(e) => CaseRun::failed(e.to_string()),
-            Ok(mut system) => {
+        ModelKind::Mechanism => match model
+            .or_else(|| model_of(case))
+            .map(|model| MechanismSystem::from_model(model, &case.params.damping))
+        {
+            None => CaseRun::failed(format!("case {} is not a 4-ups-upu case", case.label)),
+            Some(Err(e)) => CaseRun::failed(e.to_string()),
+            Some(Ok(mut system)) => {
                 let (a_m, a_k, n_dof) = (system.a_m, system.a_k, system.n_dof());
                 let table =
                     shared
@@ -170,7 +181,7 @@ pub fn run_case_with_tangents<O: Observer<MechanismSystem> + Observer<DuffingSys
 /// slowest); the Duffing model's c/2m. None when the damping cannot be set up (the
 /// integration reports why).
 pub fn decay_rate_at(
-    case: &Case,
+    case: &ResolvedCase,
     model: Option<&MechanismModel>,
     f1_hz: Option<f64>,
 ) -> Option<f64> {
@@ -188,11 +199,11 @@ pub fn decay_rate_at(
 }
 
 /// The same, building the model and its lowest mode (`plan`).
-pub fn slowest_decay_rate(case: &Case) -> Option<f64> {
+pub fn slowest_decay_rate(case: &ResolvedCase) -> Option<f64> {
     if case.params.model == ModelKind::Duffing {
         return decay_rate_at(case, None, None);
     }
-    let model = MechanismModel::new(case).ok()?;
+    let model = model_of(case)?;
     let frozen = model.freeze(&model.pose(0.0));
     let f1 = modal::modes(&model, &frozen, None, 1)
         .ok()?
@@ -203,7 +214,11 @@ pub fn slowest_decay_rate(case: &Case) -> Option<f64> {
 
 /// The λ₁ transient of a case: the study's `lyapunov.transient`, else
 /// min(2/(ζ₁ω₁), duration/2) (MODEL.md §9).
-pub fn transient_of(case: &Case, study_transient: Option<f64>, decay_rate: Option<f64>) -> f64 {
+pub fn transient_of(
+    case: &ResolvedCase,
+    study_transient: Option<f64>,
+    decay_rate: Option<f64>,
+) -> f64 {
     study_transient.unwrap_or_else(|| {
         convergence::default_transient(decay_rate.unwrap_or(0.0), case.params.simulation.duration)
     })

@@ -1,0 +1,148 @@
+//! One case, start to finish: build its model once (modes at t = 0, the λ₁ transient and
+//! the integrated system all come from it), integrate it with what rides along (tangent
+//! vectors, twin), record it, and compute its indicators and sections into a
+//! [`CaseResult`]. The same path serves the sweep, `kedsweep modes`-free single runs,
+//! the tests and the benches; a panic inside becomes a failed row.
+
+pub mod coordinates;
+pub mod integrate;
+pub mod lyapunov;
+pub mod record;
+pub mod result;
+pub mod sections;
+pub mod validity;
+
+use std::time::Instant;
+
+use crate::fem::modal;
+use crate::solve::newmark::Workspace;
+use crate::study::settings::Indicators;
+use crate::study::{ModelKind, ResolvedCase};
+pub use integrate::{CaseRun, Shared};
+use record::Recorder;
+use result::{CaseResult, REPORTED_MODES, Status};
+
+/// What the study asks of every case beyond its physics.
+#[derive(Debug, Clone, Copy)]
+pub struct Asked<'a> {
+    pub indicators: &'a Indicators,
+    /// Record every this many steps (`output.every`).
+    pub every: usize,
+}
+
+/// Runs one case into its result, reusing `workspace` (a worker's, replaced when the
+/// case's structure differs) and the read-only `shared` caches.
+pub fn run(
+    case: &ResolvedCase,
+    asked: Asked,
+    workspace: &mut Option<Workspace>,
+    shared: &Shared,
+) -> CaseResult {
+    let started = Instant::now();
+    let lyapunov_settings = &asked.indicators.lyapunov;
+    let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        faer::set_global_parallelism(faer::Par::Seq);
+        let model = integrate::model_of(case);
+        let frequencies_hz = model.as_ref().and_then(|model| {
+            let frozen = model.freeze(&model.pose(0.0));
+            let modes = modal::modes(model, &frozen, None, REPORTED_MODES).ok()?;
+            (modes.len() == REPORTED_MODES).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
+        });
+        let n_dof = model.as_ref().map_or(1, |m| m.n_dof());
+        let f1_hz = frequencies_hz.map(|f: [f64; REPORTED_MODES]| f[0]);
+        let rate = integrate::decay_rate_at(case, model.as_ref(), f1_hz);
+        let transient = integrate::transient_of(case, lyapunov_settings.transient, rate);
+        let mut tangents = lyapunov::tangents_for(case, lyapunov_settings, n_dof, transient);
+        let mut twin = lyapunov::twin_for(case, lyapunov_settings, n_dof, transient);
+        let mut recorder =
+            Recorder::new(asked.every).stopping_on_yield(case.params.simulation.stop_on_yield);
+        let run = integrate::integrate_with(
+            case,
+            model,
+            workspace,
+            shared,
+            &mut recorder,
+            integrate::Riders {
+                tangents: tangents.as_mut(),
+                twin: twin.as_mut(),
+            },
+        );
+        let estimate = tangents
+            .as_ref()
+            .map(|t| lyapunov::lyapunov_of(t, twin.as_ref(), transient));
+        (run, frequencies_hz, recorder, estimate)
+    }));
+    match attempt {
+        Ok((run, frequencies_hz, record, lyapunov)) => {
+            finish(case, asked, run, frequencies_hz, record, lyapunov, started)
+        }
+        Err(panic) => {
+            *workspace = None; // it may be half-updated
+            let what = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
+            CaseResult {
+                index: case.index,
+                status: Status::Failed,
+                message: format!("internal error: {}", what.unwrap_or_else(|| "panic".into())),
+                run: CaseRun::failed(String::new()),
+                frequencies_hz: None,
+                record: Recorder::new(asked.every),
+                wall_time_s: started.elapsed().as_secs_f64(),
+                lyapunov: None,
+                coordinates: Vec::new(),
+                sections: Vec::new(),
+            }
+        }
+    }
+}
+
+/// The status, indicators and sections of an integrated case.
+fn finish(
+    case: &ResolvedCase,
+    asked: Asked,
+    run: CaseRun,
+    frequencies_hz: Option<[f64; REPORTED_MODES]>,
+    record: Recorder,
+    lyapunov: Option<result::Lyapunov>,
+    started: Instant,
+) -> CaseResult {
+    let (status, mut message) = CaseResult::status_of(&run);
+    if let (Status::Ok, true, Some((limb, t))) =
+        (status, record.stopped_on_yield(), record.first_yield())
+    {
+        message = format!(
+            "stopped at the first yield (simulation.stop_on_yield): limb {limb} at {t:.4} s"
+        );
+    }
+    let series = record.series();
+    let model = case.params.model;
+    let coordinates = coordinates::coordinates_of(
+        series.view(),
+        model,
+        asked.indicators.zero_one_c_count,
+        lyapunov::seed_of(case),
+        lyapunov.as_ref(),
+    );
+    let forcing_period = (model == ModelKind::Duffing)
+        .then(|| 2.0 * std::f64::consts::PI / case.params.duffing.forcing_frequency);
+    let sections = sections::configured(
+        series.view(),
+        &asked.indicators.sections,
+        model,
+        forcing_period,
+    );
+    CaseResult {
+        index: case.index,
+        status,
+        message,
+        run,
+        frequencies_hz,
+        record,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        lyapunov,
+        coordinates,
+        sections,
+    }
+}
