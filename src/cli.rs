@@ -356,10 +356,10 @@ fn run_sweep(study: &Study, flags: RunFlags) -> Result<(), i32> {
     } = flags;
     let shard = shard
         .as_deref()
-        .map(crate::sweep::Shard::parse)
+        .map(crate::output::shard::Shard::parse)
         .transpose()
         .map_err(bad_input)?
-        .unwrap_or(crate::sweep::Shard::ALL);
+        .unwrap_or(crate::output::shard::Shard::ALL);
     let threads = threads_of(threads)?;
     let out = out.unwrap_or_else(|| PathBuf::from("results").join(&study.name));
     let options = crate::sweep::RunOptions {

@@ -19,8 +19,8 @@ use serde::{Deserialize, Serialize};
 
 use super::parquet;
 use super::resolved;
+use super::shard::Shard;
 use crate::study::Study;
-use crate::sweep::Shard;
 
 pub const TABLES: [&str; 5] = ["cases", "series", "limbs", "sections", "lyapunov"];
 
@@ -158,7 +158,7 @@ impl OutDir {
     /// cases part never landed (the cases part is each batch's commit mark). Other
     /// shards' files are theirs: they may be running.
     fn clean_orphans(&self, shard: Shard) -> Result<(), LayoutError> {
-        let own = shard_prefix(shard);
+        let own = shard.part_prefix();
         let mine = |p: &Path| {
             p.file_name()
                 .and_then(|n| n.to_str())
@@ -187,11 +187,6 @@ impl OutDir {
         }
         Ok(())
     }
-}
-
-/// The name prefix of a shard's part files.
-pub fn shard_prefix(shard: Shard) -> String {
-    format!("part-s{:04}of{:04}-", shard.index, shard.count)
 }
 
 /// Whether `root` holds nothing but what kedsweep creates (a sibling shard may be

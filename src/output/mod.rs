@@ -6,4 +6,5 @@ pub mod layout;
 pub mod parquet;
 pub mod read;
 pub mod resolved;
+pub mod shard;
 pub mod tables;

@@ -14,38 +14,11 @@ use rayon::prelude::*;
 use crate::case::result::{CaseResult, Status};
 use crate::case::{self, Asked, Shared};
 use crate::output::layout::{LayoutError, OutDir};
+pub use crate::output::shard::Shard;
 use crate::output::{parquet, tables};
 use crate::solve::newmark::Workspace;
 use crate::study::{ResolvedCase, Study};
 use progress::Progress;
-
-/// `--shard I/N`: the cases with `index mod N = I`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    pub index: usize,
-    pub count: usize,
-}
-
-impl Shard {
-    pub const ALL: Shard = Shard { index: 0, count: 1 };
-
-    pub fn parse(text: &str) -> Result<Shard, String> {
-        let bad = || format!("--shard {text}: expected I/N with 0 ≤ I < N, e.g. 0/4");
-        let (i, n) = text.split_once('/').ok_or_else(bad)?;
-        let (index, count) = (
-            i.trim().parse::<usize>().map_err(|_| bad())?,
-            n.trim().parse::<usize>().map_err(|_| bad())?,
-        );
-        if count == 0 || index >= count {
-            return Err(bad());
-        }
-        Ok(Shard { index, count })
-    }
-
-    pub fn contains(&self, case_index: usize) -> bool {
-        case_index % self.count == self.index
-    }
-}
 
 /// How to run.
 #[derive(Debug, Clone)]
@@ -98,10 +71,7 @@ pub enum RunError {
 
 /// A name unique to this process and batch: shard, run start, process, sequence.
 fn part_name(shard: Shard, run: &str, seq: usize) -> String {
-    format!(
-        "{}{run}-{seq:06}.parquet",
-        crate::output::layout::shard_prefix(shard)
-    )
+    format!("{}{run}-{seq:06}.parquet", shard.part_prefix())
 }
 
 /// Writes one batch: series and limbs first, the cases part last (the batch's commit).
