@@ -19,22 +19,18 @@
 //!
 //! `docs/MODEL.md` is the model; `README.md` the user's guide.
 
-pub mod analyze;
 pub mod case;
 pub mod chaos;
-pub mod check;
 pub mod cli;
+pub mod commands;
 pub mod duffing;
 pub mod fem;
 pub mod figures;
 pub mod mechanism;
-pub mod modes;
 pub mod output;
-pub mod plan;
 pub mod reference;
 pub mod rng;
 pub mod solve;
-pub mod status;
 pub mod study;
 pub mod sweep;
 pub mod vec3;

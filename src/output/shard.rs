@@ -11,8 +11,8 @@ pub struct Shard {
 impl Shard {
     pub const ALL: Shard = Shard { index: 0, count: 1 };
 
-    pub fn parse(text: &str) -> Result<Shard, String> {
-        let bad = || format!("--shard {text}: expected I/N with 0 ≤ I < N, e.g. 0/4");
+    pub fn parse(text: &str) -> Result<Shard, ShardError> {
+        let bad = || ShardError(text.to_string());
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
         let (index, count) = (
             i.trim().parse::<usize>().map_err(|_| bad())?,
@@ -33,3 +33,8 @@ impl Shard {
         format!("part-s{:04}of{:04}-", self.index, self.count)
     }
 }
+
+/// A `--shard` that is not `I/N` with 0 ≤ I < N.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("--shard {0}: expected I/N with 0 ≤ I < N, e.g. 0/4")]
+pub struct ShardError(pub String);

@@ -143,3 +143,46 @@ pub fn to_text(report: &ModesReport) -> String {
     out.push_str("axial/bending/torsion: fractions of the mode's strain energy; platform: fraction of its kinetic energy\n");
     out
 }
+
+/// `kedsweep modes STUDY`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The study file (TOML).
+    study: std::path::PathBuf,
+    /// The case: its index in the study or its case id (default: the first case).
+    #[arg(long, value_name = "INDEX|CASE_ID")]
+    case: Option<String>,
+    /// The time of the pose, s.
+    #[arg(long, value_name = "T", default_value_t = 0.0)]
+    time: f64,
+    /// How many of the lowest modes to print.
+    #[arg(long, value_name = "N", default_value_t = 12)]
+    count: usize,
+    /// Use the tangent stiffness at the static deflection under the load at T
+    /// (geometric stiffness of the preload) instead of K_L.
+    #[arg(long)]
+    preloaded: bool,
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Allow up to this many cases (default 1,000,000).
+    #[arg(long, value_name = "N")]
+    max_cases: Option<u64>,
+}
+
+pub fn run(args: Args) -> super::Outcome {
+    let study = super::load(&args.study, args.max_cases)?;
+    let time = args.time;
+    if !(time.is_finite() && time >= 0.0) {
+        anyhow::bail!("--time {time}: the time must be ≥ 0 s");
+    }
+    let report = select(&study, args.case.as_deref())
+        .and_then(|case| compute(case, time, args.count, args.preloaded))
+        .map_err(anyhow::Error::msg)?;
+    if args.json {
+        println!("{}", to_json(&report));
+    } else {
+        print!("{}", to_text(&report));
+    }
+    Ok(super::ExitCode::Success)
+}

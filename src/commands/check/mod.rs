@@ -11,6 +11,7 @@ use std::time::Duration;
 use compare::{Comparison, NUMBERS, compare, to_text};
 use golden::{GoldenError, GoldenSet};
 
+use super::ExitCode;
 use crate::figures::run::{Run, RunReadError};
 use crate::study::Study;
 use crate::sweep::{RunError, RunOptions, Shard};
@@ -45,11 +46,11 @@ pub struct CheckReport {
 }
 
 impl CheckReport {
-    /// 0 within tolerance (or updated), 1 drifted.
-    pub fn exit_code(&self) -> i32 {
+    /// Success within tolerance (or updated), `SomeFailed` when something drifted.
+    pub fn exit_code(&self) -> ExitCode {
         match &self.comparison {
-            Some(c) if !self.updated && c.drifted() > 0 => 1,
-            _ => 0,
+            Some(c) if !self.updated && c.drifted() > 0 => ExitCode::SomeFailed,
+            _ => ExitCode::Success,
         }
     }
 }
@@ -135,4 +136,40 @@ pub fn check(study: &Study, options: &CheckOptions) -> Result<CheckReport, Check
         text,
         updated: options.update,
     })
+}
+
+/// `kedsweep check STUDY --golden DIR`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The study file (TOML).
+    study: PathBuf,
+    /// The golden data directory (golden.json, cases.csv, series.csv).
+    #[arg(long, value_name = "DIR")]
+    golden: PathBuf,
+    /// Rewrite the golden files from this run (and say what changed).
+    #[arg(long)]
+    update: bool,
+    /// Keep the fresh run in this directory (default: a temporary one, removed).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+pub fn run(args: Args) -> super::Outcome {
+    let study = super::load(&args.study, None)?;
+    let options = CheckOptions {
+        golden: args.golden,
+        update: args.update,
+        out: args.out,
+        threads: super::threads_of(args.threads)?,
+        quiet: args.quiet,
+    };
+    let report = check(&study, &options)?;
+    print!("{}", report.text);
+    Ok(report.exit_code())
 }

@@ -153,3 +153,38 @@ pub fn short_windows(study: &Study) -> Vec<ShortWindow> {
         })
         .collect()
 }
+
+/// `kedsweep plan STUDY`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The study file (TOML).
+    study: std::path::PathBuf,
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Allow up to this many cases (default 1,000,000).
+    #[arg(long, value_name = "N")]
+    max_cases: Option<u64>,
+}
+
+/// Prints the cases, then at most a few warnings about short λ₁ windows on stderr.
+pub fn run(args: Args) -> super::Outcome {
+    let study = super::load(&args.study, args.max_cases)?;
+    let warnings = short_windows(&study);
+    if args.json {
+        println!("{}", to_json(&study, &warnings));
+    } else {
+        print!("{}", to_text(&study));
+    }
+    const SHOWN: usize = 5;
+    for w in warnings.iter().take(SHOWN) {
+        eprintln!("warning: {}", w.message());
+    }
+    if warnings.len() > SHOWN {
+        eprintln!(
+            "warning: … and {} more cases whose λ₁ window is too short to converge",
+            warnings.len() - SHOWN
+        );
+    }
+    Ok(super::ExitCode::Success)
+}

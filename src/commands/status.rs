@@ -130,3 +130,26 @@ pub fn to_text(s: &RunStatus) -> String {
     }
     out
 }
+
+/// `kedsweep status OUT`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The output directory of a run.
+    out: std::path::PathBuf,
+    /// Report by this many shards (default: the shard count of the run).
+    #[arg(long, value_name = "N")]
+    shards: Option<usize>,
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: Args) -> super::Outcome {
+    let status = read(&args.out, args.shards)?;
+    if args.json {
+        println!("{}", to_json(&status));
+    } else {
+        print!("{}", to_text(&status));
+    }
+    Ok(super::ExitCode::Success)
+}

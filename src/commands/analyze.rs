@@ -5,7 +5,7 @@
 
 use std::collections::BTreeSet;
 use std::fs::File;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use arrow_array::{Array, StringArray};
 use ndarray::Array1;
@@ -335,4 +335,49 @@ pub fn to_text(reports: &[ColumnReport]) -> String {
         }
     }
     out
+}
+
+/// `kedsweep analyze FILE`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// A .parquet or .csv file with a time column.
+    file: PathBuf,
+    /// Columns to analyse (default: every numeric column but time and velocities).
+    #[arg(long = "column", value_name = "NAME")]
+    columns: Vec<String>,
+    /// The time column (default: t_s, t, time or time_s).
+    #[arg(long, value_name = "NAME")]
+    time_column: Option<String>,
+    /// The case to analyse when the file holds several (a case_id column).
+    #[arg(long, value_name = "CASE_ID")]
+    case: Option<String>,
+    /// One JSON object per column, one per line (JSON Lines).
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: Args) -> super::Outcome {
+    let file = &args.file;
+    let analysis = analyze(
+        file,
+        &args.columns,
+        args.time_column.as_deref(),
+        args.case.as_deref(),
+    )
+    .map_err(anyhow::Error::msg)?;
+    let tangent = analysis
+        .case_id
+        .as_deref()
+        .and_then(|id| tangent_summary(file, id));
+    if args.json {
+        for r in &analysis.reports {
+            println!("{}", to_json(r));
+        }
+    } else {
+        print!("{}", to_text(&analysis.reports));
+        if let Some(line) = tangent {
+            println!("{line}");
+        }
+    }
+    Ok(super::ExitCode::Success)
 }

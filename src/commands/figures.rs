@@ -1,0 +1,57 @@
+//! `kedsweep figures OUT`: the paper's figures and REPRODUCTION.md from a run of
+//! `studies/paper.toml` (see `reproduction`), or per-case phase-diagram sheets (`--case`)
+//! from any run; prints the files written, warnings on stderr.
+
+use std::path::PathBuf;
+
+use super::{ExitCode, Outcome};
+use crate::figures::{FiguresOptions, figures};
+
+/// `kedsweep figures OUT`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The output directory of a finished run.
+    out: PathBuf,
+    /// Where the PNGs go (default OUT/figures).
+    #[arg(long, value_name = "DIR")]
+    figures: Option<PathBuf>,
+    /// Draw a phase-diagram sheet of this case (index or case id) instead; repeatable.
+    #[arg(long = "case", value_name = "INDEX|CASE_ID")]
+    cases: Vec<String>,
+    /// A run of studies/paper-static.toml (quasi-static start) for the report.
+    #[arg(long = "static", value_name = "OUT")]
+    static_run: Option<PathBuf>,
+    /// A run of studies/paper-long.toml (longer windows) for the report.
+    #[arg(long = "long", value_name = "OUT")]
+    long_run: Option<PathBuf>,
+    /// Where the report goes (default OUT/REPRODUCTION.md).
+    #[arg(long, value_name = "FILE")]
+    report: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> Outcome {
+    let options = FiguresOptions {
+        out: args.out,
+        figures: args.figures,
+        cases: args.cases,
+        static_run: args.static_run,
+        long_run: args.long_run,
+        report: args.report,
+        command: quoted_command(),
+    };
+    let summary = figures(&options)?;
+    for w in &summary.warnings {
+        eprintln!("warning: {w}");
+    }
+    for f in &summary.files {
+        println!("{}", f.display());
+    }
+    Ok(ExitCode::Success)
+}
+
+/// This process's command line as the report quotes it (`kedsweep` and its arguments).
+fn quoted_command() -> String {
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    args.insert(0, "kedsweep".into());
+    args.join(" ")
+}

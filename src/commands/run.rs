@@ -1,0 +1,103 @@
+//! `kedsweep run STUDY`: every case (of one shard) in parallel into Parquet, with a
+//! summary line on stderr; exit 1 when some cases did not end ok.
+
+use std::path::PathBuf;
+
+use super::{ExitCode, Outcome};
+use crate::output::shard::Shard;
+use crate::study::Study;
+use crate::sweep::{self, RunOptions, Summary};
+
+/// `kedsweep run STUDY`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The study file (TOML).
+    study: PathBuf,
+    #[command(flatten)]
+    flags: RunFlags,
+    /// Allow up to this many cases (default 1,000,000).
+    #[arg(long, value_name = "N")]
+    max_cases: Option<u64>,
+}
+
+/// The flags of `kedsweep run`.
+#[derive(Debug, clap::Args)]
+pub struct RunFlags {
+    /// Output directory (default: results/<study name>).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Run only the cases with index mod N = I.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Create OUT or continue it: skip the cases already written.
+    #[arg(long, conflicts_with = "overwrite")]
+    resume: bool,
+    /// Replace an existing OUT.
+    #[arg(long)]
+    overwrite: bool,
+    /// No progress bar: a plain line every few seconds.
+    #[arg(long)]
+    quiet: bool,
+    /// Flush results after this many cases (or 10 s), each flush a complete part file
+    /// per table: a crash loses at most one batch.
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    batch_cases: usize,
+}
+
+pub fn run(args: Args) -> Outcome {
+    let study = super::load(&args.study, args.max_cases)?;
+    run_study(&study, args.flags)
+}
+
+fn run_study(study: &Study, flags: RunFlags) -> Outcome {
+    let shard = match flags.shard.as_deref() {
+        Some(text) => Shard::parse(text)?,
+        None => Shard::ALL,
+    };
+    let threads = super::threads_of(flags.threads)?;
+    let out = flags
+        .out
+        .unwrap_or_else(|| PathBuf::from("results").join(&study.name));
+    let options = RunOptions {
+        out: out.clone(),
+        threads,
+        shard,
+        resume: flags.resume,
+        overwrite: flags.overwrite,
+        quiet: flags.quiet,
+        batch_cases: flags.batch_cases.max(1),
+        batch_interval: std::time::Duration::from_secs(10),
+    };
+    let summary = sweep::run(study, &options)?;
+    eprintln!("{}", summary_line(&summary, &out));
+    Ok(if summary.any_failed() {
+        ExitCode::SomeFailed
+    } else {
+        ExitCode::Success
+    })
+}
+
+/// `kedsweep: 16 ok, 2 buckled at their static start, 0 diverged, 0 failed in 8.1 s → OUT`.
+fn summary_line(summary: &Summary, out: &std::path::Path) -> String {
+    format!(
+        "kedsweep: {} ok, {}{} diverged, {} failed{} in {:.1} s → {}",
+        summary.ok,
+        if summary.buckled > 0 {
+            format!("{} buckled at their static start, ", summary.buckled)
+        } else {
+            String::new()
+        },
+        summary.diverged,
+        summary.failed,
+        if summary.skipped > 0 {
+            format!(" ({} already done)", summary.skipped)
+        } else {
+            String::new()
+        },
+        summary.wall_time_s,
+        out.display()
+    )
+}
