@@ -10,8 +10,17 @@ use crate::fem::system::MechanismSystem;
 use crate::solve::newmark::{Observer, State};
 use crate::vec3::{self, cross};
 
-/// Series columns: t, then x, y, z, rx, ry, rz, vx, vy, vz, wx, wy, wz.
+/// Series columns: t, then x, y, z, rx, ry, rz, vx, vy, vz, wx, wy, wz (named in
+/// `output::schema::series`).
 pub const SERIES_COLUMNS: usize = 13;
+/// Where a coordinate's velocity sits after its displacement.
+pub const VELOCITY_OFFSET: usize = 6;
+
+/// The (displacement, velocity) columns of platform coordinate `i` (0: x, 1: y, 2: z; the
+/// Duffing model's x is 0).
+pub fn recorded_columns(i: usize) -> (usize, usize) {
+    (1 + i, 1 + i + VELOCITY_OFFSET)
+}
 
 /// One limb's force extremes over the run.
 #[derive(Debug, Clone, PartialEq)]

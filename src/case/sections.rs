@@ -21,7 +21,7 @@ pub struct Section {
 pub(super) fn columns(model: ModelKind, coordinate: &str) -> Option<(usize, usize)> {
     let names = coordinates(model);
     let i = names.iter().position(|c| *c == coordinate)?;
-    Some((1 + i, 7 + i))
+    Some(super::record::recorded_columns(i))
 }
 
 /// Every configured section of a case; `forcing_period` is the Duffing model's 2π/Ω, the

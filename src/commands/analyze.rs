@@ -13,6 +13,8 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use crate::chaos::series::{SeriesIndicators, analyze_series};
 use crate::output::read::numeric;
+use crate::output::schema::series::velocity_of;
+use crate::output::schema::{CASE_ID, T_S, cases, table};
 use crate::study::error::closest;
 
 /// Numeric columns by name (in file order) and the case ids, if the file has them.
@@ -46,7 +48,7 @@ fn read_parquet(path: &Path) -> Result<Columns, String> {
                         out.values.push(values);
                     }
                 }
-            } else if field.name() == "case_id" {
+            } else if field.name() == CASE_ID {
                 if let Some(a) = any.downcast_ref::<StringArray>() {
                     out.case_ids
                         .get_or_insert_with(Vec::new)
@@ -95,24 +97,11 @@ fn read_csv(path: &Path) -> Result<Columns, String> {
                 out.names.push(name);
                 out.values.push(values);
             }
-            None if name == "case_id" => out.case_ids = Some(column),
+            None if name == CASE_ID => out.case_ids = Some(column),
             None => {}
         }
     }
     Ok(out)
-}
-
-/// kedsweep's velocity column of a displacement column.
-fn velocity_of(name: &str) -> Option<&'static str> {
-    Some(match name {
-        "x_m" => "vx_m_s",
-        "y_m" => "vy_m_s",
-        "z_m" => "vz_m_s",
-        "rx_rad" => "wx_rad_s",
-        "ry_rad" => "wy_rad_s",
-        "rz_rad" => "wz_rad_s",
-        _ => return None,
-    })
 }
 
 /// The indicators of one column.
@@ -198,7 +187,7 @@ pub fn analyze(
     };
     let time = match time_column {
         Some(t) => find(t)?,
-        None => ["t_s", "t", "time", "time_s"]
+        None => [T_S, "t", "time", "time_s"]
             .iter()
             .find_map(|t| names.iter().position(|n| n == t))
             .ok_or_else(|| {
@@ -248,9 +237,9 @@ pub fn analyze(
 /// belongs to (`OUT/series/part.parquet` → `OUT/cases/`): λ₁ ± its 95 % interval, the
 /// status and window, the twin's difference; none outside a kedsweep run.
 pub fn tangent_summary(series_file: &Path, case_id: &str) -> Option<String> {
-    let cases_dir = series_file.parent()?.parent()?.join("cases");
+    let cases_dir = series_file.parent()?.parent()?.join(table::CASES);
     let cases = crate::output::read::read_table(&cases_dir).ok()?;
-    let row = *cases.rows_where("case_id", case_id).first()?;
+    let row = *cases.rows_where(CASE_ID, case_id).first()?;
     let number = |name: &str| {
         cases
             .numbers(name)
@@ -263,23 +252,24 @@ pub fn tangent_summary(series_file: &Path, case_id: &str) -> Option<String> {
             .map(|v| v[row].clone())
             .unwrap_or_default()
     };
-    let status = text("lle_status");
-    let Some(lle) = number("lle_per_s") else {
+    let status = text(cases::LLE_STATUS);
+    let Some(lle) = number(cases::LLE_PER_S) else {
         return Some(format!("tangent λ₁ ({case_id}): none ({status})"));
     };
     let mut out = format!("tangent λ₁ ({case_id}) = {lle:.4}");
-    if let Some(ci) = number("lle_ci95_per_s") {
-        let batches = number("lle_batches").map_or(String::new(), |b| format!(", {b:.0} batches"));
-        let se = number("lle_stderr_per_s").unwrap_or(f64::NAN);
+    if let Some(ci) = number(cases::LLE_CI95_PER_S) {
+        let batches =
+            number(cases::LLE_BATCHES).map_or(String::new(), |b| format!(", {b:.0} batches"));
+        let se = number(cases::LLE_STDERR_PER_S).unwrap_or(f64::NAN);
         out += &format!(" ± {ci:.4} 1/s (95 %; standard error {se:.4}{batches})");
     } else {
         out += " 1/s (no error bar: fewer than 20 renormalisations)";
     }
-    if let (Some(w), Some(t)) = (number("lle_window_s"), number("lle_transient_s")) {
+    if let (Some(w), Some(t)) = (number(cases::LLE_WINDOW_S), number(cases::LLE_TRANSIENT_S)) {
         out += &format!(" over {w:.3} s after a {t:.3} s transient");
     }
     out += &format!(": {status}");
-    if let Some(d) = number("lle_twin_minus_tangent_per_s") {
+    if let Some(d) = number(cases::LLE_TWIN_MINUS_TANGENT_PER_S) {
         out += &format!("; twin − tangent {d:+.4} 1/s");
     }
     Some(out)

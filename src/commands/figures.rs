@@ -5,7 +5,9 @@
 use std::path::PathBuf;
 
 use super::{ExitCode, Outcome};
-use crate::figures::{FiguresOptions, figures};
+use crate::output::run::Run;
+use crate::plot::{self, sheets};
+use crate::reproduction::{self, ReproductionOptions};
 
 /// `kedsweep figures OUT`.
 #[derive(Debug, clap::Args)]
@@ -30,16 +32,22 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Outcome {
-    let options = FiguresOptions {
-        out: args.out,
-        figures: args.figures,
-        cases: args.cases,
-        static_run: args.static_run,
-        long_run: args.long_run,
-        report: args.report,
-        command: quoted_command(),
+    let dir = args.figures.unwrap_or_else(|| args.out.join("figures"));
+    let summary = if args.cases.is_empty() {
+        let options = ReproductionOptions {
+            out: args.out,
+            static_run: args.static_run,
+            long_run: args.long_run,
+            report: args.report,
+            command: quoted_command(),
+        };
+        plot::create_dir(&dir)?;
+        reproduction::reproduce(&options, &dir)?
+    } else {
+        let run = Run::open(&args.out)?;
+        plot::create_dir(&dir)?;
+        sheets::case_sheets(&run, &args.cases, &dir)?
     };
-    let summary = figures(&options)?;
     for w in &summary.warnings {
         eprintln!("warning: {w}");
     }

@@ -19,10 +19,9 @@ use serde::{Deserialize, Serialize};
 
 use super::parquet;
 use super::resolved;
+use super::schema::table;
 use super::shard::Shard;
 use crate::study::Study;
-
-pub const TABLES: [&str; 5] = ["cases", "series", "limbs", "sections", "lyapunov"];
 
 /// What `manifest.json` records.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -100,7 +99,7 @@ impl OutDir {
             path: root.to_path_buf(),
             why: format!("manifest.json: {e}"),
         })?;
-        let done = parquet::read_case_statuses(&root.join("cases")).map_err(io(root))?;
+        let done = parquet::read_case_statuses(&root.join(table::CASES)).map_err(io(root))?;
         Ok(OutDir {
             root: root.to_path_buf(),
             manifest,
@@ -173,13 +172,18 @@ impl OutDir {
                 }
             }
         }
-        let committed: std::collections::HashSet<_> = parquet::parts(&self.table("cases"))
+        let committed: std::collections::HashSet<_> = parquet::parts(&self.table(table::CASES))
             .map_err(io(&self.root))?
             .into_iter()
             .filter_map(|p| p.file_name().map(|n| n.to_owned()))
             .collect();
-        for table in ["series", "limbs", "sections", "lyapunov"] {
-            for part in parquet::parts(&self.table(table)).map_err(io(&self.root))? {
+        for name in [
+            table::SERIES,
+            table::LIMBS,
+            table::SECTIONS,
+            table::LYAPUNOV,
+        ] {
+            for part in parquet::parts(&self.table(name)).map_err(io(&self.root))? {
                 if mine(&part) && !part.file_name().is_some_and(|n| committed.contains(n)) {
                     std::fs::remove_file(&part).map_err(io(&part))?;
                 }
@@ -196,7 +200,7 @@ fn only_kedsweep_entries(root: &Path) -> bool {
         .map(|d| {
             d.filter_map(|e| e.ok()).all(|e| {
                 let name = e.file_name().to_string_lossy().to_string();
-                TABLES.contains(&name.as_str()) || name == ".staging" || name == "study.toml"
+                table::ALL.contains(&name.as_str()) || name == ".staging" || name == "study.toml"
             })
         })
         .unwrap_or(false)
@@ -204,7 +208,7 @@ fn only_kedsweep_entries(root: &Path) -> bool {
 
 fn create(root: &Path, study: &Study, hash: &str, shard_count: usize) -> Result<(), LayoutError> {
     std::fs::create_dir_all(root).map_err(io(root))?;
-    for dir in TABLES
+    for dir in table::ALL
         .iter()
         .map(|t| root.join(t))
         .chain([root.join(".staging")])

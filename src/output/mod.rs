@@ -6,5 +6,7 @@ pub mod layout;
 pub mod parquet;
 pub mod read;
 pub mod resolved;
+pub mod run;
+pub mod schema;
 pub mod shard;
 pub mod tables;

@@ -14,6 +14,7 @@ use rayon::prelude::*;
 use crate::case::result::{CaseResult, Status};
 use crate::case::{self, Asked, Shared};
 use crate::output::layout::{LayoutError, OutDir};
+use crate::output::schema::table;
 pub use crate::output::shard::Shard;
 use crate::output::{parquet, tables};
 use crate::solve::newmark::Workspace;
@@ -92,8 +93,8 @@ fn flush(
         batch.iter().map(|r| (&study.cases[r.index], r)).collect();
     let name = part_name(shard, run, seq);
     let staging = out.staging();
-    let write = |table: &str, b: arrow_array::RecordBatch| {
-        let dir = out.table(table);
+    let write = |name_of_table: &str, b: arrow_array::RecordBatch| {
+        let dir = out.table(name_of_table);
         parquet::write_part(&b, &staging, &dir, &name).map_err(|source| RunError::Write {
             path: dir.join(&name),
             source,
@@ -101,25 +102,25 @@ fn flush(
     };
     if study.output.series {
         write(
-            "series",
-            tables::series_batch(&rows, tables::metadata("series", hash, &study.name)),
+            table::SERIES,
+            tables::series_batch(&rows, tables::metadata(table::SERIES, hash, &study.name)),
         )?;
     }
     write(
-        "limbs",
-        tables::limbs_batch(&rows, tables::metadata("limbs", hash, &study.name)),
+        table::LIMBS,
+        tables::limbs_batch(&rows, tables::metadata(table::LIMBS, hash, &study.name)),
     )?;
     write(
-        "sections",
-        tables::sections_batch(&rows, tables::metadata("sections", hash, &study.name)),
+        table::SECTIONS,
+        tables::sections_batch(&rows, tables::metadata(table::SECTIONS, hash, &study.name)),
     )?;
     write(
-        "lyapunov",
-        tables::lyapunov_batch(&rows, tables::metadata("lyapunov", hash, &study.name)),
+        table::LYAPUNOV,
+        tables::lyapunov_batch(&rows, tables::metadata(table::LYAPUNOV, hash, &study.name)),
     )?;
     write(
-        "cases",
-        tables::cases_batch(&rows, tables::metadata("cases", hash, &study.name)),
+        table::CASES,
+        tables::cases_batch(&rows, tables::metadata(table::CASES, hash, &study.name)),
     )?;
     batch.clear();
     Ok(())

@@ -10,6 +10,7 @@
 use std::fmt::Write;
 
 use super::golden::{GoldenCase, GoldenSet, SERIES, TEXTS};
+use crate::output::schema::cases;
 
 /// |now − golden| ≤ abs + rel·|golden| (NaN = NaN counts as equal: both not computed).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,7 +34,7 @@ pub const NUMBERS: [(&str, Tolerance); 24] = {
         // The finite-time tangent exponent: seeded, deterministic; 0.05 1/s is far below
         // what separates a contracting motion from a chaotic one.
         (
-            "lle_per_s",
+            cases::LLE_PER_S,
             Tolerance {
                 abs: 0.05,
                 rel: 0.05,
@@ -41,7 +42,7 @@ pub const NUMBERS: [(&str, Tolerance); 24] = {
         ),
         // Its 95 % half-width: a spread of batch rates, as stable as the rate itself.
         (
-            "lle_ci95_per_s",
+            cases::LLE_CI95_PER_S,
             Tolerance {
                 abs: 0.05,
                 rel: 0.1,
@@ -49,14 +50,14 @@ pub const NUMBERS: [(&str, Tolerance); 24] = {
         ),
         // The default transient: min(2/(ζ₁ω₁), duration/2), from the modes at t = 0.
         (
-            "lle_transient_s",
+            cases::LLE_TRANSIENT_S,
             Tolerance {
                 abs: 0.0,
                 rel: 1e-6,
             },
         ),
         // Rosenstein on a 1 s series: a slope fitted over an automatic region.
-        ("lle_series_per_s", Tolerance { abs: 0.5, rel: 0.1 }),
+        (cases::LLE_SERIES_PER_S, Tolerance { abs: 0.5, rel: 0.1 }),
         ("k01_x", K01),
         ("k01_y", K01),
         ("k01_z", K01),
@@ -72,10 +73,10 @@ pub const NUMBERS: [(&str, Tolerance); 24] = {
         ("max_abs_x_m", DEFLECTION),
         ("max_abs_y_m", DEFLECTION),
         ("max_abs_z_m", DEFLECTION),
-        ("max_rotation_rad", DEFLECTION),
-        ("max_joint_displacement_ratio", DEFLECTION),
+        (cases::MAX_ROTATION_RAD, DEFLECTION),
+        (cases::MAX_JOINT_DISPLACEMENT_RATIO, DEFLECTION),
         // σ_y / max σ_eq: a stress, as stable as the deflections it comes from.
-        ("min_yield_margin", DEFLECTION),
+        (cases::MIN_YIELD_MARGIN, DEFLECTION),
         // The modal analysis at t = 0: a linear eigenproblem, round-off only.
         (
             "f1_hz",
@@ -85,7 +86,7 @@ pub const NUMBERS: [(&str, Tolerance); 24] = {
             },
         ),
         (
-            "end_time_s",
+            cases::END_TIME_S,
             Tolerance {
                 abs: 1e-12,
                 rel: 0.0,
@@ -308,6 +309,27 @@ pub fn to_text(c: &Comparison) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_compared_quantity_is_a_column_the_writer_defines() {
+        // A misspelt name would read as NaN on both sides and never drift.
+        let fields: Vec<String> = crate::output::tables::case_fields()
+            .iter()
+            .map(|f| f.name().clone())
+            .collect();
+        for name in NUMBERS.iter().map(|(n, _)| *n).chain(TEXTS) {
+            assert!(
+                fields.iter().any(|f| f == name),
+                "{name} is not a cases column"
+            );
+        }
+        for name in SERIES {
+            assert!(
+                crate::output::schema::series::STATE.contains(&name),
+                "{name}"
+            );
+        }
+    }
 
     #[test]
     fn numbers_move_within_or_beyond_their_tolerance() {

@@ -8,16 +8,30 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::figures::run::Run;
+use crate::output::run::Run;
+use crate::output::schema::{CASE_ID, T_S, cases, series};
 
 /// At most this many series rows per case are kept.
 pub const SERIES_POINTS: usize = 100;
 
 /// The text quantities compared exactly.
-pub const TEXTS: [&str; 5] = ["status", "lle_status", "label_x", "label_y", "label_z"];
+pub const TEXTS: [&str; 5] = [
+    cases::STATUS,
+    cases::LLE_STATUS,
+    "label_x",
+    "label_y",
+    "label_z",
+];
 
 /// The series columns compared by relative RMS.
-pub const SERIES: [&str; 6] = ["x_m", "y_m", "z_m", "vx_m_s", "vy_m_s", "vz_m_s"];
+pub const SERIES: [&str; 6] = [
+    series::STATE[0],
+    series::STATE[1],
+    series::STATE[2],
+    series::STATE[6],
+    series::STATE[7],
+    series::STATE[8],
+];
 
 /// One case of a golden set.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -80,9 +94,9 @@ impl GoldenSet {
             for n in numbers {
                 case.numbers.insert((*n).into(), run.number(n, row));
             }
-            let rows = series.rows_where("case_id", &id);
+            let rows = series.rows_where(CASE_ID, &id);
             let stride = rows.len().div_ceil(SERIES_POINTS).max(1);
-            for column in std::iter::once("t_s").chain(SERIES) {
+            for column in std::iter::once(T_S).chain(SERIES) {
                 let values = series
                     .numbers(column)
                     .ok_or_else(|| format!("the series table has no column {column}"))?;
@@ -96,7 +110,7 @@ impl GoldenSet {
         // Study order (the cases table is in completion order).
         let index = run
             .cases
-            .numbers("index")
+            .numbers(cases::INDEX)
             .map(<[f64]>::to_vec)
             .unwrap_or_default();
         let mut order: Vec<usize> = (0..cases.len()).collect();

@@ -12,7 +12,7 @@ use compare::{Comparison, NUMBERS, compare, to_text};
 use golden::{GoldenError, GoldenSet};
 
 use super::ExitCode;
-use crate::figures::run::{Run, RunReadError};
+use crate::output::run::{Run, RunReadError};
 use crate::study::Study;
 use crate::sweep::{RunError, RunOptions, Shard};
 

@@ -1,31 +1,28 @@
-//! `kedsweep figures OUT`: the paper's Figs. 3–11 (fig03.png … fig11.png) from a run of
-//! `studies/paper.toml`, per-case phase-diagram sheets (`--case`) from any run, and
-//! `REPRODUCTION.md`, the paper's claims against our indicators.
+//! The reproduction of the paper (`kedsweep figures OUT` on a run of `studies/paper.toml`):
+//! its claims (`paper`), the rules that judge them from our indicators (`verdict`), its
+//! Figs. 3–11 drawn as phase-diagram sheets (fig03.png … fig11.png) and REPRODUCTION.md
+//! (`report`, `findings`), also over the quasi-static and long-window runs.
 
 mod findings;
-mod indexed_png;
 pub mod paper;
-pub mod phase;
 pub mod report;
-pub mod run;
 mod source;
 pub mod verdict;
 
 use std::path::{Path, PathBuf};
 
+use crate::output::run::{Run, RunReadError};
+use crate::output::schema::{self, cases};
+use crate::plot::phase::{COLOURS, Row, draw_sheet};
+use crate::plot::sheets::{case_text, note};
+pub use crate::plot::{FiguresError, FiguresSummary};
 use paper::FIGURES;
-use phase::{COLOURS, Row, draw_sheet};
-use run::{AXES, Run, RunReadError};
 use verdict::Pair;
 
-/// What `kedsweep figures` was asked for.
+/// What `kedsweep figures OUT` (without `--case`) was asked for.
 #[derive(Debug, Clone, Default)]
-pub struct FiguresOptions {
+pub struct ReproductionOptions {
     pub out: PathBuf,
-    /// Where the PNGs go (default OUT/figures).
-    pub figures: Option<PathBuf>,
-    /// Per-case sheets only, for these cases (index or case id).
-    pub cases: Vec<String>,
     /// A run of `studies/paper-static.toml` to compare with.
     pub static_run: Option<PathBuf>,
     /// A run of `studies/paper-long.toml` (longer windows) to compare with.
@@ -36,82 +33,10 @@ pub struct FiguresOptions {
     pub command: String,
 }
 
-/// Bad input (exit 2) or a failure to draw or write (exit 2 as well: nothing is lost).
-#[derive(Debug, thiserror::Error)]
-pub enum FiguresError {
-    #[error(transparent)]
-    Run(#[from] RunReadError),
-    #[error("{0}")]
-    Input(String),
-    #[error("{0}")]
-    Draw(String),
-}
-
-/// What was written.
-#[derive(Debug, Default)]
-pub struct FiguresSummary {
-    pub files: Vec<PathBuf>,
-    pub warnings: Vec<String>,
-}
-
-fn note(run: &Run, row: usize, axis: usize) -> String {
-    let a = AXES[axis].2;
-    let label = run.text(&format!("label_{a}"), row);
-    let label = if label.is_empty() { "no label" } else { label };
-    let k = run.number(&format!("k01_{a}"), row);
-    let f = run.number(&format!("dominant_freq_{a}_hz"), row);
-    let mut s = label.to_string();
-    if k.is_finite() {
-        s.push_str(&format!(", K = {k:.2}"));
-    }
-    if f.is_finite() {
-        s.push_str(&format!(", f = {f:.2} Hz"));
-    }
-    s
-}
-
-/// λ₁ with its interval and status, then the validity when the case left it.
-fn case_text(run: &Run, row: usize) -> String {
-    let mut text = lle_text(run, row);
-    if run.cases.bools("valid").and_then(|v| v[row]) == Some(false) {
-        let why = run.text("invalid_reason", row);
-        text.push_str(&format!(
-            "; OUTSIDE THE VALIDITY{}",
-            if why.is_empty() {
-                String::new()
-            } else {
-                format!(": {why}")
-            }
-        ));
-    }
-    text
-}
-
-fn lle_text(run: &Run, row: usize) -> String {
-    let l = run.number("lle_per_s", row);
-    if !l.is_finite() {
-        return String::new();
-    }
-    let converged = run.cases.bools("lle_converged").and_then(|v| v[row]) == Some(true);
-    let ci = run.number("lle_ci95_per_s", row);
-    let error = if ci.is_finite() {
-        format!(" ± {ci:.2}")
-    } else {
-        String::new()
-    };
-    let status = run.text("lle_status", row);
-    let why = match (converged, status.is_empty()) {
-        (true, _) => String::new(),
-        (false, true) => " (not converged)".into(),
-        (false, false) => format!(" ({status})"),
-    };
-    format!(", λ₁ = {l:.2}{error} 1/s{why}")
-}
-
 fn start_name(run: &Run) -> &'static str {
     match run
         .cases
-        .texts("initial")
+        .texts(&schema::parameter("simulation.initial"))
         .and_then(|v| v.first())
         .map(String::as_str)
     {
@@ -126,7 +51,7 @@ fn pairs(run: &Run) -> Result<Vec<Option<Pair<'_>>>, FiguresError> {
     for f in &FIGURES {
         let rows = f.variants.map(|v| {
             run.find_paper_case(f.trajectory, v.material, v.diameter_m, v.platform_mass_kg)
-                .filter(|&r| run.text("status", r) == "ok")
+                .filter(|&r| run.text(cases::STATUS, r) == "ok")
         });
         out.push(match rows {
             [Some(a), Some(b)] => Some(Pair {
@@ -188,42 +113,6 @@ fn draw_paper_figures(
     Ok(())
 }
 
-fn draw_case_sheets(
-    run: &Run,
-    keys: &[String],
-    dir: &Path,
-    summary: &mut FiguresSummary,
-) -> Result<(), FiguresError> {
-    for key in keys {
-        let row = run.find_case(key).ok_or_else(|| {
-            FiguresError::Input(format!(
-                "--case {key}: {} has no case with that index or case id (it has {} cases, indices {}…{})",
-                run.root.display(),
-                run.cases.rows,
-                run.cases.numbers("index").map_or(0.0, |v| v.iter().fold(f64::INFINITY, |a, &b| a.min(b))),
-                run.cases.numbers("index").map_or(0.0, |v| v.iter().fold(0.0f64, |a, &b| a.max(b))),
-            ))
-        })?;
-        let phases = run.phases(row)?;
-        let label = &run.labels()[row];
-        let rows = [Row {
-            title: format!("{label} ({}){}", run.case_ids()[row], case_text(run, row)),
-            colour: COLOURS[0],
-            phases: &phases,
-            notes: std::array::from_fn(|k| note(run, row, k)),
-        }];
-        let index = run.number("index", row);
-        let path = dir.join(format!("case-{index}-{label}.png"));
-        let title = format!(
-            "{} case {index}: phase diagrams; dots: velocity-zero section",
-            run.manifest.study_name
-        );
-        draw_sheet(&path, &title, &rows).map_err(FiguresError::Draw)?;
-        summary.files.push(path);
-    }
-    Ok(())
-}
-
 /// A path relative to `base` when it is below it (for links in the report).
 fn relative(path: &Path, base: &Path) -> String {
     let abs = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
@@ -245,23 +134,14 @@ fn write_atomically(path: &Path, text: &str) -> Result<(), FiguresError> {
     std::fs::rename(&staging, path).map_err(fail)
 }
 
-/// Runs `kedsweep figures`.
-pub fn figures(options: &FiguresOptions) -> Result<FiguresSummary, FiguresError> {
+/// The paper's figures from the run `options.out` into `dir`, and the report.
+pub fn reproduce(
+    options: &ReproductionOptions,
+    dir: &Path,
+) -> Result<FiguresSummary, FiguresError> {
     let run = Run::open(&options.out)?;
-    let dir = options
-        .figures
-        .clone()
-        .unwrap_or_else(|| options.out.join("figures"));
     let mut summary = FiguresSummary::default();
-    let mkdir = |d: &Path| {
-        std::fs::create_dir_all(d)
-            .map_err(|e| FiguresError::Input(format!("cannot create {}: {e}", d.display())))
-    };
-    mkdir(&dir)?;
-    if !options.cases.is_empty() {
-        draw_case_sheets(&run, &options.cases, &dir, &mut summary)?;
-        return Ok(summary);
-    }
+    let mkdir = crate::plot::create_dir;
     let main_pairs = pairs(&run)?;
     if main_pairs.iter().all(Option::is_none) {
         return Err(FiguresError::Input(format!(
@@ -270,7 +150,7 @@ pub fn figures(options: &FiguresOptions) -> Result<FiguresSummary, FiguresError>
             run.manifest.study_name
         )));
     }
-    draw_paper_figures(&run, &main_pairs, &dir, &mut summary)?;
+    draw_paper_figures(&run, &main_pairs, dir, &mut summary)?;
 
     let report_path = options
         .report
@@ -291,7 +171,7 @@ pub fn figures(options: &FiguresOptions) -> Result<FiguresSummary, FiguresError>
         name: start_name(&run),
         run: &run,
         pairs: main_pairs,
-        figures: Some(relative(&dir, &report_dir)),
+        figures: Some(relative(dir, &report_dir)),
     }];
     for (name, other) in &others {
         let p = pairs(other)?;

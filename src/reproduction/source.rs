@@ -1,8 +1,8 @@
 //! One run as the reproduction report sees it (its name, its figure case pairs, where its
 //! figures are) and the report's number format: shared by the report and its Findings.
 
-use super::run::Run;
 use super::verdict::Pair;
+use crate::output::run::Run;
 
 /// The names of the runs in the report's columns.
 pub const REST: &str = "from rest";

@@ -4,8 +4,9 @@
 
 use std::fmt::Write;
 
-use super::run::AXES;
 use super::source::{Source, number};
+use crate::output::run::AXES;
+use crate::output::schema::cases;
 
 /// The exponents of every figure case per run: the range, and how many are positive.
 pub(super) fn findings(sources: &[Source]) -> String {
@@ -17,17 +18,17 @@ pub(super) fn findings(sources: &[Source]) -> String {
         rows.dedup();
         let lle: Vec<f64> = rows
             .iter()
-            .map(|&r| s.run.number("lle_per_s", r))
+            .map(|&r| s.run.number(cases::LLE_PER_S, r))
             .filter(|l| l.is_finite())
             .collect();
         let converged = rows
             .iter()
-            .filter(|&&r| s.run.cases.bools("lle_converged").and_then(|v| v[r]) == Some(true))
+            .filter(|&&r| s.run.cases.bools(cases::LLE_CONVERGED).and_then(|v| v[r]) == Some(true))
             .count();
-        let valid = |r: usize| s.run.cases.bools("valid").and_then(|v| v[r]) != Some(false);
+        let valid = |r: usize| s.run.cases.bools(cases::VALID).and_then(|v| v[r]) != Some(false);
         let positive_invalid = rows
             .iter()
-            .filter(|&&r| s.run.number("lle_per_s", r) > 0.0 && !valid(r))
+            .filter(|&&r| s.run.number(cases::LLE_PER_S, r) > 0.0 && !valid(r))
             .count();
         let invalid = rows.iter().filter(|&&r| !valid(r)).count();
         let (lo, hi) = lle
@@ -37,7 +38,7 @@ pub(super) fn findings(sources: &[Source]) -> String {
             });
         let k_computed = rows
             .iter()
-            .flat_map(|&r| AXES.map(|(_, _, a)| s.run.number(&format!("k01_{a}"), r)))
+            .flat_map(|&r| AXES.map(|(_, _, a)| s.run.number(&cases::k01(a), r)))
             .filter(|k| k.is_finite())
             .count();
         let invalid_rows: Vec<usize> = rows.iter().copied().filter(|&r| !valid(r)).collect();
@@ -52,15 +53,15 @@ pub(super) fn findings(sources: &[Source]) -> String {
         let outside = if invalid_rows.is_empty() {
             String::new()
         } else {
-            let (r0, r1) = span("max_rotation_rad");
-            let (j0, j1) = span("max_joint_displacement_ratio");
+            let (r0, r1) = span(cases::MAX_ROTATION_RAD);
+            let (j0, j1) = span(cases::MAX_JOINT_DISPLACEMENT_RATIO);
             let labels: Vec<&str> = invalid_rows
                 .iter()
                 .map(|&r| s.run.labels()[r].as_str())
                 .collect();
             let yielded = invalid_rows
                 .iter()
-                .filter(|&&r| s.run.cases.bools("yielded").and_then(|v| v[r]) == Some(true))
+                .filter(|&&r| s.run.cases.bools(cases::YIELDED).and_then(|v| v[r]) == Some(true))
                 .count();
             format!(
                 " Outside the validity: {} (platform rotation {}–{} rad, joint displacement {}–{} % of the shortest limb; {yielded} with a yielded limb).",
@@ -73,7 +74,7 @@ pub(super) fn findings(sources: &[Source]) -> String {
         };
         let margin = rows
             .iter()
-            .map(|&r| s.run.number("min_yield_margin", r))
+            .map(|&r| s.run.number(cases::MIN_YIELD_MARGIN, r))
             .filter(|m| m.is_finite())
             .fold(f64::INFINITY, f64::min);
         let margin = if margin.is_finite() {
@@ -86,7 +87,7 @@ pub(super) fn findings(sources: &[Source]) -> String {
         };
         let rosenstein = rows
             .iter()
-            .map(|&r| s.run.number("lle_series_per_s", r))
+            .map(|&r| s.run.number(cases::LLE_SERIES_PER_S, r))
             .filter(|l| l.is_finite())
             .fold(f64::NEG_INFINITY, f64::max);
         positive += lle.iter().filter(|&&l| l > 0.0).count();
@@ -99,13 +100,18 @@ pub(super) fn findings(sources: &[Source]) -> String {
                     (a.min(x), b.max(x))
                 })
         };
-        let (f_lo, f_hi) = range(rows.iter().map(|&r| s.run.number("f1_hz", r)).collect());
+        let (f_lo, f_hi) = range(
+            rows.iter()
+                .map(|&r| s.run.number(&cases::frequency(1), r))
+                .collect(),
+        );
         // The lowest mode's decay rate under C = a_M M + a_K K_L: ζω = (a_M + a_K ω²)/2.
         let (rate_lo, rate_hi) = range(
             rows.iter()
                 .map(|&r| {
-                    let w = 2.0 * std::f64::consts::PI * s.run.number("f1_hz", r);
-                    0.5 * (s.run.number("a_m_per_s", r) + s.run.number("a_k_s", r) * w * w)
+                    let w = 2.0 * std::f64::consts::PI * s.run.number(&cases::frequency(1), r);
+                    0.5 * (s.run.number(cases::A_M_PER_S, r)
+                        + s.run.number(cases::A_K_S, r) * w * w)
                 })
                 .collect(),
         );

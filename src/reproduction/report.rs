@@ -5,17 +5,18 @@
 use std::fmt::Write;
 
 use super::paper::{FIGURES, Figure};
-use super::run::{AXES, Run};
 use super::source::number;
 pub use super::source::{LONG, REST, STATIC, Source};
 use super::verdict::{Judgement, Verdict, claim_words, judge_claim};
+use crate::output::run::{AXES, Run};
+use crate::output::schema::{self, cases};
 
 fn provenance(s: &Source) -> String {
     let m = &s.run.manifest;
     let duration = s
         .run
         .cases
-        .numbers("duration_s")
+        .numbers(&schema::parameter("simulation.duration"))
         .map(|d| {
             let (lo, hi) = d
                 .iter()
@@ -61,67 +62,70 @@ fn indicator_table(figure: &Figure, sources: &[Source], index: usize) -> String 
         let _ = writeln!(out, "| {name} | {} |", cells.join(" | "));
     };
     row(&mut out, "window [s]", &|run, r| {
-        number(run.number("duration_s", r), 2)
+        number(run.number(&schema::parameter("simulation.duration"), r), 2)
     });
     row(&mut out, "λ₁ tangent ± 95 % [1/s]", &|run, r| {
-        let converged = run.cases.bools("lle_converged").and_then(|v| v[r]);
-        let status = run.text("lle_status", r);
+        let converged = run.cases.bools(cases::LLE_CONVERGED).and_then(|v| v[r]);
+        let status = run.text(cases::LLE_STATUS, r);
         let mark = match (converged == Some(true), status.is_empty()) {
             (true, _) => String::new(),
             (false, true) => " (not converged)".into(),
             (false, false) => format!(" ({status})"),
         };
-        let ci = run.number("lle_ci95_per_s", r);
+        let ci = run.number(cases::LLE_CI95_PER_S, r);
         let error = if ci.is_finite() {
             format!(" ± {}", number(ci, 3))
         } else {
             String::new()
         };
-        format!("{}{error}{mark}", number(run.number("lle_per_s", r), 3))
+        format!(
+            "{}{error}{mark}",
+            number(run.number(cases::LLE_PER_S, r), 3)
+        )
     });
     row(&mut out, "λ₁ window after transient [s]", &|run, r| {
         format!(
             "{} after {}",
-            number(run.number("lle_window_s", r), 2),
-            number(run.number("lle_transient_s", r), 2)
+            number(run.number(cases::LLE_WINDOW_S, r), 2),
+            number(run.number(cases::LLE_TRANSIENT_S, r), 2)
         )
     });
     row(&mut out, "λ₁ Rosenstein [1/s]", &|run, r| {
-        number(run.number("lle_series_per_s", r), 3)
+        number(run.number(cases::LLE_SERIES_PER_S, r), 3)
     });
     for (_, _, a) in AXES {
         row(&mut out, &format!("label {a}"), &|run, r| {
-            let l = run.text(&format!("label_{a}"), r);
+            let l = run.text(&cases::label(a), r);
             if l.is_empty() { "–".into() } else { l.into() }
         });
     }
     for (_, _, a) in AXES {
         row(&mut out, &format!("0–1 K {a}"), &|run, r| {
-            number(run.number(&format!("k01_{a}"), r), 2)
+            number(run.number(&cases::k01(a), r), 2)
         });
     }
     for (_, _, a) in AXES {
         row(&mut out, &format!("f dominant {a} [Hz]"), &|run, r| {
-            number(run.number(&format!("dominant_freq_{a}_hz"), r), 2)
+            number(run.number(&cases::dominant_freq(a), r), 2)
         });
     }
     for (_, _, a) in AXES {
         row(&mut out, &format!("RMS {a} [µm]"), &|run, r| {
-            number(1e6 * run.number(&format!("rms_{a}_m"), r), 1)
+            number(1e6 * run.number(&cases::rms(a), r), 1)
         });
     }
     row(&mut out, "f1 at t = 0 [Hz]", &|run, r| {
-        number(run.number("f1_hz", r), 3)
+        number(run.number(&cases::frequency(1), r), 3)
     });
     row(&mut out, "max joint displacement ratio", &|run, r| {
-        number(run.number("max_joint_displacement_ratio", r), 4)
+        number(run.number(cases::MAX_JOINT_DISPLACEMENT_RATIO, r), 4)
     });
     row(&mut out, "max platform rotation [rad]", &|run, r| {
-        number(run.number("max_rotation_rad", r), 4)
+        number(run.number(cases::MAX_ROTATION_RAD, r), 4)
     });
     row(&mut out, "within the model's validity", &|run, r| match run
         .cases
-        .bools("valid")
+        .bools(cases::VALID)
         .and_then(|v| v[r])
     {
         Some(true) => "yes".into(),

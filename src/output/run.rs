@@ -3,14 +3,15 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::output::layout::{Manifest, OutDir};
-use crate::output::read::{ReadError, Table, read_table};
+use super::layout::{Manifest, OutDir};
+use super::read::{ReadError, Table, read_table};
+use super::schema::{self, CASE_ID, cases, sections, series, table};
 
-/// The coordinates a phase diagram shows: displacement and velocity columns, axis name.
+/// The platform coordinates of a run: displacement and velocity columns, axis name.
 pub const AXES: [(&str, &str, &str); 3] = [
-    ("x_m", "vx_m_s", "x"),
-    ("y_m", "vy_m_s", "y"),
-    ("z_m", "vz_m_s", "z"),
+    (series::STATE[0], series::STATE[6], schema::AXES[0]),
+    (series::STATE[1], series::STATE[7], schema::AXES[1]),
+    (series::STATE[2], series::STATE[8], schema::AXES[2]),
 ];
 
 /// Why a run cannot be read.
@@ -68,12 +69,12 @@ impl Run {
             why,
         };
         let out = OutDir::open(root).map_err(|e| not_a_run(e.to_string()))?;
-        let cases = read_table(&out.table("cases"))?;
+        let cases = read_table(&out.table(table::CASES))?;
         if cases.rows == 0 {
             return Err(not_a_run("its cases table is empty".into()));
         }
-        let series = read_table(&out.table("series"))?;
-        let sections = read_table(&out.table("sections"))?;
+        let series = read_table(&out.table(table::SERIES))?;
+        let sections = read_table(&out.table(table::SECTIONS))?;
         let run = Run {
             root: root.to_path_buf(),
             manifest: out.manifest,
@@ -81,8 +82,8 @@ impl Run {
             series,
             sections,
         };
-        for column in ["case_id", "label", "status"] {
-            need(run.cases.texts(column), root, "cases", column)?;
+        for column in [CASE_ID, cases::LABEL, cases::STATUS] {
+            need(run.cases.texts(column), root, table::CASES, column)?;
         }
         Ok(run)
     }
@@ -93,11 +94,11 @@ impl Run {
     }
 
     pub fn case_ids(&self) -> &[String] {
-        self.cases.texts("case_id").unwrap_or(&[])
+        self.cases.texts(CASE_ID).unwrap_or(&[])
     }
 
     pub fn labels(&self) -> &[String] {
-        self.cases.texts("label").unwrap_or(&[])
+        self.cases.texts(cases::LABEL).unwrap_or(&[])
     }
 
     /// A number of the cases table (NaN if missing or null).
@@ -117,7 +118,7 @@ impl Run {
         }
         let index: f64 = key.parse::<u64>().ok()? as f64;
         self.cases
-            .numbers("index")?
+            .numbers(cases::INDEX)?
             .iter()
             .position(|&i| i == index)
     }
@@ -132,10 +133,13 @@ impl Run {
     ) -> Option<usize> {
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
         (0..self.cases.rows).find(|&r| {
-            self.text("trajectory", r) == trajectory
-                && self.text("material", r) == material
-                && close(self.number("diameter_m", r), diameter_m)
-                && close(self.number("platform_mass_kg", r), platform_mass_kg)
+            self.text(&schema::parameter("trajectory"), r) == trajectory
+                && self.text(&schema::parameter("material"), r) == material
+                && close(self.number(&schema::parameter("diameter"), r), diameter_m)
+                && close(
+                    self.number(&schema::parameter("platform_mass"), r),
+                    platform_mass_kg,
+                )
         })
     }
 
@@ -143,17 +147,17 @@ impl Run {
     pub fn phases(&self, row: usize) -> Result<[Phase; 3], RunReadError> {
         let id = &self.case_ids()[row];
         let mut out: [Phase; 3] = Default::default();
-        let series_rows = self.series.rows_where("case_id", id);
-        let section_rows = self.sections.rows_where("case_id", id);
+        let series_rows = self.series.rows_where(CASE_ID, id);
+        let section_rows = self.sections.rows_where(CASE_ID, id);
         for (phase, (x, v, axis)) in out.iter_mut().zip(AXES) {
-            let xs = need(self.series.numbers(x), &self.root, "series", x)?;
-            let vs = need(self.series.numbers(v), &self.root, "series", v)?;
+            let xs = need(self.series.numbers(x), &self.root, table::SERIES, x)?;
+            let vs = need(self.series.numbers(v), &self.root, table::SERIES, v)?;
             phase.displacement = series_rows.iter().map(|&i| xs[i]).collect();
             phase.velocity = series_rows.iter().map(|&i| vs[i]).collect();
             if let (Some(names), Some(values), Some(velocities)) = (
-                self.sections.texts("section"),
-                self.sections.numbers("value"),
-                self.sections.numbers("velocity"),
+                self.sections.texts(sections::SECTION),
+                self.sections.numbers(sections::VALUE),
+                self.sections.numbers(sections::VELOCITY),
             ) {
                 let wanted = format!("velocity-zero {axis}");
                 phase.sections = section_rows

@@ -7,7 +7,7 @@ use std::sync::Once;
 
 use plotters::prelude::*;
 
-use super::run::Phase;
+use crate::output::run::Phase;
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
@@ -99,7 +99,7 @@ pub fn draw_sheet(path: &Path, title: &str, rows: &[Row]) -> Result<(), String> 
                 draw_panel(
                     &panel,
                     phase,
-                    super::run::AXES[k].2,
+                    crate::output::run::AXES[k].2,
                     &row.notes[k],
                     row.colour,
                 )

@@ -3,7 +3,8 @@
 //! `docs/REPRODUCTION.md`.
 
 use super::paper::{Claim, Figure, Motion};
-use super::run::{AXES, Run};
+use crate::output::run::{AXES, Run};
+use crate::output::schema::cases;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Verdict {
@@ -59,24 +60,26 @@ fn finite(x: f64) -> Option<f64> {
 impl Evidence {
     pub fn of(run: &Run, row: usize, axis: usize) -> Evidence {
         let a = AXES[axis].2;
-        let label = run.text(&format!("label_{a}"), row);
+        let label = run.text(&cases::label(a), row);
         Evidence {
             label: (!label.is_empty()).then(|| label.to_string()),
-            k01: finite(run.number(&format!("k01_{a}"), row)),
-            sections: finite(run.number(&format!("sections_{a}"), row)),
-            lle_per_s: finite(run.number("lle_per_s", row)),
-            lle_converged: run.cases.bools("lle_converged").and_then(|v| v[row]),
-            lle_status: Some(run.text("lle_status", row))
+            k01: finite(run.number(&cases::k01(a), row)),
+            sections: finite(run.number(&cases::sections(a), row)),
+            lle_per_s: finite(run.number(cases::LLE_PER_S, row)),
+            lle_converged: run.cases.bools(cases::LLE_CONVERGED).and_then(|v| v[row]),
+            lle_status: Some(run.text(cases::LLE_STATUS, row))
                 .filter(|s| !s.is_empty())
                 .map(str::to_string),
-            lle_ci95_per_s: finite(run.number("lle_ci95_per_s", row)),
-            lle_window_s: finite(run.number("lle_window_s", row)),
-            notes: Some(run.text("indicator_notes", row))
+            lle_ci95_per_s: finite(run.number(cases::LLE_CI95_PER_S, row)),
+            lle_window_s: finite(run.number(cases::LLE_WINDOW_S, row)),
+            notes: Some(run.text(cases::INDICATOR_NOTES, row))
                 .filter(|s| !s.is_empty())
                 .map(str::to_string),
-            valid: run.cases.bools("valid").and_then(|v| v[row]),
-            max_joint_displacement_ratio: finite(run.number("max_joint_displacement_ratio", row)),
-            invalid_reason: Some(run.text("invalid_reason", row))
+            valid: run.cases.bools(cases::VALID).and_then(|v| v[row]),
+            max_joint_displacement_ratio: finite(
+                run.number(cases::MAX_JOINT_DISPLACEMENT_RATIO, row),
+            ),
+            invalid_reason: Some(run.text(cases::INVALID_REASON, row))
                 .filter(|s| !s.is_empty())
                 .map(str::to_string),
         }
@@ -219,7 +222,7 @@ pub fn relative_distance(a: &[f64], b: &[f64]) -> Option<f64> {
 pub struct Pair<'a> {
     pub run: &'a Run,
     pub rows: [usize; 2],
-    pub phases: [[super::run::Phase; 3]; 2],
+    pub phases: [[crate::output::run::Phase; 3]; 2],
 }
 
 impl Pair<'_> {

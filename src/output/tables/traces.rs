@@ -1,0 +1,105 @@
+//! The long-format tables of a run: `series` (the platform's elastic state every
+//! `output.every` steps), `sections` (the points of the study's Poincaré sections) and
+//! `lyapunov` (the running tangent λ₁ at each counted renormalisation).
+
+use std::collections::HashMap;
+
+use arrow_array::RecordBatch;
+use arrow_schema::{DataType, Field};
+
+use super::{Table, f64_field};
+use crate::case::record::VELOCITY_OFFSET;
+use crate::case::result::CaseResult;
+use crate::output::columns::dictionary;
+use crate::output::schema::{CASE_ID, T_S, lyapunov, sections, series};
+use crate::study::ModelKind;
+use crate::study::ResolvedCase;
+use crate::study::value::Value;
+
+/// The sections table: the points of the study's Poincaré sections per case (default: the
+/// velocity-zero sections of x, y, z; the Duffing model: its stroboscopic section).
+pub fn sections_batch(
+    rows: &[(&ResolvedCase, &CaseResult)],
+    metadata: HashMap<String, String>,
+) -> RecordBatch {
+    let fields = vec![
+        Field::new(CASE_ID, DataType::Utf8, false),
+        Field::new(sections::SECTION, dictionary(), false),
+        Field::new(sections::K, DataType::Int64, false),
+        f64_field(T_S, false),
+        f64_field(sections::VALUE, false),
+        f64_field(sections::VELOCITY, false),
+    ];
+    let mut t = Table::new(fields);
+    for (case, r) in rows {
+        for section in &r.sections {
+            for (k, p) in section.points.iter().enumerate() {
+                let values = [
+                    Value::Text(case.case_id.clone()),
+                    Value::Text(section.name.clone()),
+                    Value::Integer(k as i64),
+                    Value::Real(p.t),
+                    Value::Real(p.x),
+                    Value::Real(p.v),
+                ];
+                for (column, value) in t.columns.iter_mut().zip(values) {
+                    column.push(Some(value));
+                }
+            }
+        }
+    }
+    t.finish(metadata)
+}
+
+/// The lyapunov table: the running tangent-method λ₁ at each counted renormalisation.
+pub fn lyapunov_batch(
+    rows: &[(&ResolvedCase, &CaseResult)],
+    metadata: HashMap<String, String>,
+) -> RecordBatch {
+    let fields = vec![
+        Field::new(CASE_ID, DataType::Utf8, false),
+        f64_field(T_S, false),
+        f64_field(lyapunov::LLE_PER_S, false),
+    ];
+    let mut t = Table::new(fields);
+    for (case, r) in rows {
+        for &(time, value) in r.lyapunov.iter().flat_map(|l| l.running.iter()) {
+            let values = [
+                Value::Text(case.case_id.clone()),
+                Value::Real(time),
+                Value::Real(value),
+            ];
+            for (column, value) in t.columns.iter_mut().zip(values) {
+                column.push(Some(value));
+            }
+        }
+    }
+    t.finish(metadata)
+}
+
+/// The series table: one row per case and sample.
+pub fn series_batch(
+    rows: &[(&ResolvedCase, &CaseResult)],
+    metadata: HashMap<String, String>,
+) -> RecordBatch {
+    let mut fields = vec![
+        Field::new(CASE_ID, DataType::Utf8, false),
+        f64_field(T_S, false),
+    ];
+    fields.extend(series::STATE.iter().map(|n| f64_field(n, true)));
+    let mut t = Table::new(fields);
+    for (case, r) in rows {
+        let mech = case.params.model == ModelKind::Mechanism;
+        let series = r.record.series();
+        for row in series.rows() {
+            t.columns[0].push(Some(Value::Text(case.case_id.clone())));
+            t.columns[1].push(Some(Value::Real(row[0])));
+            for k in 0..series::STATE.len() {
+                // Duffing: x and vx only.
+                let present = mech || k == 0 || k == VELOCITY_OFFSET;
+                t.columns[2 + k].push(present.then(|| Value::Real(row[1 + k])));
+            }
+        }
+    }
+    t.finish(metadata)
+}
