@@ -201,4 +201,27 @@ impl Table {
             (0..v.len()).filter(|&i| v[i] == value).collect()
         })
     }
+
+    /// The table with its rows in ascending order of the numeric `column` (ties and NaN
+    /// keep their order); unchanged when there is no such column.
+    pub fn sorted_by(self, column: &str) -> Table {
+        let Some(keys) = self.numbers(column) else {
+            return self;
+        };
+        let mut order: Vec<usize> = (0..self.rows).collect();
+        order.sort_by(|&a, &b| keys[a].total_cmp(&keys[b]));
+        let pick = |c: &Column| match c {
+            Column::Number(v) => Column::Number(order.iter().map(|&i| v[i]).collect()),
+            Column::Text(v) => Column::Text(order.iter().map(|&i| v[i].clone()).collect()),
+            Column::Bool(v) => Column::Bool(order.iter().map(|&i| v[i]).collect()),
+        };
+        Table {
+            columns: self
+                .columns
+                .iter()
+                .map(|(k, c)| (k.clone(), pick(c)))
+                .collect(),
+            rows: self.rows,
+        }
+    }
 }

@@ -69,7 +69,8 @@ impl Run {
             why,
         };
         let out = OutDir::open(root).map_err(|e| not_a_run(e.to_string()))?;
-        let cases = read_table(&out.table(table::CASES))?;
+        // In study order: the parts are written in completion order, which varies.
+        let cases = read_table(&out.table(table::CASES))?.sorted_by(cases::INDEX);
         if cases.rows == 0 {
             return Err(not_a_run("its cases table is empty".into()));
         }

@@ -144,7 +144,11 @@ pub(super) fn findings(sources: &[Source]) -> String {
             },
         );
     }
-    out.push_str(FINDINGS);
+    out.push_str(
+        "\nOur reading of such numbers (what a negative λ₁, the slow drift and the time unit's \
+         ripple mean here) is hand-written in docs/INDICATORS.md, “Reading the paper study”, \
+         with the runs it was written from.\n\n",
+    );
     let exponents = match (positive, positive - positive_outside) {
         (0, _) => "No case of these runs has a positive exponent.".to_string(),
         (_, 0) => "Cases outside the model's validity are the only ones with positive exponents."
@@ -154,21 +158,6 @@ pub(super) fn findings(sources: &[Source]) -> String {
     let _ = writeln!(out, "{exponents} {VALIDITY}");
     out
 }
-
-const FINDINGS: &str = "
-A negative λ₁ means that every small perturbation of the whole state (all limb and platform
-DOFs) shrinks over the window: the motion is a damped, trajectory-driven response, not
-chaos; compare its rate with the damping rates of the lowest modes above. The phase curves
-that look \"irregular and bounded\" are the start-up transient of the lowest modes riding
-on the slow quasi-static deflection the trajectory's inertia and gravity loads impose. This
-slow drift also keeps the 0–1 test (sampled at 1/8 of the mean period) from having enough
-samples for most coordinates, and makes Rosenstein's estimate (from the platform series,
-largest over x, y, z) meaningless here: it measures the divergence of a non-stationary
-series, and no verdict uses it. From the quasi-static start the vibration is so small that
-the time unit's frozen matrices show: the velocities carry a ripple at the time unit's
-frequency (docs/MODEL.md, time-unit convergence), visible as a fringe on the static figures.
-
-";
 
 /// What the validity flag means for the verdicts (after the computed count of positive
 /// exponents).

@@ -297,7 +297,7 @@ platform series, and per coordinate the label, the 0–1 test's K, the dominant 
 the RMS of the elastic displacement. The model is fixed by MODEL.md: nothing here was tuned
 to agree with the paper.
 
-Verdicts (`src/figures/verdict.rs`):
+Verdicts (`src/reproduction/verdict.rs`):
 - **chaotic**: agrees if the label is `chaotic`; disagrees if a converged λ₁ < 0, if the
   label is periodic, quasi-periodic, regular or decaying (each rests on positive evidence of
   regular motion: docs/INDICATORS.md's decision table), or if K < 0.5; otherwise not
@@ -321,6 +321,6 @@ The paper's text for Figs. 6 and 7 names Eq. (21), but both figures are in its n
 example 2, whose motion is Eq. (22); we read them as Eq. (22). A 1 s window (the paper's)
 holds only a few periods of the lowest modes (their frequencies: Findings), so an exponent
 of order 1 1/s is not converged in it:
-the \"longer run\" column repeats the cases as far as the limb stroke allows (eq21 10 s, eq22
-5.8 s, eq23 1.73 s: `studies/paper-long.toml`).
+the \"longer run\" column repeats the cases as far as the limb stroke allows
+(`studies/paper-long.toml`; its durations: Runs above).
 ";

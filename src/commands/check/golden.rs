@@ -107,15 +107,7 @@ impl GoldenSet {
             }
             cases.push(case);
         }
-        // Study order (the cases table is in completion order).
-        let index = run
-            .cases
-            .numbers(cases::INDEX)
-            .map(<[f64]>::to_vec)
-            .unwrap_or_default();
-        let mut order: Vec<usize> = (0..cases.len()).collect();
-        order.sort_by(|&a, &b| index[a].total_cmp(&index[b]));
-        let cases = order.into_iter().map(|i| cases[i].clone()).collect();
+        // In study order: the run reader sorts its cases by index.
         Ok(GoldenSet {
             meta: GoldenMeta {
                 study_name: run.manifest.study_name.clone(),
