@@ -11,7 +11,7 @@ use std::sync::Arc;
 use divan::Bencher;
 use kedsweep::case::integrate;
 use kedsweep::fem::system::MechanismSystem;
-use kedsweep::solve::factor::{Factorisation, MAX_RHS, SymbolicCache};
+use kedsweep::solve::factor::{Llt, LltSymbolicCache, MAX_RHS};
 use kedsweep::solve::matrix::{Pattern, SymMatrix};
 use kedsweep::solve::newmark::NoObserver;
 use kedsweep::solve::system::System;
@@ -102,11 +102,11 @@ fn effective(dense: bool) -> (Arc<Pattern>, SymMatrix) {
     (pattern, e)
 }
 
-fn slot(pattern: &Arc<Pattern>, dense: bool) -> Factorisation {
+fn slot(pattern: &Arc<Pattern>, dense: bool) -> Llt {
     if dense {
-        Factorisation::dense(pattern.n)
+        Llt::dense(pattern.n)
     } else {
-        Factorisation::sparse(SymbolicCache::default().get(pattern))
+        Llt::sparse(LltSymbolicCache::default().get(pattern))
     }
 }
 
@@ -114,14 +114,14 @@ fn slot(pattern: &Arc<Pattern>, dense: bool) -> Factorisation {
 fn factor<const DENSE: bool>(bencher: Bencher) {
     let (pattern, e) = effective(DENSE);
     let mut f = slot(&pattern, DENSE);
-    bencher.bench_local(|| f.factorize(&e).expect("SPD"));
+    bencher.bench_local(|| f.factorise(&e).expect("SPD"));
 }
 
 #[divan::bench(args = [1, 2, MAX_RHS], consts = [false, true])]
 fn solve<const DENSE: bool>(bencher: Bencher, rhs: usize) {
     let (pattern, e) = effective(DENSE);
     let mut f = slot(&pattern, DENSE);
-    f.factorize(&e).expect("SPD");
+    f.factorise(&e).expect("SPD");
     let mut b = faer::Mat::<f64>::from_fn(pattern.n, rhs, |i, j| ((i + j) as f64).sin());
     let mut columns: Vec<Vec<f64>> = (0..2)
         .map(|j| b.col(j.min(rhs - 1)).iter().copied().collect())

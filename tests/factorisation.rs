@@ -7,9 +7,9 @@ use std::sync::Arc;
 
 use kedsweep::fem::system::MechanismSystem;
 use kedsweep::rng::SplitMix64;
-use kedsweep::solve::factor::{FactorKind, Factorisation, SymbolicCache};
+use kedsweep::solve::factor::{Llt, LltKind, LltSymbolicCache};
 use kedsweep::solve::matrix::{Accumulate, Pattern, SymMatrix};
-use kedsweep::solve::row_cholesky::RowCholesky;
+use kedsweep::solve::row_llt::RowLlt;
 use kedsweep::solve::system::System;
 use kedsweep::study::{LoadOptions, Study};
 
@@ -74,7 +74,7 @@ fn fill(pattern: &Arc<Pattern>, entries: &[(usize, usize, f64)], dense: bool) ->
     m
 }
 
-fn check_residual(a: &SymMatrix, factor: &mut Factorisation, rng: &mut SplitMix64) {
+fn check_residual(a: &SymMatrix, factor: &mut Llt, rng: &mut SplitMix64) {
     let n = factor.n();
     let b: Vec<f64> = (0..n).map(|_| 2.0 * rng.next_f64() - 1.0).collect();
     let mut x = b.clone();
@@ -97,15 +97,15 @@ fn check_residual(a: &SymMatrix, factor: &mut Factorisation, rng: &mut SplitMix6
 #[test]
 fn sparse_cholesky_solves_random_spd_block_arrow_matrices_like_dense() {
     let mut rng = SplitMix64::new(3);
-    let cache = SymbolicCache::default();
+    let cache = LltSymbolicCache::default();
     for chain in [20, 35, 70] {
         let (pattern, entries) = block_arrow(&mut rng, chain);
         let sparse = fill(&pattern, &entries, false);
         let dense = fill(&pattern, &entries, true);
-        let mut fs = Factorisation::sparse(cache.get(&pattern));
-        let mut fd = Factorisation::dense(pattern.n);
-        assert_eq!(fs.factorize(&sparse), Ok(FactorKind::Llt));
-        assert_eq!(fd.factorize(&dense), Ok(FactorKind::Llt));
+        let mut fs = Llt::sparse(cache.get(&pattern));
+        let mut fd = Llt::dense(pattern.n);
+        assert_eq!(fs.factorise(&sparse), Ok(LltKind::Llt));
+        assert_eq!(fd.factorise(&dense), Ok(LltKind::Llt));
         check_residual(&sparse, &mut fs, &mut rng);
         check_residual(&dense, &mut fd, &mut rng);
         // Both solve the same system to the same answer.
@@ -143,7 +143,7 @@ fn baseline() -> MechanismSystem {
 fn sparse_cholesky_solves_the_real_effective_stiffness() {
     let mut system = baseline();
     let pattern = Arc::new(Pattern::from_entries(system.n_dof(), system.structure()));
-    let cache = SymbolicCache::default();
+    let cache = LltSymbolicCache::default();
     let mut rng = SplitMix64::new(9);
     let a0 = 1.0 / (0.25 * 1e-4 * 1e-4);
     for t in [0.0, 0.5, 1.0] {
@@ -158,11 +158,11 @@ fn sparse_cholesky_solves_the_real_effective_stiffness() {
             let mut effective = k.clone();
             effective.assign_sum(1.0, &k, a0, &m);
             let mut f = if dense {
-                Factorisation::dense(pattern.n)
+                Llt::dense(pattern.n)
             } else {
-                Factorisation::sparse(cache.get(&pattern))
+                Llt::sparse(cache.get(&pattern))
             };
-            assert_eq!(f.factorize(&effective), Ok(FactorKind::Llt));
+            assert_eq!(f.factorise(&effective), Ok(LltKind::Llt));
             check_residual(&effective, &mut f, &mut rng);
         }
     }
@@ -176,9 +176,9 @@ fn an_indefinite_matrix_falls_back_to_ldlt_and_is_counted_as_such() {
     let last = entries.len() - 1;
     entries[last].2 = -entries[last].2;
     let a = fill(&pattern, &entries, false);
-    let mut f = Factorisation::sparse(SymbolicCache::default().get(&pattern));
-    let kind = f.factorize(&a).unwrap();
-    assert_ne!(kind, FactorKind::Llt);
+    let mut f = Llt::sparse(LltSymbolicCache::default().get(&pattern));
+    let kind = f.factorise(&a).unwrap();
+    assert_ne!(kind, LltKind::Llt);
     check_residual(&a, &mut f, &mut rng);
 }
 
@@ -199,12 +199,12 @@ fn real_effective() -> (Arc<Pattern>, SymMatrix) {
 }
 
 #[test]
-fn the_row_cholesky_order_adds_no_fill_on_block_arrow_patterns() {
+fn the_row_llt_order_adds_no_fill_on_block_arrow_patterns() {
     // The chain order (each chain from its far end, the coupling DOFs last) must keep L's
     // pattern equal to A's lower triangle, no larger than faer's AMD, and each row of L in
     // about one run of consecutive columns (what makes its loops unit-stride).
     let mut rng = SplitMix64::new(5);
-    let cache = SymbolicCache::default();
+    let cache = LltSymbolicCache::default();
     let (arrow, _) = block_arrow(&mut rng, 35);
     let (real, _) = real_effective();
     for pattern in [arrow, real] {
@@ -222,7 +222,7 @@ fn the_row_cholesky_order_adds_no_fill_on_block_arrow_patterns() {
 }
 
 #[test]
-fn the_row_cholesky_solves_random_sparse_spd_matrices_like_dense() {
+fn the_row_llt_solves_random_sparse_spd_matrices_like_dense() {
     // Patterns without chains (random, 8 % dense) go through the same code in the order
     // with the least fill; one- and multi-column solves agree bit for bit.
     let mut rng = SplitMix64::new(11);
@@ -249,10 +249,10 @@ fn the_row_cholesky_solves_random_sparse_spd_matrices_like_dense() {
         ));
         let sparse = fill(&pattern, &entries, false);
         let dense = fill(&pattern, &entries, true);
-        let mut fs = Factorisation::sparse(SymbolicCache::default().get(&pattern));
-        let mut fd = Factorisation::dense(n);
-        assert_eq!(fs.factorize(&sparse), Ok(FactorKind::Llt));
-        assert_eq!(fd.factorize(&dense), Ok(FactorKind::Llt));
+        let mut fs = Llt::sparse(LltSymbolicCache::default().get(&pattern));
+        let mut fd = Llt::dense(n);
+        assert_eq!(fs.factorise(&sparse), Ok(LltKind::Llt));
+        assert_eq!(fd.factorise(&dense), Ok(LltKind::Llt));
         check_residual(&sparse, &mut fs, &mut rng);
         // Three columns: a pair solved together and the odd one alone.
         let b: Vec<f64> = (0..3 * n).map(|i| (i as f64).cos()).collect();
@@ -280,17 +280,17 @@ fn the_row_cholesky_solves_random_sparse_spd_matrices_like_dense() {
 }
 
 #[test]
-fn the_row_cholesky_refuses_an_indefinite_matrix_at_its_first_bad_pivot() {
+fn the_row_llt_refuses_an_indefinite_matrix_at_its_first_bad_pivot() {
     // Its LLᵀ must not succeed where none exists (the fallback test above relies on it).
     let (pattern, mut a) = real_effective();
-    let symbolic = SymbolicCache::default().get(&pattern);
-    let mut l = RowCholesky::new(&symbolic.rows);
+    let symbolic = LltSymbolicCache::default().get(&pattern);
+    let mut l = RowLlt::new(&symbolic.rows);
     let SymMatrix::Sparse(m) = &mut a else {
         unreachable!()
     };
-    assert!(l.factorize(&symbolic.rows, &m.values).is_ok());
+    assert!(l.factorise(&symbolic.rows, &m.values).is_ok());
     let first_diagonal = pattern.col_ptr[7];
     m.values[first_diagonal] = -m.values[first_diagonal];
-    let err = l.factorize(&symbolic.rows, &m.values).unwrap_err();
+    let err = l.factorise(&symbolic.rows, &m.values).unwrap_err();
     assert!(err.pivot <= 0.0, "{err:?}");
 }

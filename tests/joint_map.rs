@@ -317,14 +317,14 @@ fn tangent_and_twin<S: System>(
     seed: u64,
     transient: f64,
 ) -> (f64, f64) {
-    use kedsweep::solve::factor::SymbolicCache;
-    use kedsweep::solve::newmark::{self, Outcome, Riders, Workspace};
+    use kedsweep::solve::factor::LltSymbolicCache;
+    use kedsweep::solve::newmark::{self, Outcome, Workspace};
     use kedsweep::solve::settings::NewmarkSettings;
     use kedsweep::solve::tangent::{TangentSettings, Tangents};
     use kedsweep::solve::twin::{Twin, TwinSettings};
     let settings = NewmarkSettings::from_simulation(&c.params.simulation);
     let pattern = std::sync::Arc::new(newmark::pattern_of(system));
-    let mut ws = Workspace::new(pattern, settings.solver, &SymbolicCache::default());
+    let mut ws = Workspace::new(pattern, settings.solver, &LltSymbolicCache::default());
     let n = system.n_dof();
     let renorm_steps = 10;
     let mut tangents = Tangents::new(
@@ -345,17 +345,13 @@ fn tangent_and_twin<S: System>(
             seed: seed ^ 0x7457_494e,
         },
     );
-    let riders = Riders {
-        tangents: Some(&mut tangents),
-        twin: Some(&mut twin),
-    };
-    let (outcome, _) = newmark::integrate_with_indicators(
+    let (outcome, _) = newmark::integrate_with_riders(
         system,
         &settings,
         &mut ws,
         &mut newmark::NoObserver,
         None,
-        riders,
+        &mut [&mut tangents, &mut twin],
     );
     assert_eq!(outcome, Outcome::Completed);
     assert_eq!(twin.failed, None);

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use kedsweep::chaos::convergence::{LleStatus, batch_means, status};
 use kedsweep::duffing::DuffingParams;
 use kedsweep::duffing::DuffingSystem;
-use kedsweep::solve::factor::SymbolicCache;
+use kedsweep::solve::factor::LltSymbolicCache;
 use kedsweep::solve::newmark::{self, NoObserver, Outcome, Workspace};
 use kedsweep::solve::settings::NewmarkSettings;
 use kedsweep::solve::settings::{Initial, Solver};
@@ -28,7 +28,7 @@ fn one_step_units(system: &impl System, h: f64, steps: u64) -> (NewmarkSettings,
     let ws = Workspace::new(
         Arc::new(newmark::pattern_of(system)),
         Solver::Sparse,
-        &SymbolicCache::default(),
+        &LltSymbolicCache::default(),
     );
     (settings, ws)
 }
@@ -132,7 +132,7 @@ fn linear_frozen_mechanism_decays_at_the_discrete_newmark_rate_of_its_slowest_mo
     let mut ws = Workspace::new(
         Arc::new(newmark::pattern_of(&system)),
         Solver::Sparse,
-        &SymbolicCache::default(),
+        &LltSymbolicCache::default(),
     );
     let mut tangents = Tangents::new(
         system.n_dof(),
@@ -333,16 +333,13 @@ fn the_twin_trajectory_agrees_with_the_tangent_method_on_chaotic_and_periodic_du
                 seed: 7,
             },
         );
-        let (outcome, _) = newmark::integrate_with_indicators(
+        let (outcome, _) = newmark::integrate_with_riders(
             &mut system,
             &settings,
             &mut ws,
             &mut NoObserver,
             Some((&[1.0], &[0.0])),
-            newmark::Riders {
-                tangents: Some(&mut tangents),
-                twin: Some(&mut twin),
-            },
+            &mut [&mut tangents, &mut twin],
         );
         assert_eq!(outcome, Outcome::Completed);
         assert_eq!(twin.failed, None);

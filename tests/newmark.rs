@@ -5,7 +5,7 @@ use kedsweep::case::integrate;
 use kedsweep::duffing::DuffingParams;
 use kedsweep::duffing::DuffingSystem;
 use kedsweep::reference::{Oscillator, rk4_step};
-use kedsweep::solve::factor::SymbolicCache;
+use kedsweep::solve::factor::LltSymbolicCache;
 use kedsweep::solve::newmark::{self, Observer, Outcome, State, Workspace};
 use kedsweep::solve::settings::NewmarkSettings;
 use kedsweep::solve::settings::{Initial, Solver};
@@ -43,7 +43,7 @@ fn run<S: System>(system: &mut S, s: &NewmarkSettings) -> (Outcome, Trace) {
     let mut trace = Trace::default();
     let mut ws = None;
     let (outcome, _) =
-        integrate::integrate_system(system, s, &mut ws, &SymbolicCache::default(), &mut trace);
+        integrate::integrate_system(system, s, &mut ws, &LltSymbolicCache::default(), &mut trace);
     (outcome, trace)
 }
 
@@ -95,7 +95,7 @@ fn undamped_linear_free_vibration_conserves_energy_to_round_off() {
     let mut ws = Workspace::new(
         std::sync::Arc::new(newmark::pattern_of(&o)),
         Solver::Sparse,
-        &SymbolicCache::default(),
+        &LltSymbolicCache::default(),
     );
     let (outcome, _) = newmark::integrate_from(&mut o, &s, &mut ws, &mut trace, &[0.1], &[0.0]);
     assert_eq!(outcome, Outcome::Completed);
@@ -149,7 +149,7 @@ fn duffing_matches_a_fine_rk4_reference_to_the_newmark_error() {
         let mut ws = Workspace::new(
             std::sync::Arc::new(newmark::pattern_of(&system)),
             Solver::Sparse,
-            &SymbolicCache::default(),
+            &LltSymbolicCache::default(),
         );
         let (outcome, _) =
             newmark::integrate_from(&mut system, &s, &mut ws, &mut trace, &[1.0], &[0.0]);

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use kedsweep::case::integrate;
 use kedsweep::fem::modal;
 use kedsweep::fem::system::MechanismSystem;
-use kedsweep::solve::factor::SymbolicCache;
+use kedsweep::solve::factor::LltSymbolicCache;
 use kedsweep::solve::newmark::{self, NewmarkConstants, Observer, Outcome, State, Workspace};
 use kedsweep::solve::settings::NewmarkSettings;
 use kedsweep::study::{LoadOptions, ResolvedCase, Study};
@@ -70,7 +70,7 @@ fn free_vibration_at_a_frozen_pose_follows_the_discrete_newmark_recursion_of_eac
         let mut ws = Workspace::new(
             Arc::new(newmark::pattern_of(&system)),
             settings.solver,
-            &SymbolicCache::default(),
+            &LltSymbolicCache::default(),
         );
         let (outcome, _) = newmark::integrate_from(
             &mut system,
@@ -129,17 +129,17 @@ fn baseline_runs_linear_and_nonlinear_with_few_newton_solves() {
             "nonlinear {nonlinear}: {} steps, {} units, {} factorisations ({} unit, {} Newton, {} initial), solves mean {:.3} max {}, full-Newton steps {}, {:.3} s",
             s.steps,
             s.time_units,
-            s.factorizations(),
-            s.factorizations_unit,
-            s.factorizations_newton,
-            s.factorizations_initial,
+            s.factorisations(),
+            s.factorisations_unit,
+            s.factorisations_newton,
+            s.factorisations_initial,
             s.mean_solves_per_step(),
             s.max_solves_per_step,
             s.full_newton_steps,
             s.wall_time_s
         );
         assert_eq!(
-            (s.steps, s.time_units, s.factorizations_unit),
+            (s.steps, s.time_units, s.factorisations_unit),
             (2000, 200, 200)
         );
         assert_eq!(
@@ -234,7 +234,7 @@ fn shared_kinematics_tables_change_no_bit_and_are_shared_by_trajectory() {
         &mut system,
         &settings,
         &mut None,
-        &SymbolicCache::default(),
+        &LltSymbolicCache::default(),
         &mut direct,
     );
     // With one (run_case always shares them).

@@ -10,12 +10,14 @@ use crate::fem::model::MechanismModel;
 use crate::fem::system::MechanismSystem;
 use crate::fem::{damping, modal};
 use crate::mechanism::trajectory::KinematicsCache;
-use crate::solve::factor::SymbolicCache;
-pub use crate::solve::newmark::Riders;
+use crate::solve::factor::LltSymbolicCache;
 use crate::solve::newmark::{self, Observer, Outcome, Workspace};
+use crate::solve::rider::Rider;
 use crate::solve::settings::{Initial, NewmarkSettings};
 use crate::solve::stats::IntegrationStats;
 use crate::solve::system::System;
+use crate::solve::tangent::Tangents;
+use crate::solve::twin::Twin;
 use crate::study::{ModelKind, ResolvedCase};
 use std::sync::Arc;
 
@@ -37,7 +39,7 @@ fn workspace_for<'w, S: System>(
     system: &S,
     settings: &NewmarkSettings,
     workspace: &'w mut Option<Workspace>,
-    cache: &SymbolicCache,
+    cache: &LltSymbolicCache,
 ) -> &'w mut Workspace {
     let pattern = newmark::pattern_of(system);
     if !workspace
@@ -54,7 +56,7 @@ pub fn integrate_system<S: System, O: Observer<S>>(
     system: &mut S,
     settings: &NewmarkSettings,
     workspace: &mut Option<Workspace>,
-    cache: &SymbolicCache,
+    cache: &LltSymbolicCache,
     observer: &mut O,
 ) -> (Outcome, IntegrationStats) {
     let ws = workspace_for(system, settings, workspace, cache);
@@ -75,11 +77,33 @@ impl CaseRun {
     }
 }
 
+/// What rides along a case's integration for λ₁ (MODEL.md §9): its tangent vectors and
+/// its twin, each when asked for.
+#[derive(Default)]
+pub struct Riders<'a> {
+    pub tangents: Option<&'a mut Tangents>,
+    pub twin: Option<&'a mut Twin>,
+}
+
+impl<'a> Riders<'a> {
+    /// The riders of a system of type `S`, in the order they step.
+    fn of<S: System>(self) -> Vec<&'a mut dyn Rider<S>> {
+        let mut list: Vec<&'a mut dyn Rider<S>> = Vec::with_capacity(2);
+        if let Some(t) = self.tangents {
+            list.push(t);
+        }
+        if let Some(t) = self.twin {
+            list.push(t);
+        }
+        list
+    }
+}
+
 /// What the cases of a sweep share read-only: symbolic factorisations by structure and
 /// trajectory jet tables by (trajectory, dt, steps).
 #[derive(Debug, Default)]
 pub struct Shared {
-    pub symbolic: SymbolicCache,
+    pub symbolic: LltSymbolicCache,
     pub kinematics: KinematicsCache,
 }
 
@@ -120,13 +144,13 @@ pub fn integrate_with<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
             // "rest" for the Duffing model is its given state (x(0), x'(0)), default 0.
             let (x0, v0) = ([p.initial_displacement], [p.initial_velocity]);
             let given = (settings.initial == Initial::Rest).then_some((&x0[..], &v0[..]));
-            let (outcome, stats) = newmark::integrate_with_indicators(
+            let (outcome, stats) = newmark::integrate_with_riders(
                 &mut system,
                 &settings,
                 ws,
                 observer,
                 given,
-                riders,
+                &mut riders.of(),
             );
             CaseRun {
                 outcome,
@@ -151,13 +175,13 @@ pub fn integrate_with<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
                         .get(&system.model.trajectory, settings.dt, settings.steps);
                 system.model.jets = Some(table);
                 let ws = workspace_for(&system, &settings, workspace, &shared.symbolic);
-                let (outcome, stats) = newmark::integrate_with_indicators(
+                let (outcome, stats) = newmark::integrate_with_riders(
                     &mut system,
                     &settings,
                     ws,
                     observer,
                     None,
-                    riders,
+                    &mut riders.of(),
                 );
                 let buckling_mode = match &outcome {
                     Outcome::Buckled { mode, .. } => Some(ModeSplit::of(&system.model, mode)),

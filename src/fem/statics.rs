@@ -1,12 +1,18 @@
-//! The static deflection under a time's load: q solving f_int(q) = Q(q) by Newton's
-//! method on the tangent K_T (MODEL.md §8 `initial = "static"`, and the preload of modes;
-//! Q depends on q through the second-order joint map, §5).
+//! The static deflection of the mechanism under one time's load (the preload of
+//! `kedsweep modes --preloaded`): q solving f_int(q) = Q(q) by the static Newton of
+//! `solve::statics` (Q depends on q through the second-order joint map, §5: that part
+//! rides in f_int with the end-node loads), and the dense K_T there.
 
 use faer::{Mat, Side};
 
 use super::ends::JointLoads;
 use super::model::{Frozen, MechanismModel};
 use crate::mechanism::kinematics::Pose;
+use crate::solve::factor::Llt;
+use crate::solve::matrix::SymMatrix;
+use crate::solve::statics::{
+    STATIC_ITERATIONS, StaticFailure, StaticProblem, StaticScratch, static_newton,
+};
 
 /// Why no static state was found.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -19,10 +25,6 @@ pub enum StaticError {
         "the static solve did not converge in {iterations} Newton iterations (residual {residual:.3e} N)"
     )]
     NotConverged { iterations: usize, residual: f64 },
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 /// Dense K_T(q) with the end-node loads `loads` ([`MechanismModel::joint_loads`]).
@@ -46,8 +48,25 @@ pub fn lowest_eigenvalue(k: &Mat<f64>) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// Solves f_int(q) = Q(pose) with the configuration `frozen`, from q = 0: Newton until
-/// ‖Q − f_int(q)‖ ≤ 1e−10·max(‖Q‖, 1 N), at most 50 iterations.
+/// The mechanism at a frozen configuration and load, as a static problem.
+struct Preloaded<'a> {
+    model: &'a MechanismModel,
+    frozen: &'a Frozen,
+    loads: &'a JointLoads,
+}
+
+impl StaticProblem for Preloaded<'_> {
+    fn internal_force(&self, q: &[f64], out: &mut [f64]) {
+        self.model.internal_force(self.frozen, q, self.loads, out);
+    }
+
+    fn tangent(&self, q: &[f64], sink: &mut SymMatrix) {
+        self.model.tangent(self.frozen, q, self.loads, sink);
+    }
+}
+
+/// Solves f_int(q) = Q(pose) with the configuration `frozen`, from q = 0, by the static
+/// Newton of `solve::statics` on a dense K_T.
 pub fn static_deflection(
     model: &MechanismModel,
     frozen: &Frozen,
@@ -55,39 +74,30 @@ pub fn static_deflection(
 ) -> Result<Vec<f64>, StaticError> {
     let n = model.n_dof();
     let mut load = vec![0.0; n];
-    model.load(frozen, pose, &mut load);
-    let loads = model.joint_loads(frozen, pose);
-    let tolerance = 1e-10 * norm(&load).max(1.0);
+    let loads = model.load(frozen, pose, &mut load);
     let mut q = vec![0.0; n];
-    let mut f = vec![0.0; n];
-    const MAX_ITERATIONS: usize = 50;
-    for _ in 0..MAX_ITERATIONS {
-        model.internal_force(frozen, &q, &loads, &mut f);
-        let r: Vec<f64> = load.iter().zip(&f).map(|(a, b)| a - b).collect();
-        let k = dense_tangent(model, frozen, &q, &loads);
-        if norm(&r) <= tolerance {
-            return match k.llt(Side::Lower) {
-                Ok(_) => Ok(q),
-                Err(_) => Err(StaticError::NotPositiveDefinite {
-                    lowest_eigenvalue: lowest_eigenvalue(&k),
-                }),
-            };
-        }
-        let Ok(llt) = k.llt(Side::Lower) else {
-            return Err(StaticError::NotPositiveDefinite {
-                lowest_eigenvalue: lowest_eigenvalue(&k),
-            });
-        };
-        let mut dq = Mat::from_fn(n, 1, |i, _| r[i]);
-        faer::linalg::solvers::Solve::solve_in_place(&llt, dq.as_mut());
-        for i in 0..n {
-            q[i] += dq[(i, 0)];
-        }
+    let (mut force, mut residual) = (vec![0.0; n], vec![0.0; n]);
+    let mut tangent = SymMatrix::Dense(Mat::zeros(n, n));
+    let mut factor = Llt::dense(n);
+    let scratch = StaticScratch {
+        force: &mut force,
+        residual: &mut residual,
+        tangent: &mut tangent,
+        factor: &mut factor,
+    };
+    let problem = Preloaded {
+        model,
+        frozen,
+        loads: &loads,
+    };
+    match static_newton(&problem, &load, &mut q, scratch, &mut 0) {
+        Ok(()) => Ok(q),
+        Err(StaticFailure::NotConverged { residual }) => Err(StaticError::NotConverged {
+            iterations: STATIC_ITERATIONS,
+            residual,
+        }),
+        Err(_) => Err(StaticError::NotPositiveDefinite {
+            lowest_eigenvalue: lowest_eigenvalue(&tangent.to_dense()),
+        }),
     }
-    model.internal_force(frozen, &q, &loads, &mut f);
-    let residual = norm(&load.iter().zip(&f).map(|(a, b)| a - b).collect::<Vec<_>>());
-    Err(StaticError::NotConverged {
-        iterations: MAX_ITERATIONS,
-        residual,
-    })
 }

@@ -47,7 +47,8 @@ pub mod cases {
     pub const MESSAGE: &str = "message";
     pub const WALL_TIME_S: &str = "wall_time_s";
     pub const END_TIME_S: &str = "end_time_s";
-    /// The integration statistics (Int64), in `IntegrationStats` order.
+    /// The integration statistics (Int64), in `IntegrationStats` order. The columns keep
+    /// their first spelling, `factorizations` (a contract); the code spells `factorisation`.
     pub const STATISTICS: [&str; 8] = [
         "steps",
         "time_units",

@@ -2,7 +2,7 @@
 //! Cholesky on the model's fixed structure (the symbolic analysis shared by every case
 //! and thread with the same structure; the numeric factors rebuilt in place, without
 //! allocating, in a per-worker buffer) or the dense reference. The sparse LLᵀ is our
-//! row-run factorisation ([`super::row_cholesky`]); if it finds K* not positive
+//! row-run factorisation ([`super::row_llt`]); if it finds K* not positive
 //! definite, faer's sparse LLᵀ and LDLᵀ are tried, and then dense LU, each counted.
 
 use std::collections::HashMap;
@@ -17,17 +17,17 @@ use faer::sparse::linalg::cholesky::{
 use faer::{ColMut, Conj, Mat, MatMut, Par, Side};
 
 use super::matrix::{Pattern, SymMatrix};
-use super::row_cholesky::{RowCholesky, RowStructure};
+use super::row_llt::{RowLlt, RowLltStructure};
 
 /// The symbolic analyses of one structure: faer's (AMD; its LLᵀ/LDLᵀ are the fallbacks)
 /// and the row-run structure of the LLᵀ the sparse path uses.
 #[derive(Debug)]
-pub struct SparseSymbolic {
+pub struct LltSymbolic {
     pub faer: SymbolicCholesky<usize>,
-    pub rows: RowStructure,
+    pub rows: RowLltStructure,
 }
 
-impl SparseSymbolic {
+impl LltSymbolic {
     pub fn new(pattern: &Pattern) -> Self {
         let faer = factorize_symbolic_cholesky(
             pattern.symbolic(),
@@ -42,23 +42,23 @@ impl SparseSymbolic {
             .map(|p| p.arrays().0.iter().map(|&i| i as u32).collect())
             .into_iter()
             .collect();
-        let rows = RowStructure::new(pattern, &amd);
-        SparseSymbolic { faer, rows }
+        let rows = RowLltStructure::new(pattern, &amd);
+        LltSymbolic { faer, rows }
     }
 }
 
 /// Symbolic factorisations by structure, shared read-only across cases and threads.
 #[derive(Debug, Default)]
-pub struct SymbolicCache {
-    entries: Mutex<HashMap<Arc<Pattern>, Arc<SparseSymbolic>>>,
+pub struct LltSymbolicCache {
+    entries: Mutex<HashMap<Arc<Pattern>, Arc<LltSymbolic>>>,
 }
 
-impl SymbolicCache {
-    pub fn get(&self, pattern: &Arc<Pattern>) -> Arc<SparseSymbolic> {
+impl LltSymbolicCache {
+    pub fn get(&self, pattern: &Arc<Pattern>) -> Arc<LltSymbolic> {
         let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
         entries
             .entry(pattern.clone())
-            .or_insert_with(|| Arc::new(SparseSymbolic::new(pattern)))
+            .or_insert_with(|| Arc::new(LltSymbolic::new(pattern)))
             .clone()
     }
 
@@ -74,7 +74,7 @@ impl SymbolicCache {
 
 /// Which factorisation holds the current K*.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FactorKind {
+pub enum LltKind {
     Llt,
     Ldlt,
     Lu,
@@ -83,13 +83,13 @@ pub enum FactorKind {
 /// The factorisation failed in every form.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("the effective stiffness is singular (no LLᵀ, LDLᵀ or LU factorisation)")]
-pub struct SingularError;
+pub struct LltError;
 
 enum Numeric {
     Sparse {
-        symbolic: Arc<SparseSymbolic>,
+        symbolic: Arc<LltSymbolic>,
         /// Our LLᵀ, used while `rows_hold` says it holds the current K*.
-        rows: RowCholesky,
+        rows: RowLlt,
         rows_hold: bool,
         /// Two right-hand sides of a multi-column solve.
         column: Vec<f64>,
@@ -109,9 +109,9 @@ enum DenseFactor {
 }
 
 /// A factorisation slot reused for every time unit of a case (and across cases).
-pub struct Factorisation {
+pub struct Llt {
     numeric: Numeric,
-    kind: FactorKind,
+    kind: LltKind,
     /// A dense LU of the sparse K* when neither sparse factorisation worked.
     sparse_lu: Option<faer::linalg::solvers::PartialPivLu<f64>>,
     n: usize,
@@ -120,8 +120,8 @@ pub struct Factorisation {
 /// Right-hand sides solved together at most (tangent vectors, twins).
 pub const MAX_RHS: usize = 16;
 
-impl Factorisation {
-    pub fn sparse(symbolic: Arc<SparseSymbolic>) -> Self {
+impl Llt {
+    pub fn sparse(symbolic: Arc<LltSymbolic>) -> Self {
         let f = &symbolic.faer;
         let n = f.nrows();
         let req = StackReq::any_of(&[
@@ -130,8 +130,8 @@ impl Factorisation {
             f.solve_in_place_scratch::<f64>(MAX_RHS, Par::Seq),
         ]);
         let values = vec![0.0; f.len_val()];
-        let rows = RowCholesky::new(&symbolic.rows);
-        Factorisation {
+        let rows = RowLlt::new(&symbolic.rows);
+        Llt {
             numeric: Numeric::Sparse {
                 symbolic,
                 rows,
@@ -140,23 +140,23 @@ impl Factorisation {
                 values,
                 buffer: MemBuffer::new(req),
             },
-            kind: FactorKind::Llt,
+            kind: LltKind::Llt,
             sparse_lu: None,
             n,
         }
     }
 
     pub fn dense(n: usize) -> Self {
-        Factorisation {
+        Llt {
             numeric: Numeric::Dense { factor: None },
-            kind: FactorKind::Llt,
+            kind: LltKind::Llt,
             sparse_lu: None,
             n,
         }
     }
 
     /// Factorises `a` (the same kind and structure as this slot).
-    pub fn factorize(&mut self, a: &SymMatrix) -> Result<FactorKind, SingularError> {
+    pub fn factorise(&mut self, a: &SymMatrix) -> Result<LltKind, LltError> {
         self.sparse_lu = None;
         self.kind = match (&mut self.numeric, a) {
             (
@@ -170,7 +170,7 @@ impl Factorisation {
                 },
                 SymMatrix::Sparse(m),
             ) => {
-                *rows_hold = rows.factorize(&symbolic.rows, &m.values).is_ok();
+                *rows_hold = rows.factorise(&symbolic.rows, &m.values).is_ok();
                 let symbolic = &symbolic.faer;
                 // Ours; if it meets a pivot ≤ 0, faer's LLᵀ, LDLᵀ, then dense LU.
                 let llt = *rows_hold
@@ -186,7 +186,7 @@ impl Factorisation {
                         )
                         .is_ok();
                 if llt {
-                    FactorKind::Llt
+                    LltKind::Llt
                 } else {
                     let ldlt_ok = symbolic
                         .factorize_numeric_ldlt(
@@ -200,23 +200,23 @@ impl Factorisation {
                         )
                         .is_ok();
                     if ldlt_ok && values.iter().all(|v| v.is_finite()) {
-                        FactorKind::Ldlt
+                        LltKind::Ldlt
                     } else {
                         self.sparse_lu = Some(dense_lu(&a.to_dense())?);
-                        FactorKind::Lu
+                        LltKind::Lu
                     }
                 }
             }
             (Numeric::Dense { factor }, SymMatrix::Dense(m)) => {
                 if let Ok(llt) = m.llt(Side::Lower) {
                     *factor = Some(DenseFactor::Llt(llt));
-                    FactorKind::Llt
+                    LltKind::Llt
                 } else if let Ok(ldlt) = m.ldlt(Side::Lower) {
                     *factor = Some(DenseFactor::Ldlt(ldlt));
-                    FactorKind::Ldlt
+                    LltKind::Ldlt
                 } else {
                     *factor = Some(DenseFactor::Lu(dense_lu(m)?));
-                    FactorKind::Lu
+                    LltKind::Lu
                 }
             }
             _ => panic!("factorisation slot and matrix of different kinds"),
@@ -224,7 +224,7 @@ impl Factorisation {
         Ok(self.kind)
     }
 
-    pub fn kind(&self) -> FactorKind {
+    pub fn kind(&self) -> LltKind {
         self.kind
     }
 
@@ -269,7 +269,7 @@ impl Factorisation {
                 let symbolic = &symbolic.faer;
                 let stack = MemStack::new(buffer);
                 match self.kind {
-                    FactorKind::Ldlt => LdltRef::new(symbolic, values).solve_in_place_with_conj(
+                    LltKind::Ldlt => LdltRef::new(symbolic, values).solve_in_place_with_conj(
                         Conj::No,
                         rhs,
                         Par::Seq,
@@ -287,13 +287,13 @@ impl Factorisation {
                 Some(DenseFactor::Llt(f)) => f.solve_in_place(rhs),
                 Some(DenseFactor::Ldlt(f)) => f.solve_in_place(rhs),
                 Some(DenseFactor::Lu(f)) => f.solve_in_place(rhs),
-                None => panic!("solve before factorize"),
+                None => panic!("solve before factorise"),
             },
         }
     }
 
     /// Solves K* x = a and K* y = b in place, together where that is faster (our LLᵀ:
-    /// 1.3 times one solve); each result equals its own [`Self::solve`] bit for bit.
+    /// 1.2 times one solve, docs/PERFORMANCE.md); each result equals its own [`Self::solve`] bit for bit.
     pub fn solve_two(&mut self, a: &mut [f64], b: &mut [f64]) {
         if let Numeric::Sparse {
             symbolic,
@@ -328,7 +328,7 @@ impl Factorisation {
 
 /// The last fallback: dense LU with partial pivoting, refused when U has a zero or
 /// non-finite pivot.
-fn dense_lu(m: &Mat<f64>) -> Result<faer::linalg::solvers::PartialPivLu<f64>, SingularError> {
+fn dense_lu(m: &Mat<f64>) -> Result<faer::linalg::solvers::PartialPivLu<f64>, LltError> {
     let lu = m.partial_piv_lu();
     let pivots_ok = lu
         .U()
@@ -336,11 +336,7 @@ fn dense_lu(m: &Mat<f64>) -> Result<faer::linalg::solvers::PartialPivLu<f64>, Si
         .column_vector()
         .iter()
         .all(|d| d.is_finite() && *d != 0.0);
-    if pivots_ok {
-        Ok(lu)
-    } else {
-        Err(SingularError)
-    }
+    if pivots_ok { Ok(lu) } else { Err(LltError) }
 }
 
 /// `buffer = column`.

@@ -7,32 +7,15 @@
 use std::time::Instant;
 
 pub use super::constants::NewmarkConstants;
-use super::factor::FactorKind;
+use super::factor::LltKind;
 use super::matrix::{Pattern, SymMatrix};
+use super::rider::{Pending, Rider};
 use super::settings::{Initial, NewmarkSettings};
+use super::statics::{StaticFailure, StaticProblem, StaticScratch, static_newton};
 use super::stats::IntegrationStats;
 use super::system::{Dynamic, System};
-use super::tangent::Pending;
 use super::vector::norm;
-pub use super::workspace::Workspace;
-
-/// The elastic state (q, q̇, q̈) at one time.
-#[derive(Debug, Clone, PartialEq)]
-pub struct State {
-    pub q: Vec<f64>,
-    pub v: Vec<f64>,
-    pub a: Vec<f64>,
-}
-
-impl State {
-    pub fn zeros(n: usize) -> Self {
-        State {
-            q: vec![0.0; n],
-            v: vec![0.0; n],
-            a: vec![0.0; n],
-        }
-    }
-}
+pub use super::workspace::{State, Workspace};
 
 /// Sees the integration as it goes (outputs, indicators), with read access to the system
 /// (its frozen configuration, e.g. for limb forces).
@@ -85,11 +68,54 @@ pub fn pattern_of(system: &impl System) -> Pattern {
     Pattern::from_entries(system.n_dof(), system.structure())
 }
 
-fn count(stats: &mut IntegrationStats, kind: FactorKind) {
+fn count(stats: &mut IntegrationStats, kind: LltKind) {
     match kind {
-        FactorKind::Llt => {}
-        FactorKind::Ldlt => stats.ldlt_fallbacks += 1,
-        FactorKind::Lu => stats.lu_fallbacks += 1,
+        LltKind::Llt => {}
+        LltKind::Ldlt => stats.ldlt_fallbacks += 1,
+        LltKind::Lu => stats.lu_fallbacks += 1,
+    }
+}
+
+/// Why K* is factorised anew; each reason is counted in [`IntegrationStats`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Refactorisation {
+    /// The first step of a time unit: the matrices are frozen anew.
+    TimeUnit,
+    /// Modified Newton took [`MODIFIED_SOLVES`] solves: full Newton from here on.
+    FullNewton,
+}
+
+/// Where in a step the refactorise policy is asked.
+#[derive(Debug, Clone, Copy)]
+enum Moment {
+    /// Before step `step` (from 0) of units of `steps_per_unit` steps.
+    StepStart { step: u64, steps_per_unit: u64 },
+    /// Before Newton solve `solves` (from 0) of a step.
+    Solve { solves: u32 },
+}
+
+/// The refactorise policy in one place: a new factorisation at every time-unit start, and
+/// one per solve once modified Newton has taken [`MODIFIED_SOLVES`] solves.
+fn refactorisation(moment: Moment) -> Option<Refactorisation> {
+    match moment {
+        Moment::StepStart {
+            step,
+            steps_per_unit,
+        } => (step % steps_per_unit == 0).then_some(Refactorisation::TimeUnit),
+        Moment::Solve { solves } => {
+            (solves >= MODIFIED_SOLVES).then_some(Refactorisation::FullNewton)
+        }
+    }
+}
+
+/// Counts a refactorisation by its reason.
+fn count_refactorisation(stats: &mut IntegrationStats, reason: Refactorisation) {
+    match reason {
+        Refactorisation::TimeUnit => {
+            stats.factorisations_unit += 1;
+            stats.time_units += 1;
+        }
+        Refactorisation::FullNewton => stats.factorisations_newton += 1,
     }
 }
 
@@ -109,7 +135,7 @@ pub fn integrate<S: System, O: Observer<S>>(
     ws: &mut Workspace,
     observer: &mut O,
 ) -> (Outcome, IntegrationStats) {
-    integrate_with_indicators(system, settings, ws, observer, None, Riders::default())
+    integrate_with_riders(system, settings, ws, observer, None, &mut [])
 }
 
 /// Runs an integration, recording its wall time in its statistics.
@@ -130,29 +156,18 @@ pub fn integrate_with_tangents<S: System, O: Observer<S>>(
     given: Option<(&[f64], &[f64])>,
     tangents: &mut super::tangent::Tangents,
 ) -> (Outcome, IntegrationStats) {
-    let riders = Riders {
-        tangents: Some(tangents),
-        twin: None,
-    };
-    integrate_with_indicators(system, settings, ws, observer, given, riders)
+    integrate_with_riders(system, settings, ws, observer, given, &mut [tangents])
 }
 
-/// What rides along an integration besides its observer (MODEL.md §9): tangent vectors
-/// (linearised steps) and a twin (two nonlinear copies), both on the unit's factorisation.
-#[derive(Default)]
-pub struct Riders<'a> {
-    pub tangents: Option<&'a mut super::tangent::Tangents>,
-    pub twin: Option<&'a mut super::twin::Twin>,
-}
-
-/// Integrates `system` with its riders, from `given` (q, q̇) or the settings' initial state.
-pub fn integrate_with_indicators<S: System, O: Observer<S>>(
+/// Integrates `system` with what rides along it, from `given` (q, q̇) or the settings'
+/// initial state.
+pub fn integrate_with_riders<S: System, O: Observer<S>>(
     system: &mut S,
     settings: &NewmarkSettings,
     ws: &mut Workspace,
     observer: &mut O,
     given: Option<(&[f64], &[f64])>,
-    riders: Riders,
+    riders: &mut [&mut dyn Rider<S>],
 ) -> (Outcome, IntegrationStats) {
     timed(|stats| run(system, settings, ws, observer, stats, given, riders))
 }
@@ -168,7 +183,7 @@ pub fn integrate_from<S: System, O: Observer<S>>(
     v0: &[f64],
 ) -> (Outcome, IntegrationStats) {
     let given = Some((q0, v0));
-    integrate_with_indicators(system, settings, ws, observer, given, Riders::default())
+    integrate_with_riders(system, settings, ws, observer, given, &mut [])
 }
 
 /// Freezes the unit at t and builds M, K_L, C = a_M M + a_K K_L, D = a0 M + a1 C and
@@ -207,12 +222,8 @@ fn run<S: System, O: Observer<S>>(
     observer: &mut O,
     stats: &mut IntegrationStats,
     given: Option<(&[f64], &[f64])>,
-    riders: Riders,
+    riders: &mut [&mut dyn Rider<S>],
 ) -> Outcome {
-    let Riders {
-        mut tangents,
-        mut twin,
-    } = riders;
     let n = system.n_dof();
     let k = NewmarkConstants::new(settings.dt, settings.gamma, settings.beta);
     for s in [&mut ws.state, &mut ws.next] {
@@ -237,7 +248,7 @@ fn run<S: System, O: Observer<S>>(
     for i in 0..n {
         ws.state.a[i] = ws.load[i] - ws.force[i] - ws.work[i];
     }
-    match ws.factor.factorize(&ws.mass) {
+    match ws.factor.factorise(&ws.mass) {
         Ok(kind) => count(stats, kind),
         Err(e) => {
             return Outcome::Failed {
@@ -245,10 +256,10 @@ fn run<S: System, O: Observer<S>>(
             };
         }
     }
-    stats.factorizations_initial += 1;
+    stats.factorisations_initial += 1;
     ws.factor.solve(&mut ws.state.a);
-    if let Some(t) = tangents.as_deref_mut() {
-        t.start(system, ws); // while the factorisation holds M
+    for rider in riders.iter_mut() {
+        rider.start(system, ws); // while the factorisation holds M
     }
     observer.initial(&ws.state, system);
     if observer.stop() {
@@ -258,10 +269,14 @@ fn run<S: System, O: Observer<S>>(
     let nonlinear = system.nonlinear();
     for step in 0..settings.steps {
         let t_next = (step + 1) as f64 * settings.dt;
-        if step % settings.steps_per_unit == 0 {
+        let start = Moment::StepStart {
+            step,
+            steps_per_unit: settings.steps_per_unit,
+        };
+        if let Some(reason) = refactorisation(start) {
             ws.next.q.copy_from_slice(&ws.state.q);
             assemble_unit(system, ws, step as f64 * settings.dt, &k);
-            match ws.factor.factorize(&ws.effective) {
+            match ws.factor.factorise(&ws.effective) {
                 Ok(kind) => count(stats, kind),
                 Err(e) => {
                     return Outcome::Failed {
@@ -269,13 +284,12 @@ fn run<S: System, O: Observer<S>>(
                     };
                 }
             }
-            stats.factorizations_unit += 1;
-            stats.time_units += 1;
+            count_refactorisation(stats, reason);
         }
         system.load(t_next, &mut ws.load);
-        // The first tangent vector's right-hand side rides on the step's Q* product and its
-        // first solve on the step's first solve (two columns each).
-        let mut pending = tangents.as_deref_mut().map(|t| t.prepare(&k));
+        // One rider's right-hand side (the first tangent vector's) rides on the step's Q*
+        // product and its first solve on the step's first solve (two columns each).
+        let mut pending = riders.iter_mut().find_map(|r| r.prepare(&k));
         let solves = if nonlinear {
             match nonlinear_step(system, ws, &k, settings.dt, stats, t_next, pending.as_mut()) {
                 Ok(solves) => solves,
@@ -293,11 +307,8 @@ fn run<S: System, O: Observer<S>>(
             1
         };
         update_kinematics(ws, &k);
-        if let Some(t) = tangents.as_deref_mut() {
-            t.step(system, ws, &k, step + 1, t_next);
-        }
-        if let Some(t) = twin.as_deref_mut() {
-            t.step(system, ws, &k, step + 1, t_next);
+        for rider in riders.iter_mut() {
+            rider.step(system, ws, &k, step + 1, t_next);
         }
         stats.steps += 1;
         stats.newton_solves += solves as u64;
@@ -476,12 +487,12 @@ fn newton<S: System>(
                 reason: format!("Newton did not converge in {MAX_SOLVES} solves"),
             });
         }
-        if solves >= MODIFIED_SOLVES {
+        if let Some(reason) = refactorisation(Moment::Solve { solves }) {
             if solves == MODIFIED_SOLVES {
                 stats.full_newton_steps += 1;
             }
             refresh_effective(system, ws);
-            match ws.factor.factorize(&ws.effective) {
+            match ws.factor.factorise(&ws.effective) {
                 Ok(kind) => count(stats, kind),
                 Err(e) => {
                     return Err(Outcome::Failed {
@@ -489,7 +500,7 @@ fn newton<S: System>(
                     });
                 }
             }
-            stats.factorizations_newton += 1;
+            count_refactorisation(stats, reason);
         }
         match pending.take() {
             Some(tangent) => {
@@ -523,40 +534,44 @@ fn buckled(tangent: &SymMatrix) -> Outcome {
     }
 }
 
-/// q solving f_int(q) = Q(0) by Newton on K_T from q = 0 (into `ws.state.q`).
+/// q solving f_int(q) = Q(0) by the static Newton on K_T from q = 0 (into `ws.state.q`).
 fn static_start<S: System>(
     system: &S,
     ws: &mut Workspace,
     stats: &mut IntegrationStats,
 ) -> Result<(), Outcome> {
-    let n = ws.state.q.len();
-    let tolerance = 1e-10 * norm(&ws.load).max(1.0);
-    for _ in 0..50 {
-        system.internal_force(&ws.state.q, &mut ws.force);
-        for i in 0..n {
-            ws.residual[i] = ws.load[i] - ws.force[i];
-        }
-        ws.tangent.clear();
-        system.tangent(&ws.state.q, &mut ws.tangent);
-        let kind = ws
-            .factor
-            .factorize(&ws.tangent)
-            .map_err(|e| Outcome::Failed {
-                message: format!("static start: {e}"),
-            })?;
-        stats.factorizations_initial += 1;
-        if kind != FactorKind::Llt {
-            return Err(buckled(&ws.tangent));
-        }
-        if norm(&ws.residual) <= tolerance {
-            return Ok(());
-        }
-        ws.factor.solve(&mut ws.residual);
-        for i in 0..n {
-            ws.state.q[i] += ws.residual[i];
-        }
+    let scratch = StaticScratch {
+        force: &mut ws.force,
+        residual: &mut ws.residual,
+        tangent: &mut ws.tangent,
+        factor: &mut ws.factor,
+    };
+    let problem = OfSystem(system);
+    let found = static_newton(
+        &problem,
+        &ws.load,
+        &mut ws.state.q,
+        scratch,
+        &mut stats.factorisations_initial,
+    );
+    match found {
+        Ok(()) => Ok(()),
+        Err(StaticFailure::Indefinite) => Err(buckled(&ws.tangent)),
+        Err(e) => Err(Outcome::Failed {
+            message: format!("static start: {e}"),
+        }),
     }
-    Err(Outcome::Failed {
-        message: "static start: Newton did not converge in 50 iterations".into(),
-    })
+}
+
+/// A system as a static problem.
+struct OfSystem<'a, S>(&'a S);
+
+impl<S: System> StaticProblem for OfSystem<'_, S> {
+    fn internal_force(&self, q: &[f64], out: &mut [f64]) {
+        self.0.internal_force(q, out);
+    }
+
+    fn tangent(&self, q: &[f64], sink: &mut SymMatrix) {
+        self.0.tangent(q, sink);
+    }
 }

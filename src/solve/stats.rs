@@ -6,11 +6,11 @@ pub struct IntegrationStats {
     pub steps: u64,
     pub time_units: u64,
     /// Factorisations of K* at time-unit starts.
-    pub factorizations_unit: u64,
+    pub factorisations_unit: u64,
     /// Refactorisations of the full-Newton fallback.
-    pub factorizations_newton: u64,
+    pub factorisations_newton: u64,
     /// Factorisations for the initial state (M for q̈(0); K_T for the static start).
-    pub factorizations_initial: u64,
+    pub factorisations_initial: u64,
     /// Factorisations that needed LDLᵀ (K* not positive definite).
     pub ldlt_fallbacks: u64,
     /// Factorisations that needed dense LU.
@@ -32,7 +32,7 @@ impl IntegrationStats {
         }
     }
 
-    pub fn factorizations(&self) -> u64 {
-        self.factorizations_unit + self.factorizations_newton + self.factorizations_initial
+    pub fn factorisations(&self) -> u64 {
+        self.factorisations_unit + self.factorisations_newton + self.factorisations_initial
     }
 }

@@ -12,9 +12,11 @@
 //! every `renorm_steps` steps in the current unit's energy norm; the logarithms summed only
 //! after `transient`.
 
-use super::newmark::{NewmarkConstants, Workspace};
+use super::constants::NewmarkConstants;
+use super::rider::{Pending, Prepared, Rider};
 use super::system::System;
 use super::vector::norm;
+use super::workspace::Workspace;
 use crate::rng::SplitMix64;
 
 /// Tangent-method settings.
@@ -50,50 +52,6 @@ pub struct Tangents {
     pub max_refinements: u32,
     /// How far the integrator took the first vector's coming step ([`Tangents::prepare`]).
     prepared: Prepared,
-}
-
-/// The first vector's step as far as the integrator took it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Prepared {
-    Nothing,
-    /// u, w of Step 5 in `work`, `work2`.
-    Combinations,
-    /// … and rhs = M u + C w in `rhs` (and in `x`).
-    RightHandSide,
-    /// … and `x` = K*⁻¹ rhs on the unit's factorisation.
-    Solved,
-}
-
-/// The first tangent vector's coming step, handed to the integrator: it forms
-/// `rhs = M u + C w` ([`Pending::set_right_hand_side`]) and solves `x` (a copy of rhs) with
-/// its own first solve ([`Pending::solved`]).
-pub(super) struct Pending<'a> {
-    pub u: &'a [f64],
-    pub w: &'a [f64],
-    rhs: &'a mut [f64],
-    pub x: &'a mut [f64],
-    state: &'a mut Prepared,
-}
-
-impl Pending<'_> {
-    /// rhs = m_u + c_w (the lanes of M u and C w) and x = rhs, for the solve.
-    pub fn set_right_hand_side(
-        &mut self,
-        m_u: impl Iterator<Item = f64>,
-        c_w: impl Iterator<Item = f64>,
-    ) {
-        for (((b, x), m), c) in self.rhs.iter_mut().zip(self.x.iter_mut()).zip(m_u).zip(c_w) {
-            *b = m + c;
-            *x = *b;
-        }
-        *self.state = Prepared::RightHandSide;
-    }
-
-    /// Marks `x` solved.
-    pub fn solved(&mut self) {
-        debug_assert_eq!(*self.state, Prepared::RightHandSide);
-        *self.state = Prepared::Solved;
-    }
 }
 
 const REFINEMENT_TOLERANCE: f64 = 1e-12;
@@ -195,7 +153,7 @@ impl Tangents {
 
     /// At t = 0, with the factorisation holding M: vectors with δa consistent,
     /// M δa = −(C δv + K_T δq), orthonormalised.
-    pub(super) fn start<S: System>(&mut self, system: &S, ws: &mut Workspace) {
+    fn start_vectors<S: System>(&mut self, system: &S, ws: &mut Workspace) {
         for v in 0..self.dq.len() {
             system.tangent_mul(&ws.state.q, &self.dq[v], &mut self.work);
             ws.damping.mul(&self.dv[v], &mut self.work2);
@@ -211,7 +169,7 @@ impl Tangents {
     /// and the unit's M and C), for the integrator to form its right-hand side
     /// rhs = M u + C w with the step's own Q* product and to solve it with the step's
     /// first solve ([`Pending`]). What the integrator leaves undone, `step` does.
-    pub(super) fn prepare(&mut self, k: &NewmarkConstants) -> Pending<'_> {
+    fn prepare_first(&mut self, k: &NewmarkConstants) -> Pending<'_> {
         k.step5(
             &self.dq[0],
             &self.dv[0],
@@ -254,7 +212,7 @@ impl Tangents {
     }
 
     /// After step `step` converged to `ws.next` at time t.
-    pub(super) fn step<S: System>(
+    fn step_vectors<S: System>(
         &mut self,
         system: &S,
         ws: &mut Workspace,
@@ -330,5 +288,19 @@ impl Tangents {
             (dv[i], da[i]) = k.step7(dq[i], dv[i], da[i], x[i]);
             dq[i] = x[i];
         }
+    }
+}
+
+impl<S: System> Rider<S> for Tangents {
+    fn start(&mut self, system: &S, ws: &mut Workspace) {
+        self.start_vectors(system, ws);
+    }
+
+    fn prepare(&mut self, k: &NewmarkConstants) -> Option<Pending<'_>> {
+        Some(self.prepare_first(k))
+    }
+
+    fn step(&mut self, system: &S, ws: &mut Workspace, k: &NewmarkConstants, step: u64, t: f64) {
+        self.step_vectors(system, ws, k, step, t);
     }
 }

@@ -10,9 +10,11 @@
 //! below d0 (the nominal run's own tolerance, 1e−9 of the load, would be noise at
 //! d0 = 1e−8), so the separation is that of two exact trajectories of the same Newmark map.
 
-use super::newmark::{NewmarkConstants, State, Workspace};
+use super::constants::NewmarkConstants;
+use super::rider::Rider;
 use super::system::System;
 use super::vector::norm;
+use super::workspace::{State, Workspace};
 use crate::rng::SplitMix64;
 
 /// Twin settings.
@@ -151,7 +153,7 @@ impl Twin {
 
     /// After the nominal step `step` converged to `ws.next` at time t (load Q(t) in
     /// `ws.load`, the unit's factorisation in `ws.factor`).
-    pub(super) fn step<S: System>(
+    fn step_copy<S: System>(
         &mut self,
         system: &S,
         ws: &mut Workspace,
@@ -285,5 +287,11 @@ impl Twin {
         }
         std::mem::swap(&mut copy.q, next);
         Ok(())
+    }
+}
+
+impl<S: System> Rider<S> for Twin {
+    fn step(&mut self, system: &S, ws: &mut Workspace, k: &NewmarkConstants, step: u64, t: f64) {
+        self.step_copy(system, ws, k, step, t);
     }
 }

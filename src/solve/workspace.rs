@@ -4,11 +4,28 @@
 
 use std::sync::Arc;
 
-use super::factor::{Factorisation, SymbolicCache};
+use super::factor::{Llt, LltSymbolicCache};
 use super::matrix::{Pattern, SymMatrix};
-use super::newmark::State;
 use super::settings::Solver;
 use super::system::Dynamic;
+
+/// The elastic state (q, q̇, q̈) at one time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    pub q: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+}
+
+impl State {
+    pub fn zeros(n: usize) -> Self {
+        State {
+            q: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+        }
+    }
+}
 
 /// Everything an integration allocates, sized once for one structure and reused.
 pub struct Workspace {
@@ -26,7 +43,7 @@ pub struct Workspace {
     pub(super) effective: SymMatrix,
     /// The iterate K* = K_T(q) + D was last assembled (and factorised) at.
     pub(super) factored_at: Vec<f64>,
-    pub(super) factor: Factorisation,
+    pub(super) factor: Llt,
     pub(super) state: State,
     pub(super) next: State,
     pub(super) load: Vec<f64>,
@@ -49,14 +66,14 @@ pub(super) struct Pairs {
 }
 
 impl Workspace {
-    pub fn new(pattern: Arc<Pattern>, solver: Solver, cache: &SymbolicCache) -> Self {
+    pub fn new(pattern: Arc<Pattern>, solver: Solver, cache: &LltSymbolicCache) -> Self {
         let n = pattern.n;
         let dense = solver == Solver::Dense;
         let matrix = || SymMatrix::zeros_like_pattern(&pattern, dense);
         let factor = if dense {
-            Factorisation::dense(n)
+            Llt::dense(n)
         } else {
-            Factorisation::sparse(cache.get(&pattern))
+            Llt::sparse(cache.get(&pattern))
         };
         Workspace {
             mass: matrix(),
@@ -98,7 +115,7 @@ impl Workspace {
         &self.state
     }
 
-    pub fn factorisation(&mut self) -> &mut Factorisation {
+    pub fn factorisation(&mut self) -> &mut Llt {
         &mut self.factor
     }
 

@@ -143,8 +143,8 @@ pub fn cases_batch(
         for n in [
             s.steps,
             s.time_units,
-            s.factorizations(),
-            s.factorizations_newton,
+            s.factorisations(),
+            s.factorisations_newton,
             s.ldlt_fallbacks,
             s.lu_fallbacks,
             s.newton_solves,

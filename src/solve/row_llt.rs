@@ -27,7 +27,7 @@ struct Segment {
 
 /// The structure of L for one pattern and the plan that fills it.
 #[derive(Debug)]
-pub struct RowStructure {
+pub struct RowLltStructure {
     n: usize,
     /// `order[new] = old`: the elimination order.
     order: Vec<u32>,
@@ -170,7 +170,7 @@ fn candidate_orders(adj: &[Vec<u32>]) -> Vec<Vec<u32>> {
     candidates
 }
 
-impl RowStructure {
+impl RowLltStructure {
     /// The structure for `pattern`, in the candidate order with the fewest entries of L
     /// (then the fewest runs); `extra` orders (e.g. faer's AMD, `order[new] = old`) join
     /// the candidates.
@@ -241,7 +241,7 @@ impl RowStructure {
                 seg_ptr.push(segments.len() as u32);
             }
         }
-        RowStructure {
+        RowLltStructure {
             n,
             order,
             row_ptr,
@@ -365,19 +365,19 @@ pub struct NotPositiveDefinite {
     pub pivot: f64,
 }
 
-/// The numeric factor L on a shared [`RowStructure`], rebuilt in place.
+/// The numeric factor L on a shared [`RowLltStructure`], rebuilt in place.
 #[derive(Debug)]
-pub struct RowCholesky {
+pub struct RowLlt {
     l: Vec<f64>,
     inverse_diagonal: Vec<f64>,
     work: Vec<f64>,
-    /// Two right-hand sides interleaved, for [`RowCholesky::solve_two`].
+    /// Two right-hand sides interleaved, for [`RowLlt::solve_two`].
     pairs: Vec<[f64; 2]>,
 }
 
-impl RowCholesky {
-    pub fn new(s: &RowStructure) -> Self {
-        RowCholesky {
+impl RowLlt {
+    pub fn new(s: &RowLltStructure) -> Self {
+        RowLlt {
             l: vec![0.0; s.nnz()],
             inverse_diagonal: vec![0.0; s.n],
             work: vec![0.0; s.n],
@@ -387,9 +387,9 @@ impl RowCholesky {
 
     /// L Lᵀ = P A Pᵀ for `values` on the pattern `s` was built from (row by row:
     /// L_ij = (A_ij − Σ_k L_ik L_jk) / L_jj, L_ii = √(A_ii − Σ_k L_ik²)).
-    pub fn factorize(
+    pub fn factorise(
         &mut self,
-        s: &RowStructure,
+        s: &RowLltStructure,
         values: &[f64],
     ) -> Result<(), NotPositiveDefinite> {
         let l = &mut self.l;
@@ -418,7 +418,7 @@ impl RowCholesky {
     }
 
     /// Solves A x = b in place (b in the pattern's order).
-    pub fn solve(&mut self, s: &RowStructure, b: &mut [f64]) {
+    pub fn solve(&mut self, s: &RowLltStructure, b: &mut [f64]) {
         let (l, w, inv) = (&self.l, &mut self.work, &self.inverse_diagonal);
         for (wi, &old) in w.iter_mut().zip(&s.order) {
             *wi = b[old as usize];
@@ -452,8 +452,8 @@ impl RowCholesky {
     /// both columns side by side, so each entry of L and each run is loaded once and the
     /// two columns' arithmetic fills both lanes of a vector (1.2 times one solve at 180
     /// DOF). Each column's result is the same, bit for bit, as from
-    /// [`RowCholesky::solve`].
-    pub fn solve_two(&mut self, s: &RowStructure, b1: &mut [f64], b2: &mut [f64]) {
+    /// [`RowLlt::solve`].
+    pub fn solve_two(&mut self, s: &RowLltStructure, b1: &mut [f64], b2: &mut [f64]) {
         let (l, w, inv) = (&self.l, &mut self.pairs, &self.inverse_diagonal);
         for (wi, &old) in w.iter_mut().zip(&s.order) {
             *wi = [b1[old as usize], b2[old as usize]];
