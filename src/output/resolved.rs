@@ -43,12 +43,7 @@ pub fn to_toml(study: &Study) -> String {
     let base = &study.base;
     for param in applicable(base) {
         // Derived defaults stay derived: written, they would stop following their source.
-        let derived = match param.path {
-            "piston_diameter" => base.mechanism.piston_diameter.is_none(),
-            "mechanism.platform_inertia" => base.mechanism.platform_inertia.is_none(),
-            _ => false,
-        };
-        if derived {
+        if param.is_derived(base) {
             continue;
         }
         let (sec, key) = param.toml_path.split_once('.').expect("section.key");

@@ -87,34 +87,34 @@ pub fn read(
     })
 }
 
-fn read_range(
+/// The ends and scale of a range: `{ from = A, to = B [, scale = "log"] }`, for the grid's
+/// ranges (with `steps`) and the sample's (without).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Span {
+    pub from: f64,
+    pub to: f64,
+    pub log: bool,
+}
+
+/// Reads a range's `from`, `to` and `scale`, refusing keys outside `keys`; `valid` is what
+/// a valid range looks like, for the messages.
+pub fn read_span(
     source: &SourceMap,
     key: &KeyPath,
-    param: &Param,
     range: &toml::Table,
-) -> Result<Vec<(toml::Value, KeyPath)>, StudyError> {
-    const KEYS: [&str; 4] = ["from", "to", "steps", "scale"];
-    let valid =
-        "{ from = A, to = B, steps = N } or { from = A, to = B, steps = N, scale = \"log\" }";
+    keys: &[&'static str],
+    valid: &str,
+) -> Result<Span, StudyError> {
     for k in range.keys() {
-        if !KEYS.contains(&k.as_str()) {
+        if !keys.contains(&k.as_str()) {
             return Err(StudyError::at(
                 source,
                 &key.clone().key(k),
                 format!("unknown range key `{k}`"),
             )
             .valid(valid)
-            .suggest(k, KEYS));
+            .suggest(k, keys.iter().copied()));
         }
-    }
-    if matches!(
-        param.check,
-        Check::Name | Check::OneOf(_) | Check::Bool | Check::Reals(_)
-    ) {
-        return Err(
-            StudyError::at(source, key, format!("`{}` cannot be a range", param.path))
-                .valid("a list of values"),
-        );
     }
     let number = |name: &str| -> Result<f64, StudyError> {
         match range.get(name) {
@@ -129,27 +129,6 @@ fn read_range(
         }
     };
     let (from, to) = (number("from")?, number("to")?);
-    let steps = match range.get("steps") {
-        Some(toml::Value::Integer(n)) if (1..=MAX_RANGE_STEPS).contains(n) => *n as usize,
-        _ => {
-            return Err(StudyError::at(
-                source,
-                &key.clone().key("steps"),
-                "range needs `steps`, the number of values",
-            )
-            .valid(format!(
-                "an integer from 2 to {MAX_RANGE_STEPS} (both ends included)"
-            )));
-        }
-    };
-    if steps == 1 && from != to {
-        return Err(StudyError::at(
-            source,
-            &key.clone().key("steps"),
-            "steps = 1 gives only `from`",
-        )
-        .valid("steps ≥ 2 (both ends included), or a list"));
-    }
     let log = match range.get("scale") {
         None => false,
         Some(toml::Value::String(s)) if s == "linear" => false,
@@ -170,6 +149,49 @@ fn read_range(
             format!("a log range needs from, to > 0 (got {from}, {to})"),
         )
         .valid("from > 0 and to > 0, or scale = \"linear\""));
+    }
+    Ok(Span { from, to, log })
+}
+
+fn read_range(
+    source: &SourceMap,
+    key: &KeyPath,
+    param: &Param,
+    range: &toml::Table,
+) -> Result<Vec<(toml::Value, KeyPath)>, StudyError> {
+    let valid =
+        "{ from = A, to = B, steps = N } or { from = A, to = B, steps = N, scale = \"log\" }";
+    if matches!(
+        param.check,
+        Check::Name | Check::OneOf(_) | Check::Bool | Check::Reals(_)
+    ) {
+        return Err(
+            StudyError::at(source, key, format!("`{}` cannot be a range", param.path))
+                .valid("a list of values"),
+        );
+    }
+    let Span { from, to, log } =
+        read_span(source, key, range, &["from", "to", "steps", "scale"], valid)?;
+    let steps = match range.get("steps") {
+        Some(toml::Value::Integer(n)) if (1..=MAX_RANGE_STEPS).contains(n) => *n as usize,
+        _ => {
+            return Err(StudyError::at(
+                source,
+                &key.clone().key("steps"),
+                "range needs `steps`, the number of values",
+            )
+            .valid(format!(
+                "an integer from 2 to {MAX_RANGE_STEPS} (both ends included)"
+            )));
+        }
+    };
+    if steps == 1 && from != to {
+        return Err(StudyError::at(
+            source,
+            &key.clone().key("steps"),
+            "steps = 1 gives only `from`",
+        )
+        .valid("steps ≥ 2 (both ends included), or a list"));
     }
     let integer = matches!(param.check, Check::Integer { .. });
     (0..steps)

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use super::error::StudyError;
 use super::expand::Assignment;
 use super::params::{CaseParams, ModelKind};
-use super::registry::{self, PARAMS};
+use super::registry::{self, Identity, PARAMS};
 use super::source::{KeyPath, SourceMap};
 use super::value::Value;
 use crate::fem::damping::DampingMode;
@@ -74,9 +74,7 @@ impl ResolvedCase {
 
 /// The parameters that mean something for these params (model and damping mode).
 pub fn applicable(params: &CaseParams) -> impl Iterator<Item = &'static registry::Param> + '_ {
-    PARAMS.iter().filter(move |p| {
-        p.applies_to(params.model) && registry::damping_param_applies(p.path, params.damping.mode)
-    })
+    PARAMS.iter().filter(move |p| p.applies(params))
 }
 
 /// What a case is checked against while it is resolved.
@@ -107,7 +105,7 @@ fn origin(param: usize, assignments: &[Assignment]) -> KeyPath {
 }
 
 fn param_index(path: &str) -> usize {
-    registry::find(path).map(|(i, _)| i).unwrap_or(0)
+    registry::index_of(path)
 }
 
 /// Applies the assignments over the base and checks the result.
@@ -143,16 +141,7 @@ pub(super) fn resolve(
         (param.set)(&mut params, value);
     }
     for a in assignments {
-        let path = PARAMS[a.param].path;
-        if !registry::damping_param_applies(path, params.damping.mode) {
-            let mode = registry::damping_mode_name(params.damping.mode);
-            return Err(StudyError::at(
-                source,
-                &a.origin,
-                format!("`{path}` has no effect with damping.mode = \"{mode}\""),
-            )
-            .valid(damping_hint(path)));
-        }
+        means_something(source, &a.origin, &PARAMS[a.param], &params)?;
     }
     check_timing(source, &params, assignments)?;
     let (material, trajectory, motion) = match params.model {
@@ -173,14 +162,28 @@ pub(super) fn resolve(
     })
 }
 
-pub(super) fn damping_hint(path: &str) -> &'static str {
-    match path {
-        "damping.a_m" | "damping.a_k" => "set damping.mode = \"coefficients\" to give a_m and a_k",
-        "damping.f_min_hz" => "set damping.mode = \"modal\" to use f_min_hz",
-        "damping.frequency_a_hz" | "damping.frequency_b_hz" => {
-            "set damping.mode = \"rayleigh\" to damp at two fixed frequencies"
+/// A damping parameter written where the damping mode in effect ignores it is an error
+/// at the key that wrote it, with the mode to set instead.
+pub(super) fn means_something(
+    source: &SourceMap,
+    at: &KeyPath,
+    param: &registry::Param,
+    params: &CaseParams,
+) -> Result<(), StudyError> {
+    match param.damping {
+        Some(use_) if !param.applies_in(params.damping.mode) => {
+            let mode = registry::damping_mode_name(params.damping.mode);
+            Err(StudyError::at(
+                source,
+                at,
+                format!(
+                    "`{}` has no effect with damping.mode = \"{mode}\"",
+                    param.path
+                ),
+            )
+            .valid(use_.hint))
         }
-        _ => "damping.ratio applies to modes \"rayleigh\" and \"modal\"",
+        _ => Ok(()),
     }
 }
 
@@ -360,20 +363,14 @@ fn names<V>(map: &BTreeMap<String, V>) -> String {
 /// choice, validity thresholds, indicator and output settings are not part of it.
 pub fn case_id(p: &CaseParams, material: Option<&Material>, motion: Option<&str>) -> String {
     let mut text = format!("kedsweep-case-v1\nmodel={}\n", p.model.name());
-    for param in applicable(p).filter(|q| q.physics) {
-        match param.path {
-            "trajectory" | "material" => continue,
-            "damping.mode"
-            | "damping.ratio"
-            | "damping.frequency_a_hz"
-            | "damping.frequency_b_hz"
-            | "damping.a_m"
-            | "damping.a_k"
-                if p.damping.mode != DampingMode::Modal =>
-            {
-                continue;
-            }
-            _ => {}
+    for param in applicable(p) {
+        let by_value = match param.identity {
+            Identity::Value => true,
+            Identity::Rayleigh => p.damping.mode == DampingMode::Modal,
+            Identity::Resolved | Identity::Excluded => false,
+        };
+        if !by_value {
+            continue;
         }
         text.push_str(&format!("{}={}\n", param.path, (param.get)(p).canonical()));
     }

@@ -3,7 +3,7 @@
 //! parameter assignments over the study's base parameters. Counted before built, so
 //! an oversized grid is refused before it takes memory.
 
-use super::axis::{self, Axis};
+use super::axis::{self, Axis, Span, read_span};
 use super::error::StudyError;
 use super::registry::{self, Check};
 use super::source::{KeyPath, SourceMap};
@@ -231,47 +231,8 @@ pub fn read_sample(
         let table = spec.as_table().ok_or_else(|| {
             StudyError::at(source, &key, "a sample range is a table").valid(valid)
         })?;
-        let get = |k: &str| match table.get(k) {
-            Some(toml::Value::Float(x)) if x.is_finite() => Some(*x),
-            Some(toml::Value::Integer(i)) => Some(*i as f64),
-            _ => None,
-        };
-        for k in table.keys() {
-            if !["from", "to", "scale"].contains(&k.as_str()) {
-                return Err(StudyError::at(
-                    source,
-                    &key.clone().key(k),
-                    format!("unknown range key `{k}`"),
-                )
-                .valid(valid)
-                .suggest(k, ["from", "to", "scale"]));
-            }
-        }
-        let (Some(from), Some(to)) = (get("from"), get("to")) else {
-            return Err(StudyError::at(
-                source,
-                &key,
-                "a sample range needs finite `from` and `to`",
-            )
-            .valid(valid));
-        };
-        let log = match table.get("scale").and_then(|s| s.as_str()) {
-            None | Some("linear") => false,
-            Some("log") => true,
-            Some(other) => {
-                return Err(StudyError::at(
-                    source,
-                    &key.clone().key("scale"),
-                    format!("unknown scale \"{other}\""),
-                )
-                .valid("\"linear\" or \"log\""));
-            }
-        };
-        if log && (from <= 0.0 || to <= 0.0) {
-            return Err(
-                StudyError::at(source, &key, "a log range needs from, to > 0").valid(valid),
-            );
-        }
+        let Span { from, to, log } =
+            read_span(source, &key, table, &["from", "to", "scale"], valid)?;
         ranges.push((param, from, to, log, key));
     }
     if ranges.is_empty() {

@@ -315,9 +315,7 @@ fn base_params(
     }
     let mut params = CaseParams::defaults_for(model);
     for (path, value) in w {
-        let Some((_, param)) = registry::find(path) else {
-            continue;
-        };
+        let (_, param) = registry::find(path).expect("a study key is a registry parameter");
         let at = KeyPath::parse(path);
         let value = param.admits(&value).map_err(|valid| {
             let err = StudyError::at(
@@ -337,15 +335,8 @@ fn base_params(
     }
     // Damping keys written in the file must mean something in the damping mode in effect.
     for (path, _) in raw_damping_keys(raw) {
-        if !registry::damping_param_applies(path, params.damping.mode) {
-            let mode = registry::damping_mode_name(params.damping.mode);
-            return Err(StudyError::at(
-                source,
-                &KeyPath::parse(path),
-                format!("`{path}` has no effect with damping.mode = \"{mode}\""),
-            )
-            .valid(case::damping_hint(path)));
-        }
+        let (_, param) = registry::find(path).expect("a damping key is a registry parameter");
+        case::means_something(source, &KeyPath::parse(path), param, &params)?;
     }
     Ok(params)
 }

@@ -15,7 +15,7 @@ use crate::output::columns::{column_name, column_type, dictionary};
 use crate::output::schema::{AXES, CASE_ID, cases};
 use crate::study::ModelKind;
 use crate::study::ResolvedCase;
-use crate::study::registry::{self, PARAMS};
+use crate::study::registry::PARAMS;
 use crate::study::value::Value;
 
 /// The fields of the cases table, in order.
@@ -125,9 +125,7 @@ pub fn cases_batch(
             Some(Value::Text(p.model.name().into())),
         ];
         for param in PARAMS {
-            let applies = param.applies_to(p.model)
-                && registry::damping_param_applies(param.path, p.damping.mode);
-            values.push(applies.then(|| (param.get)(p)));
+            values.push(param.applies(p).then(|| (param.get)(p)));
         }
         let real = |x: f64| Some(Value::Real(x));
         let m = case.material;

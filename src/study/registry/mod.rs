@@ -40,6 +40,29 @@ pub enum Check {
     Reals(usize),
 }
 
+/// How a parameter enters the case id (`study::case::case_id`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Identity {
+    /// By its canonical value.
+    Value,
+    /// By what its name means (the material's constants, the trajectory's motion).
+    Resolved,
+    /// Folded into the Rayleigh coefficients (a_M, a_K) it gives, unless damping is modal
+    /// (then by its value): the same damping written two ways is one case.
+    Rayleigh,
+    /// Not at all: it does not change the simulated motion (solver, validity limits).
+    Excluded,
+}
+
+/// Where a damping parameter means something.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampingUse {
+    /// The damping modes it applies in.
+    pub modes: &'static [DampingMode],
+    /// What to write instead, for the error when it is given in another mode.
+    pub hint: &'static str,
+}
+
 /// One case parameter.
 pub struct Param {
     /// Canonical dotted path: `diameter`, `simulation.dt`, `damping.ratio`, …
@@ -51,9 +74,14 @@ pub struct Param {
     pub check: Check,
     pub unit: &'static str,
     pub doc: &'static str,
-    /// Whether it changes the simulated physics (and so the case id); solver choice
-    /// and validity thresholds do not.
-    pub physics: bool,
+    /// How it enters the case id.
+    pub identity: Identity,
+    /// For a damping parameter: the modes it applies in (`None`: every mode).
+    pub damping: Option<DampingUse>,
+    /// Whether the value in these params is a derived default (the piston diameter
+    /// following the limb's, the inertia following the mass): written out, it would stop
+    /// following its source.
+    pub derived: Option<fn(&CaseParams) -> bool>,
     pub get: fn(&CaseParams) -> Value,
     pub set: fn(&mut CaseParams, Value),
 }
@@ -61,6 +89,21 @@ pub struct Param {
 impl Param {
     pub fn applies_to(&self, model: ModelKind) -> bool {
         self.model.is_none_or(|m| m == model)
+    }
+
+    /// Whether it means something with damping given in `mode`.
+    pub fn applies_in(&self, mode: DampingMode) -> bool {
+        self.damping.is_none_or(|d| d.modes.contains(&mode))
+    }
+
+    /// Whether it means something for these params (model and damping mode).
+    pub fn applies(&self, params: &CaseParams) -> bool {
+        self.applies_to(params.model) && self.applies_in(params.damping.mode)
+    }
+
+    /// Whether its value in `params` is a derived default.
+    pub fn is_derived(&self, params: &CaseParams) -> bool {
+        self.derived.is_some_and(|derived| derived(params))
     }
 
     /// Checks a value against the parameter's kind and range; `Err` says what is valid.
@@ -141,23 +184,21 @@ pub fn damping_mode_name(mode: DampingMode) -> &'static str {
     }
 }
 
-/// The damping parameters that mean something in a given mode.
-pub fn damping_param_applies(path: &str, mode: DampingMode) -> bool {
-    match path {
-        "damping.ratio" => mode != DampingMode::Coefficients,
-        "damping.frequency_a_hz" | "damping.frequency_b_hz" => mode == DampingMode::Rayleigh,
-        "damping.a_m" | "damping.a_k" => mode == DampingMode::Coefficients,
-        "damping.f_min_hz" => mode == DampingMode::Modal,
-        _ => true,
-    }
-}
-
 /// Finds a parameter by canonical path or by where it is written (`mechanism.diameter`).
 pub fn find(path: &str) -> Option<(usize, &'static Param)> {
     PARAMS
         .iter()
         .enumerate()
         .find(|(_, p)| p.path == path || p.toml_path == path)
+}
+
+/// The index of a parameter the code names by path; panics on a path the registry does
+/// not have (a misspelt path in the code, never input: input goes through [`find`]).
+pub fn index_of(path: &str) -> usize {
+    match find(path) {
+        Some((i, _)) => i,
+        None => panic!("`{path}` is not a registry parameter"),
+    }
 }
 
 /// Every name a grid may use, for "did you mean".
@@ -183,6 +224,25 @@ mod tests {
                 assert_eq!((param.get)(&p), admitted, "{}", param.path);
             }
         }
+    }
+
+    #[test]
+    fn damping_parameters_apply_in_their_modes_only() {
+        let applies = |path: &str, mode| find(path).unwrap().1.applies_in(mode);
+        assert!(applies("damping.ratio", DampingMode::Modal));
+        assert!(!applies("damping.ratio", DampingMode::Coefficients));
+        assert!(applies("damping.a_m", DampingMode::Coefficients));
+        assert!(!applies("damping.a_k", DampingMode::Rayleigh));
+        assert!(!applies("damping.frequency_a_hz", DampingMode::Modal));
+        assert!(applies("damping.f_min_hz", DampingMode::Modal));
+        assert!(!applies("damping.f_min_hz", DampingMode::Rayleigh));
+        assert!(applies("diameter", DampingMode::Coefficients));
+    }
+
+    #[test]
+    #[should_panic(expected = "not a registry parameter")]
+    fn a_misspelt_path_in_the_code_is_refused_not_read_as_parameter_zero() {
+        index_of("simulation.dtt");
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! The parameter table: one entry per case parameter, in the order `plan --json` lists
 //! them. A flat table, long by nature.
 
-use super::{Check, Param, damping_mode_name};
+use super::{Check, DampingUse, Identity, Param, damping_mode_name};
 use crate::fem::damping::DampingMode;
 use crate::solve::settings::{Initial, Solver};
 use crate::study::params::ModelKind;
@@ -39,16 +39,27 @@ const MECH: Option<ModelKind> = Some(ModelKind::Mechanism);
 const DUFF: Option<ModelKind> = Some(ModelKind::Duffing);
 
 /// Declares a real-valued parameter stored at `$($field).+` of `CaseParams`.
+/// With `; $identity, $use` after the field: a damping parameter, how it enters the case
+/// id and in which damping modes it means something.
 macro_rules! real_param {
     ($path:expr, $toml:expr, $model:expr, $check:expr, $unit:expr, $doc:expr, $($field:ident).+) => {
+        real_param!($path, $toml, $model, $check, $unit, $doc, $($field).+; Identity::Value, None)
+    };
+    ($path:expr, $toml:expr, $model:expr, $check:expr, $unit:expr, $doc:expr, $($field:ident).+;
+     $identity:expr, $damping:expr) => {
         Param {
             path: $path, toml_path: $toml, model: $model, check: $check, unit: $unit,
-            doc: $doc, physics: true,
+            doc: $doc, identity: $identity, damping: $damping, derived: None,
             get: |p| Value::Real(p.$($field).+),
             set: |p, v| p.$($field).+ = real(&v),
         }
     };
 }
+
+const FIXED: &[DampingMode] = &[DampingMode::Rayleigh];
+const RATIO: &[DampingMode] = &[DampingMode::Rayleigh, DampingMode::Modal];
+const COEFFICIENTS: &[DampingMode] = &[DampingMode::Coefficients];
+const MODAL: &[DampingMode] = &[DampingMode::Modal];
 
 /// Every case parameter.
 pub static PARAMS: &[Param] = &[
@@ -59,7 +70,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::Name,
         unit: "",
         doc: "trajectory name",
-        physics: true,
+        identity: Identity::Resolved,
+        damping: None,
+        derived: None,
         get: |p| Value::Text(p.mechanism.trajectory.clone()),
         set: |p, v| p.mechanism.trajectory = text(&v),
     },
@@ -70,7 +83,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::Name,
         unit: "",
         doc: "limb material name",
-        physics: true,
+        identity: Identity::Resolved,
+        damping: None,
+        derived: None,
         get: |p| Value::Text(p.mechanism.material.clone()),
         set: |p, v| p.mechanism.material = text(&v),
     },
@@ -90,7 +105,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::Positive,
         unit: "m",
         doc: "piston section diameter (default: diameter)",
-        physics: true,
+        identity: Identity::Value,
+        damping: None,
+        derived: Some(|p| p.mechanism.piston_diameter.is_none()),
         get: |p| Value::Real(p.mechanism.effective_piston_diameter()),
         set: |p, v| p.mechanism.piston_diameter = Some(real(&v)),
     },
@@ -110,7 +127,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::Reals(9),
         unit: "kg·m²",
         doc: "platform inertia I_B, row-major (default: the paper's, scaled by mass)",
-        physics: true,
+        identity: Identity::Value,
+        damping: None,
+        derived: Some(|p| p.mechanism.platform_inertia.is_none()),
         get: |p| Value::Reals(p.mechanism.effective_platform_inertia().to_vec()),
         set: |p, v| p.mechanism.platform_inertia = reals(&v).try_into().ok(),
     },
@@ -148,7 +167,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::Reals(5),
         unit: "degrees",
         doc: "base joint angles φ_1..φ_5",
-        physics: true,
+        identity: Identity::Value,
+        damping: None,
+        derived: None,
         get: |p| Value::Reals(p.mechanism.base_angles_deg.clone()),
         set: |p, v| p.mechanism.base_angles_deg = reals(&v),
     },
@@ -159,7 +180,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::Reals(5),
         unit: "degrees",
         doc: "platform joint angles ψ_1..ψ_5",
-        physics: true,
+        identity: Identity::Value,
+        damping: None,
+        derived: None,
         get: |p| Value::Reals(p.mechanism.platform_angles_deg.clone()),
         set: |p, v| p.mechanism.platform_angles_deg = reals(&v),
     },
@@ -188,7 +211,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::Integer { lo: 1, hi: 200 },
         unit: "",
         doc: "beam elements on the cylinder n_c",
-        physics: true,
+        identity: Identity::Value,
+        damping: None,
+        derived: None,
         get: |p| Value::Integer(p.mechanism.cylinder_elements),
         set: |p, v| p.mechanism.cylinder_elements = integer(&v),
     },
@@ -199,12 +224,16 @@ pub static PARAMS: &[Param] = &[
         check: Check::Integer { lo: 1, hi: 200 },
         unit: "",
         doc: "beam elements on the exposed piston n_p",
-        physics: true,
+        identity: Identity::Value,
+        damping: None,
+        derived: None,
         get: |p| Value::Integer(p.mechanism.piston_elements),
         set: |p, v| p.mechanism.piston_elements = integer(&v),
     },
     Param {
-        physics: false,
+        identity: Identity::Excluded,
+        damping: None,
+        derived: None,
         ..real_param!(
             "mechanism.validity_limit",
             "mechanism.validity_limit",
@@ -220,7 +249,9 @@ pub static PARAMS: &[Param] = &[
         )
     },
     Param {
-        physics: false,
+        identity: Identity::Excluded,
+        damping: None,
+        derived: None,
         ..real_param!(
             "mechanism.rotation_limit",
             "mechanism.rotation_limit",
@@ -363,7 +394,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::OneOf(&["static", "rest"]),
         unit: "",
         doc: "initial state",
-        physics: true,
+        identity: Identity::Value,
+        damping: None,
+        derived: None,
         get: |p| {
             Value::Text(match p.simulation.initial {
                 Initial::Static => "static".into(),
@@ -385,7 +418,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::Bool,
         unit: "",
         doc: "geometric nonlinearity of the limbs",
-        physics: true,
+        identity: Identity::Value,
+        damping: None,
+        derived: None,
         get: |p| Value::Bool(p.simulation.nonlinear),
         set: |p, v| p.simulation.nonlinear = v == Value::Bool(true),
     },
@@ -396,7 +431,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::Bool,
         unit: "",
         doc: "end a case at its first limb yield (docs/MODEL.md §4, Stresses)",
-        physics: true,
+        identity: Identity::Value,
+        damping: None,
+        derived: None,
         get: |p| Value::Bool(p.simulation.stop_on_yield),
         set: |p, v| p.simulation.stop_on_yield = v == Value::Bool(true),
     },
@@ -407,7 +444,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::Reals(3),
         unit: "m/s²",
         doc: "gravity in {A}, x along the base normal",
-        physics: true,
+        identity: Identity::Value,
+        damping: None,
+        derived: None,
         get: |p| Value::Reals(p.simulation.gravity.clone()),
         set: |p, v| p.simulation.gravity = reals(&v),
     },
@@ -418,7 +457,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::OneOf(&["sparse", "dense"]),
         unit: "",
         doc: "linear solver",
-        physics: false,
+        identity: Identity::Excluded,
+        damping: None,
+        derived: None,
         get: |p| {
             Value::Text(match p.simulation.solver {
                 Solver::Sparse => "sparse".into(),
@@ -440,7 +481,9 @@ pub static PARAMS: &[Param] = &[
         check: Check::OneOf(&["rayleigh", "coefficients", "modal"]),
         unit: "",
         doc: "how Rayleigh damping is given",
-        physics: true,
+        identity: Identity::Rayleigh,
+        damping: None,
+        derived: None,
         get: |p| Value::Text(damping_mode_name(p.damping.mode).into()),
         set: |p, v| {
             p.damping.mode = match text(&v).as_str() {
@@ -461,7 +504,12 @@ pub static PARAMS: &[Param] = &[
         },
         "",
         "damping ratio ζ",
-        damping.ratio
+        damping.ratio;
+        Identity::Rayleigh,
+        Some(DampingUse {
+            modes: RATIO,
+            hint: "damping.ratio applies to modes \"rayleigh\" and \"modal\"",
+        })
     ),
     real_param!(
         "damping.frequency_a_hz",
@@ -470,7 +518,12 @@ pub static PARAMS: &[Param] = &[
         Check::Positive,
         "Hz",
         "first fixed Rayleigh frequency",
-        damping.frequency_a_hz
+        damping.frequency_a_hz;
+        Identity::Rayleigh,
+        Some(DampingUse {
+            modes: FIXED,
+            hint: "set damping.mode = \"rayleigh\" to damp at two fixed frequencies",
+        })
     ),
     real_param!(
         "damping.frequency_b_hz",
@@ -479,7 +532,12 @@ pub static PARAMS: &[Param] = &[
         Check::Positive,
         "Hz",
         "second fixed Rayleigh frequency",
-        damping.frequency_b_hz
+        damping.frequency_b_hz;
+        Identity::Rayleigh,
+        Some(DampingUse {
+            modes: FIXED,
+            hint: "set damping.mode = \"rayleigh\" to damp at two fixed frequencies",
+        })
     ),
     real_param!(
         "damping.a_m",
@@ -488,7 +546,12 @@ pub static PARAMS: &[Param] = &[
         Check::NonNegative,
         "1/s",
         "mass-proportional coefficient a_M",
-        damping.a_m
+        damping.a_m;
+        Identity::Rayleigh,
+        Some(DampingUse {
+            modes: COEFFICIENTS,
+            hint: "set damping.mode = \"coefficients\" to give a_m and a_k",
+        })
     ),
     real_param!(
         "damping.a_k",
@@ -497,7 +560,12 @@ pub static PARAMS: &[Param] = &[
         Check::NonNegative,
         "s",
         "stiffness-proportional coefficient a_K",
-        damping.a_k
+        damping.a_k;
+        Identity::Rayleigh,
+        Some(DampingUse {
+            modes: COEFFICIENTS,
+            hint: "set damping.mode = \"coefficients\" to give a_m and a_k",
+        })
     ),
     real_param!(
         "damping.f_min_hz",
@@ -506,6 +574,11 @@ pub static PARAMS: &[Param] = &[
         Check::NonNegative,
         "Hz",
         "lowest natural frequency counted by modal damping",
-        damping.f_min_hz
+        damping.f_min_hz;
+        Identity::Value,
+        Some(DampingUse {
+            modes: MODAL,
+            hint: "set damping.mode = \"modal\" to use f_min_hz",
+        })
     ),
 ];
