@@ -55,6 +55,17 @@ pub struct SeriesOptions {
     pub exponent: LabelExponent,
 }
 
+/// Why a series has no indicators at all.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SeriesError {
+    #[error("{0} samples: at least 16 are needed")]
+    TooShort(usize),
+    #[error("the series has non-finite values")]
+    NonFinite,
+    #[error("the time column is not uniformly increasing (resample it first)")]
+    NotUniform,
+}
+
 /// Indicators of `x(t)`; `v` its velocity if known (else central differences), with the
 /// defaults of `analyze` (100 c values, Rosenstein's exponent in the label).
 /// Errors name what is wrong with the series.
@@ -63,7 +74,7 @@ pub fn analyze_series(
     x: ArrayView1<f64>,
     v: Option<ArrayView1<f64>>,
     seed: u64,
-) -> Result<SeriesIndicators, String> {
+) -> Result<SeriesIndicators, SeriesError> {
     let options = SeriesOptions {
         seed,
         c_count: 100,
@@ -78,13 +89,13 @@ pub fn analyze_series_with(
     x: ArrayView1<f64>,
     v: Option<ArrayView1<f64>>,
     options: &SeriesOptions,
-) -> Result<SeriesIndicators, String> {
+) -> Result<SeriesIndicators, SeriesError> {
     let n = t.len();
     if n < 16 || x.len() != n {
-        return Err(format!("{n} samples: at least 16 are needed"));
+        return Err(SeriesError::TooShort(n));
     }
     if x.iter().chain(t.iter()).any(|a| !a.is_finite()) {
-        return Err("the series has non-finite values".into());
+        return Err(SeriesError::NonFinite);
     }
     let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
     if dt.is_nan()
@@ -92,7 +103,7 @@ pub fn analyze_series_with(
         || (1..n)
             .any(|i| ((t[i] - t[i - 1]) - dt).abs() > 1e-6 * dt.max(1e-300) + 1e-9 * t[i].abs())
     {
-        return Err("the time column is not uniformly increasing (resample it first)".into());
+        return Err(SeriesError::NotUniform);
     }
     let start = n / 10;
     let (t, x) = (t.slice(ndarray::s![start..]), x.slice(ndarray::s![start..]));
@@ -237,16 +248,13 @@ mod tests {
     #[test]
     fn refuses_unevenly_sampled_or_short_series() {
         let t = Array1::from_iter((0..100).map(|i| (i as f64).powf(1.1)));
-        assert!(
-            analyze_series(t.view(), t.view(), None, 1)
-                .unwrap_err()
-                .contains("not uniformly")
+        assert_eq!(
+            analyze_series(t.view(), t.view(), None, 1).unwrap_err(),
+            SeriesError::NotUniform
         );
         let t = Array1::from_iter((0..5).map(|i| i as f64));
-        assert!(
-            analyze_series(t.view(), t.view(), None, 1)
-                .unwrap_err()
-                .contains("at least 16")
-        );
+        let short = analyze_series(t.view(), t.view(), None, 1).unwrap_err();
+        assert_eq!(short, SeriesError::TooShort(5));
+        assert!(short.to_string().contains("at least 16"), "{short}");
     }
 }

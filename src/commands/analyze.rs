@@ -24,18 +24,19 @@ struct Columns {
     case_ids: Option<Vec<String>>,
 }
 
-fn read_parquet(path: &Path) -> Result<Columns, String> {
-    let file = File::open(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+fn read_parquet(path: &Path) -> anyhow::Result<Columns> {
+    let file =
+        File::open(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
     let reader = ParquetRecordBatchReaderBuilder::try_new(file)
         .and_then(|b| b.build())
-        .map_err(|e| format!("{}: not a readable Parquet file: {e}", path.display()))?;
+        .map_err(|e| anyhow::anyhow!("{}: not a readable Parquet file: {e}", path.display()))?;
     let mut out = Columns {
         names: Vec::new(),
         values: Vec::new(),
         case_ids: None,
     };
     for batch in reader {
-        let batch = batch.map_err(|e| format!("{}: {e}", path.display()))?;
+        let batch = batch.map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         let schema = batch.schema();
         for (field, column) in schema.fields().iter().zip(batch.columns()) {
             let any = column.as_any();
@@ -60,18 +61,19 @@ fn read_parquet(path: &Path) -> Result<Columns, String> {
     Ok(out)
 }
 
-fn read_csv(path: &Path) -> Result<Columns, String> {
-    let mut reader =
-        csv::Reader::from_path(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+fn read_csv(path: &Path) -> anyhow::Result<Columns> {
+    let mut reader = csv::Reader::from_path(path)
+        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
     let headers: Vec<String> = reader
         .headers()
-        .map_err(|e| format!("{}: {e}", path.display()))?
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?
         .iter()
         .map(str::to_string)
         .collect();
     let mut cells: Vec<Vec<String>> = vec![Vec::new(); headers.len()];
     for (row, record) in reader.records().enumerate() {
-        let record = record.map_err(|e| format!("{}: row {}: {e}", path.display(), row + 2))?;
+        let record =
+            record.map_err(|e| anyhow::anyhow!("{}: row {}: {e}", path.display(), row + 2))?;
         for (k, cell) in record.iter().enumerate().take(headers.len()) {
             cells[k].push(cell.trim().to_string());
         }
@@ -123,7 +125,7 @@ pub fn analyze(
     columns: &[String],
     time_column: Option<&str>,
     case: Option<&str>,
-) -> Result<Analysis, String> {
+) -> anyhow::Result<Analysis> {
     let ext = file
         .extension()
         .and_then(|e| e.to_str())
@@ -133,7 +135,7 @@ pub fn analyze(
         "parquet" | "pq" => read_parquet(file)?,
         "csv" => read_csv(file)?,
         _ => {
-            return Err(format!(
+            return Err(anyhow::anyhow!(
                 "{}: unknown format; valid: a .parquet or .csv file",
                 file.display()
             ));
@@ -146,7 +148,7 @@ pub fn analyze(
         let keep = match (case, distinct.len()) {
             (Some(c), _) if distinct.contains(&c.to_string()) => c.to_string(),
             (Some(c), _) => {
-                return Err(format!(
+                return Err(anyhow::anyhow!(
                     "--case {c}: not in {}; it holds {}",
                     file.display(),
                     distinct
@@ -159,7 +161,7 @@ pub fn analyze(
             }
             (None, 1) => ids[0].clone(),
             (None, n) => {
-                return Err(format!(
+                return Err(anyhow::anyhow!(
                     "{} holds {n} cases; choose one with --case, e.g. --case {}",
                     file.display(),
                     distinct.iter().next().map(|s| s.as_str()).unwrap_or("")
@@ -173,12 +175,12 @@ pub fn analyze(
         }
     }
     let names: Vec<&str> = table.names.iter().map(String::as_str).collect();
-    let find = |name: &str| -> Result<usize, String> {
+    let find = |name: &str| -> anyhow::Result<usize> {
         names.iter().position(|n| *n == name).ok_or_else(|| {
             let hint = closest(name, names.iter().copied())
                 .map(|c| format!("; did you mean `{c}`?"))
                 .unwrap_or_default();
-            format!(
+            anyhow::anyhow!(
                 "{}: no numeric column `{name}` (columns: {}){hint}",
                 file.display(),
                 names.join(", ")
@@ -191,7 +193,7 @@ pub fn analyze(
             .iter()
             .find_map(|t| names.iter().position(|n| n == t))
             .ok_or_else(|| {
-                format!(
+                anyhow::anyhow!(
                     "{}: no time column (t_s, t, time or time_s); name it with --time-column",
                     file.display()
                 )
@@ -223,13 +225,13 @@ pub fn analyze(
                 .and_then(|v| names.iter().position(|n| *n == v))
                 .map(sorted);
             let indicators = analyze_series(t.view(), x.view(), v.as_ref().map(|v| v.view()), 0)
-                .map_err(|e| format!("{}: column `{}`: {e}", file.display(), names[k]))?;
+                .map_err(|e| anyhow::anyhow!("{}: column `{}`: {e}", file.display(), names[k]))?;
             Ok(ColumnReport {
                 column: names[k].to_string(),
                 indicators,
             })
         })
-        .collect::<Result<_, String>>()?;
+        .collect::<anyhow::Result<_>>()?;
     Ok(Analysis { reports, case_id })
 }
 
@@ -353,8 +355,7 @@ pub fn run(args: Args) -> super::Outcome {
         &args.columns,
         args.time_column.as_deref(),
         args.case.as_deref(),
-    )
-    .map_err(anyhow::Error::msg)?;
+    )?;
     let tangent = analysis
         .case_id
         .as_deref()

@@ -18,24 +18,24 @@ pub struct ModesReport {
 }
 
 /// Picks a case by index or by case id.
-pub fn select<'a>(study: &'a Study, which: Option<&str>) -> Result<&'a ResolvedCase, String> {
+pub fn select<'a>(study: &'a Study, which: Option<&str>) -> anyhow::Result<&'a ResolvedCase> {
     let Some(which) = which else {
         return study
             .cases
             .first()
-            .ok_or_else(|| "the study has no cases".to_string());
+            .ok_or_else(|| anyhow::anyhow!("the study has no cases"));
     };
     if let Some(case) = study.cases.iter().find(|c| c.case_id == which) {
         return Ok(case);
     }
     match which.parse::<usize>() {
         Ok(i) if i < study.cases.len() => Ok(&study.cases[i]),
-        Ok(i) => Err(format!(
+        Ok(i) => Err(anyhow::anyhow!(
             "--case {i}: the study has {} cases (indices 0 to {})",
             study.cases.len(),
             study.cases.len() - 1
         )),
-        Err(_) => Err(format!(
+        Err(_) => Err(anyhow::anyhow!(
             "--case {which}: no case has this id; give an index 0 to {} or a case_id from `kedsweep plan`",
             study.cases.len() - 1
         )),
@@ -48,9 +48,9 @@ pub fn compute(
     t: f64,
     count: usize,
     preloaded: bool,
-) -> Result<ModesReport, String> {
+) -> anyhow::Result<ModesReport> {
     let model = crate::case::integrate::model_of(case).ok_or_else(|| {
-        format!(
+        anyhow::anyhow!(
             "case {} is not a 4-ups-upu case: modes are computed for the mechanism",
             case.label
         )
@@ -63,7 +63,7 @@ pub fn compute(
         .enumerate()
         .find(|(_, l)| !(l.length >= lo && l.length <= hi))
     {
-        return Err(format!(
+        return Err(anyhow::anyhow!(
             "--time {t}: limb {} is {:.6} m long, outside the stroke {lo} m ≤ l ≤ {hi} m",
             i + 1,
             l.length
@@ -72,14 +72,13 @@ pub fn compute(
     let frozen = model.freeze(&pose);
     let stiffness = if preloaded {
         let q = statics::static_deflection(&model, &frozen, &pose)
-            .map_err(|e| format!("static preload: {e}"))?;
+            .map_err(|e| anyhow::anyhow!("static preload: {e}"))?;
         let loads = model.joint_loads(&frozen, &pose);
         Some(statics::dense_tangent(&model, &frozen, &q, &loads))
     } else {
         None
     };
-    let modes =
-        modal::modes(&model, &frozen, stiffness.as_ref(), count).map_err(|e| e.to_string())?;
+    let modes = modal::modes(&model, &frozen, stiffness.as_ref(), count)?;
     Ok(ModesReport {
         case_id: case.case_id.clone(),
         label: case.label.clone(),
@@ -177,8 +176,7 @@ pub fn run(args: Args) -> super::Outcome {
         anyhow::bail!("--time {time}: the time must be ≥ 0 s");
     }
     let report = select(&study, args.case.as_deref())
-        .and_then(|case| compute(case, time, args.count, args.preloaded))
-        .map_err(anyhow::Error::msg)?;
+        .and_then(|case| compute(case, time, args.count, args.preloaded))?;
     if args.json {
         println!("{}", to_json(&report));
     } else {

@@ -4,6 +4,8 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+use super::DrawError;
+
 type Rgb = [u8; 3];
 
 /// The palette (at most 256 colours: the most frequent) and each pixel's index; colours
@@ -41,8 +43,11 @@ fn quantize(pixels: &[u8]) -> (Vec<Rgb>, Vec<u8>) {
 }
 
 /// Writes `pixels` (RGB, row-major) as an indexed PNG.
-pub fn write_indexed(path: &Path, width: u32, height: u32, pixels: &[u8]) -> Result<(), String> {
-    let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
+pub fn write_indexed(path: &Path, width: u32, height: u32, pixels: &[u8]) -> Result<(), DrawError> {
+    let fail = |e: &dyn std::fmt::Display| DrawError {
+        path: path.to_path_buf(),
+        why: e.to_string(),
+    };
     let (palette, indices) = quantize(pixels);
     let file = std::fs::File::create(path).map_err(|e| fail(&e))?;
     let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);

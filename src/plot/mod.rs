@@ -17,8 +17,13 @@ pub enum FiguresError {
     Run(#[from] RunReadError),
     #[error("{0}")]
     Input(String),
-    #[error("{0}")]
-    Draw(String),
+    #[error(transparent)]
+    Draw(#[from] DrawError),
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 /// What was written.
@@ -26,6 +31,14 @@ pub enum FiguresError {
 pub struct FiguresSummary {
     pub files: Vec<PathBuf>,
     pub warnings: Vec<String>,
+}
+
+/// A picture that could not be drawn or written.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("cannot write {path}: {why}")]
+pub struct DrawError {
+    pub path: PathBuf,
+    pub why: String,
 }
 
 /// Creates a directory for figures (bad input when it cannot be: exit 2, nothing lost).

@@ -7,6 +7,8 @@ use std::sync::Once;
 
 use plotters::prelude::*;
 
+use super::DrawError;
+
 use crate::output::run::Phase;
 
 static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
@@ -59,12 +61,15 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw_error<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> String + '_ {
-    move |e| format!("cannot draw {}: {e:?}", path.display())
+fn draw_error<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> DrawError + '_ {
+    move |e| DrawError {
+        path: path.to_path_buf(),
+        why: format!("{e:?}"),
+    }
 }
 
 /// Draws a sheet of `rows` (each x, y, z) under `title` into a PNG at `path`.
-pub fn draw_sheet(path: &Path, title: &str, rows: &[Row]) -> Result<(), String> {
+pub fn draw_sheet(path: &Path, title: &str, rows: &[Row]) -> Result<(), DrawError> {
     register_font();
     let (width, row_height) = (1800u32, 560u32);
     let height = 70 + row_height * rows.len() as u32;

@@ -91,7 +91,7 @@ pub fn case_sheets(run: &Run, keys: &[String], dir: &Path) -> Result<FiguresSumm
             "{} case {index}: phase diagrams; dots: velocity-zero section",
             run.manifest.study_name
         );
-        draw_sheet(&path, &title, &rows).map_err(FiguresError::Draw)?;
+        draw_sheet(&path, &title, &rows)?;
         summary.files.push(path);
     }
     Ok(summary)

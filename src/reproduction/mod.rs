@@ -107,7 +107,7 @@ fn draw_paper_figures(
             f.compares,
             start_name(run)
         );
-        draw_sheet(&path, &title, &rows).map_err(FiguresError::Draw)?;
+        draw_sheet(&path, &title, &rows)?;
         summary.files.push(path);
     }
     Ok(())
@@ -124,8 +124,10 @@ fn relative(path: &Path, base: &Path) -> String {
 }
 
 fn write_atomically(path: &Path, text: &str) -> Result<(), FiguresError> {
-    let fail =
-        |e: std::io::Error| FiguresError::Draw(format!("cannot write {}: {e}", path.display()));
+    let fail = |source: std::io::Error| FiguresError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(fail)?;
     }

@@ -62,6 +62,15 @@ pub struct Twin {
     pub max_solves: u32,
 }
 
+/// Why a copy's step failed (the twin then reports no estimate, with this reason).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+enum CopyFailure {
+    #[error("non-finite update")]
+    NonFinite,
+    #[error("Newton update {update:e} after {MAX_SOLVES} solves")]
+    NotConverged { update: f64 },
+}
+
 impl Twin {
     pub fn new(n: usize, settings: TwinSettings) -> Self {
         let zeros = vec![0.0; n];
@@ -221,7 +230,7 @@ impl Twin {
         ws: &mut Workspace,
         k: &NewmarkConstants,
         perturbed: bool,
-    ) -> Result<(), String> {
+    ) -> Result<(), CopyFailure> {
         let n = self.work.len();
         let copy = if perturbed {
             &mut self.perturbed
@@ -264,7 +273,7 @@ impl Twin {
             }
             let update = norm(&self.residual);
             if !update.is_finite() {
-                return Err("non-finite update".into());
+                return Err(CopyFailure::NonFinite);
             }
             let size = norm(next);
             // Converged far below d0, or stalled at round-off (no longer decreasing).
@@ -276,9 +285,7 @@ impl Twin {
             }
             previous = update;
             if solves >= MAX_SOLVES {
-                return Err(format!(
-                    "Newton update {update:e} after {MAX_SOLVES} solves"
-                ));
+                return Err(CopyFailure::NotConverged { update });
             }
         }
         self.max_solves = self.max_solves.max(solves);

@@ -130,13 +130,13 @@ pub(super) fn resolve(
             )
             .valid(format!("parameters of model \"{}\"", params.model.name())));
         }
-        let value = param.admits(&a.value).map_err(|valid| {
+        let value = param.admits(&a.value).map_err(|refused| {
             StudyError::at(
                 source,
                 &a.origin,
                 format!("{} is not a valid `{}`", a.value, param.path),
             )
-            .valid(valid)
+            .valid(refused.valid)
         })?;
         (param.set)(&mut params, value);
     }

@@ -317,13 +317,13 @@ fn base_params(
     for (path, value) in w {
         let (_, param) = registry::find(path).expect("a study key is a registry parameter");
         let at = KeyPath::parse(path);
-        let value = param.admits(&value).map_err(|valid| {
+        let value = param.admits(&value).map_err(|refused| {
             let err = StudyError::at(
                 source,
                 &at,
                 format!("{value} is not a valid `{}`", param.path),
             )
-            .valid(valid);
+            .valid(refused.valid);
             match (&value, param.check) {
                 (Value::Text(s), registry::Check::OneOf(words)) => {
                     err.suggest(s, words.iter().copied())

@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::output::run::Run;
-use crate::output::schema::{CASE_ID, T_S, cases, series};
+use crate::output::run::{Run, RunReadError};
+use crate::output::schema::{CASE_ID, T_S, cases, series, table};
 
 /// At most this many series rows per case are kept.
 pub const SERIES_POINTS: usize = 100;
@@ -78,7 +78,7 @@ pub enum GoldenError {
 
 impl GoldenSet {
     /// The golden set of a finished run.
-    pub fn of_run(run: &Run, numbers: &[&str]) -> Result<GoldenSet, String> {
+    pub fn of_run(run: &Run, numbers: &[&str]) -> Result<GoldenSet, RunReadError> {
         let series = run.series();
         let mut cases = Vec::new();
         for row in 0..run.cases.rows {
@@ -97,9 +97,11 @@ impl GoldenSet {
             let rows = series.rows_where(CASE_ID, &id);
             let stride = rows.len().div_ceil(SERIES_POINTS).max(1);
             for column in std::iter::once(T_S).chain(SERIES) {
-                let values = series
-                    .numbers(column)
-                    .ok_or_else(|| format!("the series table has no column {column}"))?;
+                let values = series.numbers(column).ok_or_else(|| RunReadError::Column {
+                    path: run.root.clone(),
+                    table: table::SERIES.into(),
+                    column: column.into(),
+                })?;
                 case.series.insert(
                     column.into(),
                     rows.iter().step_by(stride).map(|&i| values[i]).collect(),

@@ -34,8 +34,6 @@ pub enum CheckError {
     Run(#[from] RunError),
     #[error(transparent)]
     Read(#[from] RunReadError),
-    #[error("{0}")]
-    Other(String),
 }
 
 /// What a check found: the comparison, its text, and notes (study changes, updates).
@@ -96,7 +94,7 @@ pub fn check(study: &Study, options: &CheckOptions) -> Result<CheckReport, Check
     crate::sweep::run(study, &run_options)?;
     let run = Run::open(&out)?;
     let names: Vec<&str> = NUMBERS.iter().map(|(n, _)| *n).collect();
-    let now = GoldenSet::of_run(&run, &names).map_err(CheckError::Other)?;
+    let now = GoldenSet::of_run(&run, &names)?;
 
     let mut text = String::new();
     if let Some(g) = &golden

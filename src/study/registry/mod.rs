@@ -63,6 +63,13 @@ pub struct DampingUse {
     pub hint: &'static str,
 }
 
+/// A value a parameter does not take, and what it takes.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("expected {valid}")]
+pub struct NotAdmitted {
+    pub valid: String,
+}
+
 /// One case parameter.
 pub struct Param {
     /// Canonical dotted path: `diameter`, `simulation.dt`, `damping.ratio`, …
@@ -107,7 +114,7 @@ impl Param {
     }
 
     /// Checks a value against the parameter's kind and range; `Err` says what is valid.
-    pub fn admits(&self, value: &Value) -> Result<Value, String> {
+    pub fn admits(&self, value: &Value) -> Result<Value, NotAdmitted> {
         let valid = self.valid_text();
         let number = match value {
             Value::Real(x) => Some(*x),
@@ -128,7 +135,7 @@ impl Param {
             _ => false,
         };
         if !ok {
-            return Err(valid);
+            return Err(NotAdmitted { valid });
         }
         // Numbers are stored as reals where reals are expected.
         Ok(match (self.check, number) {
@@ -216,7 +223,8 @@ mod tests {
             let base = CaseParams::defaults_for(model);
             for param in PARAMS.iter().filter(|p| p.applies_to(model)) {
                 let value = (param.get)(&base);
-                let admitted = param.admits(&value).unwrap_or_else(|valid| {
+                let admitted = param.admits(&value).unwrap_or_else(|e| {
+                    let valid = e.valid;
                     panic!("default of {} = {value} refused: {valid}", param.path)
                 });
                 let mut p = base.clone();
