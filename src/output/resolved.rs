@@ -6,7 +6,7 @@
 use toml::{Table, Value as Toml};
 
 use crate::study::Study;
-use crate::study::case::applicable;
+use crate::study::registry::applicable;
 use crate::study::settings::SectionSpec;
 use crate::study::value::Value;
 

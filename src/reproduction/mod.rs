@@ -3,6 +3,7 @@
 //! Figs. 3–11 drawn as phase-diagram sheets (fig03.png … fig11.png) and REPRODUCTION.md
 //! (`report`, `findings`), also over the quasi-static and long-window runs.
 
+mod evidence;
 mod findings;
 pub mod paper;
 pub mod report;

@@ -5,7 +5,11 @@
 
 use super::factor::{Llt, LltError, LltKind};
 use super::matrix::SymMatrix;
+use super::outcome::Outcome;
+use super::stats::IntegrationStats;
+use super::system::System;
 use super::vector::norm;
+use super::workspace::Workspace;
 
 /// Newton stops when ‖Q − f_int(q)‖ ≤ STATIC_TOLERANCE · max(‖Q‖, 1 N).
 pub const STATIC_TOLERANCE: f64 = 1e-10;
@@ -84,4 +88,61 @@ pub fn static_newton(
     Err(StaticFailure::NotConverged {
         residual: norm(residual),
     })
+}
+
+/// The lowest eigenpair of an indefinite tangent stiffness (dense: once per case).
+fn buckled(tangent: &SymMatrix) -> Outcome {
+    match tangent.to_dense().self_adjoint_eigen(faer::Side::Lower) {
+        Ok(eigen) => Outcome::Buckled {
+            lowest_eigenvalue: eigen.S().column_vector()[0],
+            mode: eigen.U().col(0).iter().copied().collect(),
+        },
+        Err(e) => Outcome::Failed {
+            message: format!(
+                "static start: the tangent stiffness is not positive definite and its eigenvalues could not be computed: {e:?}"
+            ),
+        },
+    }
+}
+
+/// q solving f_int(q) = Q(0) by the static Newton on K_T from q = 0 (into `ws.state.q`).
+pub(super) fn static_start<S: System>(
+    system: &S,
+    ws: &mut Workspace,
+    stats: &mut IntegrationStats,
+) -> Result<(), Outcome> {
+    let scratch = StaticScratch {
+        force: &mut ws.force,
+        residual: &mut ws.residual,
+        tangent: &mut ws.tangent,
+        factor: &mut ws.factor,
+    };
+    let problem = OfSystem(system);
+    let found = static_newton(
+        &problem,
+        &ws.load,
+        &mut ws.state.q,
+        scratch,
+        &mut stats.factorisations_initial,
+    );
+    match found {
+        Ok(()) => Ok(()),
+        Err(StaticFailure::Indefinite) => Err(buckled(&ws.tangent)),
+        Err(e) => Err(Outcome::Failed {
+            message: format!("static start: {e}"),
+        }),
+    }
+}
+
+/// A system as a static problem.
+struct OfSystem<'a, S>(&'a S);
+
+impl<S: System> StaticProblem for OfSystem<'_, S> {
+    fn internal_force(&self, q: &[f64], out: &mut [f64]) {
+        self.0.internal_force(q, out);
+    }
+
+    fn tangent(&self, q: &[f64], sink: &mut SymMatrix) {
+        self.0.tangent(q, sink);
+    }
 }

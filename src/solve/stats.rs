@@ -1,5 +1,8 @@
 //! Integration statistics of one case: what the integrator did and why it refactorised.
 
+use super::factor::LltKind;
+use super::refactorise::Refactorisation;
+
 /// Counts of one integration (`Default`: all zero).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct IntegrationStats {
@@ -34,5 +37,25 @@ impl IntegrationStats {
 
     pub fn factorisations(&self) -> u64 {
         self.factorisations_unit + self.factorisations_newton + self.factorisations_initial
+    }
+
+    /// Counts a factorisation that needed a fallback (LDLᵀ or LU).
+    pub fn count_fallback(&mut self, kind: LltKind) {
+        match kind {
+            LltKind::Llt => {}
+            LltKind::Ldlt => self.ldlt_fallbacks += 1,
+            LltKind::Lu => self.lu_fallbacks += 1,
+        }
+    }
+
+    /// Counts a refactorisation of K* by its reason.
+    pub fn count_refactorisation(&mut self, reason: Refactorisation) {
+        match reason {
+            Refactorisation::TimeUnit => {
+                self.factorisations_unit += 1;
+                self.time_units += 1;
+            }
+            Refactorisation::FullNewton => self.factorisations_newton += 1,
+        }
     }
 }

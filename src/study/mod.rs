@@ -5,9 +5,11 @@
 //! and checks → duplicates removed by case id → labels.
 
 pub mod axis;
+mod base;
 pub mod case;
 pub mod error;
 pub mod expand;
+pub mod identity;
 pub mod params;
 pub mod registry;
 pub mod schema;
@@ -29,7 +31,6 @@ use crate::mechanism::trajectory::Trajectory;
 use schema::{RawModel, RawStudy};
 use settings::{Indicators, Output};
 use source::{KeyPath, SourceMap};
-use value::Value;
 
 /// Options of loading that come from the command line, not the file.
 #[derive(Debug, Clone)]
@@ -91,7 +92,7 @@ impl Study {
             RawModel::Duffing => ModelKind::Duffing,
         };
         check_sections(&source, &raw, model)?;
-        let base = base_params(&source, &raw, model)?;
+        let base = base::base_params(&source, &raw, model)?;
         let materials = materials(&source, &raw)?;
         let trajectories = trajectories(&source, &raw)?;
         let indicators = settings::read_indicators(&source, model, raw.indicators.as_ref())?;
@@ -137,7 +138,7 @@ impl Study {
         let varied = varied(&cases, &assigned);
         for (index, case) in cases.iter_mut().enumerate() {
             case.index = index;
-            case.label = case::label(&case.params, &varied);
+            case.label = identity::label(&case.params, &varied);
         }
         Ok(Study {
             name: raw.name,
@@ -186,170 +187,6 @@ fn check_sections(source: &SourceMap, raw: &RawStudy, model: ModelKind) -> Resul
         .valid("remove simulation.gravity"));
     }
     Ok(())
-}
-
-/// `(toml path, value)` for every field a mirror section sets.
-macro_rules! written {
-    ($out:ident, $section:literal, $raw:expr, [$($field:ident),* $(,)?]) => {
-        if let Some(raw) = &$raw {
-            $( if let Some(v) = &raw.$field {
-                $out.push((concat!($section, ".", stringify!($field)), Value::from(v.clone())));
-            } )*
-        }
-    };
-}
-
-impl From<f64> for Value {
-    fn from(x: f64) -> Self {
-        Value::Real(x)
-    }
-}
-impl From<i64> for Value {
-    fn from(i: i64) -> Self {
-        Value::Integer(i)
-    }
-}
-impl From<bool> for Value {
-    fn from(b: bool) -> Self {
-        Value::Bool(b)
-    }
-}
-impl From<String> for Value {
-    fn from(s: String) -> Self {
-        Value::Text(s)
-    }
-}
-impl From<Vec<f64>> for Value {
-    fn from(v: Vec<f64>) -> Self {
-        Value::Reals(v)
-    }
-}
-impl From<[[f64; 3]; 3]> for Value {
-    fn from(m: [[f64; 3]; 3]) -> Self {
-        Value::Reals(m.iter().flatten().copied().collect())
-    }
-}
-
-/// MODEL.md defaults overlaid with the study's sections, each value checked where written.
-fn base_params(
-    source: &SourceMap,
-    raw: &RawStudy,
-    model: ModelKind,
-) -> Result<CaseParams, StudyError> {
-    let mut w: Vec<(&'static str, Value)> = Vec::new();
-    written!(
-        w,
-        "mechanism",
-        raw.mechanism,
-        [
-            trajectory,
-            material,
-            base_radius_upu,
-            base_radius_ups,
-            platform_radius,
-            base_angles_deg,
-            platform_angles_deg,
-            cylinder_length,
-            piston_length,
-            diameter,
-            piston_diameter,
-            cylinder_elements,
-            piston_elements,
-            platform_mass,
-            platform_inertia,
-            validity_limit,
-            rotation_limit
-        ]
-    );
-    written!(
-        w,
-        "duffing",
-        raw.duffing,
-        [
-            mass,
-            damping,
-            linear_stiffness,
-            cubic_stiffness,
-            forcing_amplitude,
-            forcing_frequency,
-            initial_displacement,
-            initial_velocity
-        ]
-    );
-    written!(
-        w,
-        "simulation",
-        raw.simulation,
-        [
-            duration,
-            dt,
-            time_unit,
-            newmark_gamma,
-            newmark_beta,
-            initial,
-            nonlinear,
-            gravity,
-            solver,
-            stop_on_yield
-        ]
-    );
-    written!(
-        w,
-        "damping",
-        raw.damping,
-        [
-            mode,
-            ratio,
-            frequency_a_hz,
-            frequency_b_hz,
-            a_m,
-            a_k,
-            f_min_hz
-        ]
-    );
-    // Coefficients given without a mode mean the coefficient mode.
-    if let Some(d) = &raw.damping {
-        if d.mode.is_none() && (d.a_m.is_some() || d.a_k.is_some()) {
-            w.insert(0, ("damping.mode", Value::Text("coefficients".into())));
-        }
-    }
-    let mut params = CaseParams::defaults_for(model);
-    for (path, value) in w {
-        let (_, param) = registry::find(path).expect("a study key is a registry parameter");
-        let at = KeyPath::parse(path);
-        let value = param.admits(&value).map_err(|refused| {
-            let err = StudyError::at(
-                source,
-                &at,
-                format!("{value} is not a valid `{}`", param.path),
-            )
-            .valid(refused.valid);
-            match (&value, param.check) {
-                (Value::Text(s), registry::Check::OneOf(words)) => {
-                    err.suggest(s, words.iter().copied())
-                }
-                _ => err,
-            }
-        })?;
-        (param.set)(&mut params, value);
-    }
-    // Damping keys written in the file must mean something in the damping mode in effect.
-    for (path, _) in raw_damping_keys(raw) {
-        let (_, param) = registry::find(path).expect("a damping key is a registry parameter");
-        case::means_something(source, &KeyPath::parse(path), param, &params)?;
-    }
-    Ok(params)
-}
-
-fn raw_damping_keys(raw: &RawStudy) -> Vec<(&'static str, Value)> {
-    let mut w = Vec::new();
-    written!(
-        w,
-        "damping",
-        raw.damping,
-        [ratio, frequency_a_hz, frequency_b_hz, a_m, a_k, f_min_hz]
-    );
-    w
 }
 
 fn materials(source: &SourceMap, raw: &RawStudy) -> Result<BTreeMap<String, Material>, StudyError> {

@@ -40,7 +40,7 @@ pub enum Check {
     Reals(usize),
 }
 
-/// How a parameter enters the case id (`study::case::case_id`).
+/// How a parameter enters the case id (`study::identity::case_id`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Identity {
     /// By its canonical value.
@@ -189,6 +189,11 @@ pub fn damping_mode_name(mode: DampingMode) -> &'static str {
         DampingMode::Coefficients => "coefficients",
         DampingMode::Modal => "modal",
     }
+}
+
+/// The parameters that mean something for these params (model and damping mode).
+pub fn applicable(params: &CaseParams) -> impl Iterator<Item = &'static Param> + '_ {
+    PARAMS.iter().filter(move |p| p.applies(params))
 }
 
 /// Finds a parameter by canonical path or by where it is written (`mechanism.diameter`).
