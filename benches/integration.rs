@@ -5,7 +5,6 @@
 //! grows (3+3, 6+6, 12+12 elements per limb). One core (`--threads` does not apply: a
 //! case runs on one thread). Quick smoke run: `cargo bench --bench integration -- factor`.
 
-use std::path::Path;
 use std::sync::Arc;
 
 use divan::Bencher;
@@ -16,7 +15,7 @@ use kedsweep::solve::matrix::{Pattern, SymMatrix};
 use kedsweep::solve::newmark::NoObserver;
 use kedsweep::solve::system::System;
 use kedsweep::solve::tangent::{TangentSettings, Tangents};
-use kedsweep::study::{LoadOptions, ResolvedCase, Study};
+use kedsweep::study::{ResolvedCase, Study};
 
 fn main() {
     faer::set_global_parallelism(faer::Par::Seq);
@@ -24,11 +23,7 @@ fn main() {
 }
 
 fn case(extra: &str) -> ResolvedCase {
-    let text = format!("name = \"bench\"\n{extra}");
-    Study::from_text(Path::new("bench.toml"), text, &LoadOptions::default())
-        .expect("bench study")
-        .cases[0]
-        .clone()
+    Study::first_case(extra).expect("a valid test study")
 }
 
 /// One whole case of 1 s (10,000 steps): divide the time by 10,000 for µs per step.

@@ -1,21 +1,25 @@
 //! kedsweep: parameter studies of flexible parallel robots.
 //!
-//! The pipeline, in the order data moves:
+//! The pipeline, bottom up (every import points down):
+//! - [`vec3`], [`rng`]: small vectors and the seeded generator;
+//! - [`mechanism`]: the 4-UPS-UPU mechanism's parameters, materials and trajectories, its
+//!   rigid motion (trajectories with exact derivatives, inverse kinematics); [`chaos`]: the
+//!   indicators on time series and the λ₁ convergence rule (no model knowledge);
+//! - [`solve`]: integration settings, symmetric matrices, the cached LLᵀ of K*, Newmark with
+//!   modified Newton, the static Newton, what rides along a step (tangent vectors, twin);
+//! - [`fem`]: the beam element, limbs frozen per time unit with their joint maps, the
+//!   assembled model, statics, modes, damping, stresses; [`duffing`]: the reference
+//!   oscillator; [`reference`](mod@reference): closed-form test problems;
 //! - [`study`]: a TOML study file → a validated [`study::Study`] of resolved, identified
-//!   cases (grids, explicit cases, samples); [`plan`] prints them;
-//! - [`mechanism`]: the rigid motion of the 4-UPS-UPU mechanism (trajectories with exact
-//!   derivatives, inverse kinematics);
-//! - [`fem`]: the beam element, the limbs frozen per time unit with their joint maps
-//!   (second order for nonlinear cases), the assembled model, statics, modes, damping;
-//!   [`duffing`]: the reference oscillator;
-//! - [`solve`]: the factorisation, Newmark with modified Newton, and what rides along a
-//!   step (tangent-method Lyapunov vectors, the twin);
-//! - [`simulate`] runs one case, [`sweep`] runs a study's cases in parallel and records
-//!   them, [`chaos`] computes the indicators and decides what they mean (the λ₁
-//!   convergence rule, the label decision table), [`output`] writes and reads Parquet;
-//! - the commands on top: [`cli`], [`modes`], [`analyze`], [`status`], [`figures`]
-//!   (the paper's figures and REPRODUCTION.md), [`check`] (golden data);
-//! - small shared pieces: [`vec3`], [`rng`], [`reference`](mod@reference) (closed-form test problems).
+//!   cases; the only module that knows TOML;
+//! - [`case`]: one case from its parameters to its [`case::result::CaseResult`] (model
+//!   built once, integration, recording, indicators, validity);
+//! - [`output`]: the tables' schema (every column once), the Parquet writers, the output
+//!   directory and the reader of a finished run; [`sweep`]: every case of a study across
+//!   cores, streamed to the writer in batches, resumable;
+//! - [`plot`]: phase-diagram sheets; [`reproduction`]: the paper's claims, verdicts and
+//!   REPRODUCTION.md;
+//! - [`commands`]: one module per subcommand; [`cli`]: clap and the dispatch.
 //!
 //! `docs/MODEL.md` is the model; `README.md` the user's guide.
 

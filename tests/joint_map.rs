@@ -4,8 +4,6 @@
 //! frequencies and static rotation that an independent implementation of the same
 //! formulas gives (issue 21).
 
-use std::path::Path;
-
 use faer::Mat;
 use kedsweep::fem::ends::JointLoads;
 use kedsweep::fem::model::{JointMap, MechanismModel};
@@ -14,13 +12,11 @@ use kedsweep::fem::{modal, statics};
 use kedsweep::rng::SplitMix64;
 use kedsweep::solve::matrix::{Pattern, SymMatrix};
 use kedsweep::solve::system::{Dynamic, System};
-use kedsweep::study::{LoadOptions, ResolvedCase, Study};
+use kedsweep::study::{ResolvedCase, Study};
 use kedsweep::vec3;
 
 fn case(extra: &str) -> ResolvedCase {
-    let text = format!("name = \"t\"\n{extra}");
-    let study = Study::from_text(Path::new("t.toml"), text, &LoadOptions::default()).unwrap();
-    study.cases[0].clone()
+    Study::first_case(extra).expect("a valid test study")
 }
 
 /// Steel, 36.64 kg, paper inertia, full gravity, d = 10 mm, on a paper trajectory.

@@ -2,8 +2,6 @@
 //! system-level internal force and tangent, force balance of the loads, positive
 //! definiteness along the paper trajectories, and the rigid-platform limit.
 
-use std::path::Path;
-
 use faer::{Mat, Side};
 use kedsweep::fem::element::Coupling;
 use kedsweep::fem::ends::JointLoads;
@@ -14,13 +12,11 @@ use kedsweep::fem::statics;
 use kedsweep::fem::system::MechanismSystem;
 use kedsweep::rng::SplitMix64;
 use kedsweep::solve::system::{Dynamic, System};
-use kedsweep::study::{LoadOptions, ResolvedCase, Study};
+use kedsweep::study::{ResolvedCase, Study};
 use kedsweep::vec3::{self, V3};
 
 fn case(extra: &str) -> ResolvedCase {
-    let text = format!("name = \"t\"\n{extra}");
-    let study = Study::from_text(Path::new("t.toml"), text, &LoadOptions::default()).unwrap();
-    study.cases[0].clone()
+    Study::first_case(extra).expect("a valid test study")
 }
 
 fn dense(model: &MechanismModel, frozen: &Frozen) -> (Mat<f64>, Mat<f64>) {

@@ -3,7 +3,6 @@
 //! linear and nonlinear; results converge as the time unit shrinks to dt; the sparse and
 //! dense paths agree; repeated runs are bit-identical.
 
-use std::path::Path;
 use std::sync::Arc;
 
 use kedsweep::case::integrate;
@@ -12,14 +11,10 @@ use kedsweep::fem::system::MechanismSystem;
 use kedsweep::solve::factor::LltSymbolicCache;
 use kedsweep::solve::newmark::{self, NewmarkConstants, Observer, Outcome, State, Workspace};
 use kedsweep::solve::settings::NewmarkSettings;
-use kedsweep::study::{LoadOptions, ResolvedCase, Study};
+use kedsweep::study::{ResolvedCase, Study};
 
 fn case(extra: &str) -> ResolvedCase {
-    let text = format!("name = \"t\"\n{extra}");
-    Study::from_text(Path::new("t.toml"), text, &LoadOptions::default())
-        .unwrap()
-        .cases[0]
-        .clone()
+    Study::first_case(extra).expect("a valid test study")
 }
 
 /// The platform's elastic displacement u_0 at every step, and the full final state.

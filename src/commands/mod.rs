@@ -11,7 +11,7 @@ pub mod plan;
 pub mod run;
 pub mod status;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::study::{LoadOptions, Study};
 
@@ -56,6 +56,22 @@ pub fn threads_of(threads: Option<usize>) -> anyhow::Result<Option<usize>> {
             anyhow::bail!("--threads 0: give at least 1 thread (or leave it out for all cores)")
         }
         t => Ok(t),
+    }
+}
+
+/// The study file and its case limit, as `plan`, `run` and `modes` take them.
+#[derive(Debug, clap::Args)]
+pub struct StudyFile {
+    /// The study file (TOML).
+    study: PathBuf,
+    /// Allow up to this many cases (default 1,000,000).
+    #[arg(long, value_name = "N")]
+    max_cases: Option<u64>,
+}
+
+impl StudyFile {
+    pub fn load(&self) -> anyhow::Result<Study> {
+        load(&self.study, self.max_cases)
     }
 }
 

@@ -146,8 +146,8 @@ pub fn to_text(report: &ModesReport) -> String {
 /// `kedsweep modes STUDY`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The study file (TOML).
-    study: std::path::PathBuf,
+    #[command(flatten)]
+    file: super::StudyFile,
     /// The case: its index in the study or its case id (default: the first case).
     #[arg(long, value_name = "INDEX|CASE_ID")]
     case: Option<String>,
@@ -164,13 +164,10 @@ pub struct Args {
     /// Print one JSON object on stdout instead of a table.
     #[arg(long)]
     json: bool,
-    /// Allow up to this many cases (default 1,000,000).
-    #[arg(long, value_name = "N")]
-    max_cases: Option<u64>,
 }
 
 pub fn run(args: Args) -> super::Outcome {
-    let study = super::load(&args.study, args.max_cases)?;
+    let study = args.file.load()?;
     let time = args.time;
     if !(time.is_finite() && time >= 0.0) {
         anyhow::bail!("--time {time}: the time must be ≥ 0 s");

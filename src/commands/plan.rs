@@ -157,19 +157,16 @@ pub fn short_windows(study: &Study) -> Vec<ShortWindow> {
 /// `kedsweep plan STUDY`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The study file (TOML).
-    study: std::path::PathBuf,
+    #[command(flatten)]
+    file: super::StudyFile,
     /// Print one JSON object on stdout instead of a table.
     #[arg(long)]
     json: bool,
-    /// Allow up to this many cases (default 1,000,000).
-    #[arg(long, value_name = "N")]
-    max_cases: Option<u64>,
 }
 
 /// Prints the cases, then at most a few warnings about short λ₁ windows on stderr.
 pub fn run(args: Args) -> super::Outcome {
-    let study = super::load(&args.study, args.max_cases)?;
+    let study = args.file.load()?;
     let warnings = short_windows(&study);
     if args.json {
         println!("{}", to_json(&study, &warnings));

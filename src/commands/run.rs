@@ -11,13 +11,10 @@ use crate::sweep::{self, RunOptions, Summary};
 /// `kedsweep run STUDY`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The study file (TOML).
-    study: PathBuf,
+    #[command(flatten)]
+    file: super::StudyFile,
     #[command(flatten)]
     flags: RunFlags,
-    /// Allow up to this many cases (default 1,000,000).
-    #[arg(long, value_name = "N")]
-    max_cases: Option<u64>,
 }
 
 /// The flags of `kedsweep run`.
@@ -48,7 +45,7 @@ pub struct RunFlags {
 }
 
 pub fn run(args: Args) -> Outcome {
-    let study = super::load(&args.study, args.max_cases)?;
+    let study = args.file.load()?;
     run_study(&study, args.flags)
 }
 

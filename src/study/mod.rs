@@ -78,6 +78,14 @@ impl Study {
         Study::from_text(path, text, options)
     }
 
+    /// The first case of a study whose text is `extra` under a name (`t.toml`): the one
+    /// way tests, benches and examples build a case from a few keys.
+    pub fn first_case(extra: &str) -> Result<ResolvedCase, StudyError> {
+        let text = format!("name = \"t\"\n{extra}");
+        let study = Study::from_text(Path::new("t.toml"), text, &LoadOptions::default())?;
+        Ok(study.cases[0].clone())
+    }
+
     /// Validates a study from its text; `path` names it in messages.
     pub fn from_text(
         path: &Path,
