@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::parquet;
+use super::read::{self, ReadError};
 use super::resolved;
 use super::schema::table;
 use super::shard::Shard;
@@ -66,6 +67,8 @@ pub enum LayoutError {
         path: PathBuf,
         source: std::io::Error,
     },
+    #[error(transparent)]
+    Read(#[from] ReadError),
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> LayoutError + '_ {
@@ -99,7 +102,7 @@ impl OutDir {
             path: root.to_path_buf(),
             why: format!("manifest.json: {e}"),
         })?;
-        let done = parquet::read_case_statuses(&root.join(table::CASES)).map_err(io(root))?;
+        let done = read::case_statuses(&root.join(table::CASES))?;
         Ok(OutDir {
             root: root.to_path_buf(),
             manifest,

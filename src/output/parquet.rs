@@ -1,14 +1,12 @@
 //! Parquet part files: written to `OUT/.staging/`, fsynced, then renamed into their table
 //! directory, so a reader never sees a partial file; zstd, statistics on (and row groups
-//! sized for) case-wise reads; and read back for `--resume` and `status`.
+//! sized for) case-wise reads; and the list of a table's parts (read back by `read`).
 
-use std::collections::HashMap;
 use std::fs::File;
 use std::path::Path;
 
-use arrow_array::{Array, RecordBatch, StringArray};
+use arrow_array::RecordBatch;
 use parquet::arrow::ArrowWriter;
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::basic::{Compression, ZstdLevel};
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::{EnabledStatistics, WriterProperties};
@@ -63,53 +61,4 @@ pub fn parts(dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
     }
     out.sort();
     Ok(out)
-}
-
-/// `case_id → status` of every row of the cases parts in `dir`.
-pub fn read_case_statuses(dir: &Path) -> std::io::Result<HashMap<String, String>> {
-    let mut out = HashMap::new();
-    for path in parts(dir)? {
-        let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(&path)?)
-            .and_then(|b| b.build())
-            .map_err(|e| std::io::Error::other(format!("{}: {e}", path.display())))?;
-        for batch in reader {
-            let batch =
-                batch.map_err(|e| std::io::Error::other(format!("{}: {e}", path.display())))?;
-            let ids = batch
-                .column_by_name("case_id")
-                .and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned());
-            let statuses = batch
-                .column_by_name("status")
-                .map(|c| arrow_cast_string(c.as_ref()));
-            let (Some(ids), Some(statuses)) = (ids, statuses) else {
-                return Err(std::io::Error::other(format!(
-                    "{}: not a kedsweep cases table",
-                    path.display()
-                )));
-            };
-            for (i, status) in statuses.into_iter().enumerate() {
-                out.insert(ids.value(i).to_string(), status);
-            }
-        }
-    }
-    Ok(out)
-}
-
-/// The values of a dictionary-encoded (or plain) string column.
-fn arrow_cast_string(array: &dyn Array) -> Vec<String> {
-    use arrow_array::DictionaryArray;
-    use arrow_array::types::Int32Type;
-    if let Some(d) = array.as_any().downcast_ref::<DictionaryArray<Int32Type>>() {
-        let values = d.values().as_any().downcast_ref::<StringArray>().cloned();
-        return (0..d.len())
-            .map(|i| match (&values, d.key(i)) {
-                (Some(v), Some(k)) => v.value(k).to_string(),
-                _ => String::new(),
-            })
-            .collect();
-    }
-    match array.as_any().downcast_ref::<StringArray>() {
-        Some(s) => (0..s.len()).map(|i| s.value(i).to_string()).collect(),
-        None => vec![String::new(); array.len()],
-    }
 }

@@ -2,7 +2,7 @@
 //! named columns (numbers as f64, strings and dictionaries as text, booleans), for
 //! `figures`, `check` and `analyze`.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
@@ -14,6 +14,7 @@ use arrow_array::{
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use super::parquet::parts;
+use super::schema::{CASE_ID, cases};
 
 /// One column of a table read back.
 #[derive(Debug, Clone, PartialEq)]
@@ -144,6 +145,24 @@ pub fn read_file(path: &Path) -> Result<Table, ReadError> {
         table.rows += batch.num_rows();
     }
     Ok(table)
+}
+
+/// `case_id → status` of every row of the cases table in `dir` (what `--resume` skips and
+/// `status` counts).
+pub fn case_statuses(dir: &Path) -> Result<HashMap<String, String>, ReadError> {
+    let table = read_table(dir)?;
+    if table.rows == 0 {
+        return Ok(HashMap::new());
+    }
+    let missing = |column: &str| ReadError::Column {
+        path: dir.to_path_buf(),
+        column: column.into(),
+    };
+    let ids = table.texts(CASE_ID).ok_or_else(|| missing(CASE_ID))?;
+    let statuses = table
+        .texts(cases::STATUS)
+        .ok_or_else(|| missing(cases::STATUS))?;
+    Ok(ids.iter().cloned().zip(statuses.iter().cloned()).collect())
 }
 
 /// Every part file of a table directory, concatenated in file-name order.
