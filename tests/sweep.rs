@@ -448,6 +448,24 @@ fn bad_input_exits_2_and_changes_nothing_on_disk() {
     assert_eq!(code, 2);
     assert!(stderr.contains("holds a different study"), "{stderr}");
     assert_eq!(snapshot(&out), before, "nothing on disk changed");
+    // A run written with another table layout is not resumed into (its parts and ours
+    // could not be read as one table).
+    let manifest = out.join("manifest.json");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    let older = text.replace(
+        &format!(
+            "\"schema_version\": \"{}\"",
+            kedsweep::output::tables::SCHEMA_VERSION
+        ),
+        "\"schema_version\": \"0\"",
+    );
+    assert_ne!(older, text, "the manifest names its schema version");
+    std::fs::write(&manifest, &older).unwrap();
+    let before = snapshot(&out);
+    let (code, _, stderr) = kedsweep(&["run", "studies/quick.toml", "--out", o, "--resume"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("written with table layout 0"), "{stderr}");
+    assert_eq!(snapshot(&out), before, "nothing on disk changed");
     // An OUT that cannot be created (its parent is a file).
     let file = tmp.path().join("plain");
     std::fs::write(&file, "x").unwrap();

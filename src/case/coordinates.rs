@@ -17,6 +17,7 @@ pub(super) fn coordinates_of(
     series: ArrayView2<f64>,
     model: ModelKind,
     c_count: usize,
+    rosenstein: bool,
     seed: u64,
     lyapunov: Option<&Lyapunov>,
 ) -> Vec<Coordinate> {
@@ -27,6 +28,7 @@ pub(super) fn coordinates_of(
     let options = SeriesOptions {
         seed,
         c_count,
+        rosenstein,
         exponent: LabelExponent::Given(exponent),
     };
     let names: &[&'static str] = match model {

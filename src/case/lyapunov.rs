@@ -76,6 +76,8 @@ pub(super) fn lyapunov_of(t: &Tangents, twin: Option<&Twin>, transient_s: f64) -
         transient_s,
         window_s: t.window(),
         running: t.running.clone(),
+        spectrum: t.exponents(),
+        running_spectrum: t.running_spectrum.clone(),
         twin_per_s,
     }
 }

@@ -122,6 +122,7 @@ fn finish(
         series.view(),
         model,
         asked.indicators.zero_one_c_count,
+        asked.indicators.lyapunov.series,
         lyapunov::seed_of(case),
         lyapunov.as_ref(),
     );

@@ -46,6 +46,11 @@ pub struct Lyapunov {
     pub window_s: f64,
     /// (t, running λ₁).
     pub running: Vec<(f64, f64)>,
+    /// The k exponents λ₁…λ_k in 1/s (`lyapunov.vectors = k`), in QR order (descending
+    /// up to the estimates' noise); none if no window was counted.
+    pub spectrum: Option<Vec<f64>>,
+    /// With k > 1: all k running exponents at each entry of `running`.
+    pub running_spectrum: Vec<Vec<f64>>,
     /// The twin-trajectory λ₁, 1/s, when asked for and it ran through.
     pub twin_per_s: Option<f64>,
 }

@@ -4,6 +4,7 @@
 //! tangent-method exponents ride with the integrator (`solve::tangent`).
 
 pub mod convergence;
+pub mod dimension;
 pub mod label;
 pub mod lines;
 pub mod rosenstein;

@@ -53,6 +53,8 @@ pub struct SeriesOptions {
     /// Random c values of the 0–1 test (`indicators.zero_one.c_count`, 100).
     pub c_count: usize,
     pub exponent: LabelExponent,
+    /// Estimate λ₁ from the series by Rosenstein's method (`lyapunov.series`, true).
+    pub rosenstein: bool,
 }
 
 /// Why a series has no indicators at all.
@@ -79,6 +81,7 @@ pub fn analyze_series(
         seed,
         c_count: 100,
         exponent: LabelExponent::Series,
+        rosenstein: true,
     };
     analyze_series_with(t, x, v, &options)
 }
@@ -141,8 +144,10 @@ pub fn analyze_series_with(
     if mean_hz.is_none() {
         notes.push("k01: the series does not oscillate (no mean frequency)".into());
     }
-    let lle = rosenstein(x, dt, 5);
-    if lle.is_none() {
+    let lle = options.rosenstein.then(|| rosenstein(x, dt, 5)).flatten();
+    if !options.rosenstein {
+        notes.push("lle_series: off (lyapunov.series = false)".into());
+    } else if lle.is_none() {
         let periods = mean_hz.map_or(0.0, |f| samples as f64 * dt * f);
         notes.push(format!(
             "lle_series: Rosenstein needs ≥ 10 mean periods and ≥ 500 samples, has {periods:.1} and {samples}"

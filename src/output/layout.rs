@@ -67,6 +67,14 @@ pub enum LayoutError {
         path: PathBuf,
         source: std::io::Error,
     },
+    #[error(
+        "{path} was written with table layout {found} and this kedsweep writes layout {expected}: their parts cannot be mixed in one run; run the study into another --out (or --overwrite this one)"
+    )]
+    Schema {
+        path: PathBuf,
+        found: String,
+        expected: String,
+    },
     #[error(transparent)]
     Read(#[from] ReadError),
 }
@@ -150,6 +158,13 @@ impl OutDir {
                 path: root.to_path_buf(),
                 found: out.manifest.study_hash,
                 expected: hash,
+            });
+        }
+        if out.manifest.schema_version != super::tables::SCHEMA_VERSION {
+            return Err(LayoutError::Schema {
+                path: root.to_path_buf(),
+                found: out.manifest.schema_version,
+                expected: super::tables::SCHEMA_VERSION.into(),
             });
         }
         out.clean_orphans(shard)?;

@@ -84,6 +84,12 @@ pub mod cases {
     pub const LLE_TRANSIENT_S: &str = "lle_transient_s";
     pub const LLE_TWIN_MINUS_TANGENT_PER_S: &str = "lle_twin_minus_tangent_per_s";
     pub const INDICATOR_NOTES: &str = "indicator_notes";
+    /// λ₁…λ_k (a list of k; `lyapunov.vectors = k`), 1/s.
+    pub const LYAPUNOV_SPECTRUM_PER_S: &str = "lyapunov_spectrum_per_s";
+    /// Their sum, 1/s (with k = 2n: the phase-space contraction rate).
+    pub const LYAPUNOV_SUM_PER_S: &str = "lyapunov_sum_per_s";
+    /// The Kaplan–Yorke dimension of the k exponents (null when the k do not place it).
+    pub const KAPLAN_YORKE_DIMENSION: &str = "kaplan_yorke_dimension";
 
     /// `f1_hz` … `f6_hz`: natural frequency `k` (from 1) at t = 0.
     pub fn frequency(k: usize) -> String {
@@ -176,6 +182,8 @@ pub mod sections {
 /// `lyapunov`: the running λ₁ at each counted renormalisation.
 pub mod lyapunov {
     pub const LLE_PER_S: &str = super::cases::LLE_PER_S;
+    /// With k > 1 vectors: all k running exponents (a list), 1/s.
+    pub const SPECTRUM_PER_S: &str = "spectrum_per_s";
 }
 
 #[cfg(test)]

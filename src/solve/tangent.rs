@@ -48,6 +48,8 @@ pub struct Tangents {
     pub growth_logs: Vec<f64>,
     /// (t, running λ₁) at each counted renormalisation.
     pub running: Vec<(f64, f64)>,
+    /// With k > 1 vectors: all k running exponents at the same renormalisations.
+    pub running_spectrum: Vec<Vec<f64>>,
     /// The most refinement iterations one solve needed.
     pub max_refinements: u32,
     /// How far the integrator took the first vector's coming step ([`Tangents::prepare`]).
@@ -88,6 +90,7 @@ impl Tangents {
             counted_time: 0.0,
             growth_logs: Vec::new(),
             running: Vec::new(),
+            running_spectrum: Vec::new(),
             max_refinements: 0,
             prepared: Prepared::Nothing,
         }
@@ -244,6 +247,11 @@ impl Tangents {
                     }
                     self.growth_logs.push(logs[0]);
                     self.running.push((t, self.log_sums[0] / self.counted_time));
+                    if self.log_sums.len() > 1 {
+                        let window = self.counted_time;
+                        self.running_spectrum
+                            .push(self.log_sums.iter().map(|s| s / window).collect());
+                    }
                 } else {
                     self.counting = true; // the window starts at this renormalisation
                 }

@@ -3,6 +3,7 @@
 //! axis's series indicators.
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use arrow_array::RecordBatch;
 use arrow_schema::{DataType, Field};
@@ -11,6 +12,7 @@ use super::{Table, f64_field};
 use crate::case::result::{CaseResult, Lyapunov, REPORTED_MODES, Status};
 use crate::case::validity::Validity;
 use crate::chaos::convergence::LleStatus;
+use crate::chaos::dimension::kaplan_yorke;
 use crate::output::columns::{column_name, column_type, dictionary};
 use crate::output::schema::{AXES, CASE_ID, cases};
 use crate::study::ModelKind;
@@ -85,6 +87,13 @@ pub fn case_fields() -> Vec<Field> {
         f.push(Field::new(cases::sections(axis), DataType::Int64, true));
     }
     f.push(Field::new(cases::INDICATOR_NOTES, DataType::Utf8, true));
+    f.push(Field::new(
+        cases::LYAPUNOV_SPECTRUM_PER_S,
+        DataType::List(Arc::new(Field::new("item", DataType::Float64, true))),
+        true,
+    ));
+    f.push(f64_field(cases::LYAPUNOV_SUM_PER_S, true));
+    f.push(f64_field(cases::KAPLAN_YORKE_DIMENSION, true));
     f
 }
 
@@ -222,6 +231,10 @@ pub fn cases_batch(
         }
         let notes = indicator_notes(r);
         values.push((!notes.is_empty()).then(|| Value::Text(notes.join("; "))));
+        let spectrum = lya.and_then(|l| l.spectrum.as_ref());
+        values.push(spectrum.map(|s| Value::Reals(s.clone())));
+        values.push(spectrum.map(|s| Value::Real(s.iter().sum())));
+        values.push(spectrum.and_then(|s| kaplan_yorke(s)).map(Value::Real));
         for (column, value) in t.columns.iter_mut().zip(values) {
             column.push(value);
         }

@@ -26,7 +26,7 @@ use arrow_schema::{DataType, Field, Schema};
 use crate::study::value::Value;
 
 /// Version of the table layouts; bumped when a column changes.
-pub const SCHEMA_VERSION: &str = "3";
+pub const SCHEMA_VERSION: &str = "4";
 
 /// Provenance written into every file (Arrow schema and Parquet key-value metadata).
 pub fn metadata(table: &str, study_hash: &str, study_name: &str) -> HashMap<String, String> {

@@ -3,6 +3,7 @@
 //! `lyapunov` (the running tangent λ₁ at each counted renormalisation).
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use arrow_array::RecordBatch;
 use arrow_schema::{DataType, Field};
@@ -60,17 +61,24 @@ pub fn lyapunov_batch(
         Field::new(CASE_ID, DataType::Utf8, false),
         f64_field(T_S, false),
         f64_field(lyapunov::LLE_PER_S, false),
+        Field::new(
+            lyapunov::SPECTRUM_PER_S,
+            DataType::List(Arc::new(Field::new("item", DataType::Float64, true))),
+            true,
+        ),
     ];
     let mut t = Table::new(fields);
     for (case, r) in rows {
-        for &(time, value) in r.lyapunov.iter().flat_map(|l| l.running.iter()) {
+        let Some(l) = &r.lyapunov else { continue };
+        for (i, &(time, value)) in l.running.iter().enumerate() {
             let values = [
-                Value::Text(case.case_id.clone()),
-                Value::Real(time),
-                Value::Real(value),
+                Some(Value::Text(case.case_id.clone())),
+                Some(Value::Real(time)),
+                Some(Value::Real(value)),
+                l.running_spectrum.get(i).map(|s| Value::Reals(s.clone())),
             ];
             for (column, value) in t.columns.iter_mut().zip(values) {
-                column.push(Some(value));
+                column.push(value);
             }
         }
     }

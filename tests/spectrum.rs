@@ -1,0 +1,135 @@
+//! The Lyapunov spectrum as written (`lyapunov.vectors = k`): the cases table's k exponents,
+//! their sum and the Kaplan–Yorke dimension, the lyapunov table's running spectrum; and
+//! `lyapunov.series = false` switching Rosenstein's estimate off.
+
+mod common;
+
+use std::fs::File;
+use std::path::Path;
+
+use arrow_array::cast::AsArray;
+use arrow_array::types::Float64Type;
+use arrow_array::{Array, RecordBatch};
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+
+/// Every batch of every part of a table directory.
+fn batches(dir: &Path) -> Vec<RecordBatch> {
+    let mut parts: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "parquet"))
+        .collect();
+    parts.sort();
+    parts
+        .iter()
+        .flat_map(|p| {
+            ParquetRecordBatchReaderBuilder::try_new(File::open(p).unwrap())
+                .unwrap()
+                .build()
+                .unwrap()
+                .map(|b| b.unwrap())
+        })
+        .collect()
+}
+
+fn number(b: &RecordBatch, name: &str, row: usize) -> Option<f64> {
+    let c = b.column_by_name(name).unwrap();
+    (!c.is_null(row)).then(|| c.as_primitive::<Float64Type>().value(row))
+}
+
+fn list(b: &RecordBatch, name: &str, row: usize) -> Option<Vec<f64>> {
+    let c = b.column_by_name(name).unwrap().as_list::<i32>();
+    (!c.is_null(row)).then(|| c.value(row).as_primitive::<Float64Type>().values().to_vec())
+}
+
+#[test]
+fn the_spectrum_of_the_chaotic_duffing_is_written_and_contracts_at_c_over_m() {
+    // m = 1, c = 0.2: the flow contracts phase space at trace = −c/m, so λ₁ + λ₂ = −0.2 1/s.
+    // Newmark's step map contracts by (1 − ch/2 + kh²/4)/(1 + ch/2 + kh²/4) with k the local
+    // stiffness: (1/h) ln of it is −c/m to a relative O(h² k / 4) ≈ 3e−4 at h = 2π/200, so
+    // the written sum is asserted to 1e−3 1/s.
+    let (_dir, out) = common::run_study_text(
+        r#"
+name = "spectrum"
+model = "duffing"
+[simulation]
+dt = 0.031415926535897934
+time_unit = 0.031415926535897934
+duration = 1884.9555921538758
+initial = "rest"
+[indicators.lyapunov]
+vectors = 2
+series = false
+[duffing]
+forcing_amplitude = 0.3
+"#,
+    );
+    let cases = &batches(&out.join("cases"))[0];
+    let spectrum = list(cases, "lyapunov_spectrum_per_s", 0).expect("two exponents");
+    assert_eq!(spectrum.len(), 2);
+    assert_eq!(
+        Some(spectrum[0]),
+        number(cases, "lle_per_s", 0),
+        "λ₁ is the first"
+    );
+    let sum = number(cases, "lyapunov_sum_per_s", 0).unwrap();
+    assert_eq!(sum, spectrum[0] + spectrum[1]);
+    println!("spectrum {spectrum:?}, sum {sum}");
+    assert!((sum + 0.2).abs() < 1e-3, "λ₁ + λ₂ = {sum}, −c/m = −0.2");
+    // Chaos: λ₁ ≈ 0.158 > 0 > λ₂, D_KY = 1 + λ₁/|λ₂| (of the (x, ẋ) section map).
+    assert!(spectrum[0] > 0.1 && spectrum[1] < 0.0, "{spectrum:?}");
+    let dimension = number(cases, "kaplan_yorke_dimension", 0).unwrap();
+    println!("Kaplan–Yorke dimension {dimension}");
+    assert!(
+        (dimension - (1.0 + spectrum[0] / spectrum[1].abs())).abs() < 1e-12,
+        "{dimension}"
+    );
+    // The lyapunov table: the running spectrum beside the running λ₁, the last = the final.
+    let running: Vec<RecordBatch> = batches(&out.join("lyapunov"));
+    let last_batch = running.last().unwrap();
+    let last = last_batch.num_rows() - 1;
+    let final_spectrum = list(last_batch, "spectrum_per_s", last).unwrap();
+    assert_eq!(final_spectrum, spectrum);
+    assert_eq!(number(last_batch, "lle_per_s", last), Some(spectrum[0]));
+    // lyapunov.series = false: no Rosenstein estimate, and the notes say why.
+    assert_eq!(number(cases, "lle_series_per_s", 0), None);
+    let notes = cases
+        .column_by_name("indicator_notes")
+        .unwrap()
+        .as_string::<i32>()
+        .value(0)
+        .to_string();
+    assert!(
+        notes.contains("lle_series: off (lyapunov.series = false)"),
+        "{notes}"
+    );
+}
+
+#[test]
+fn one_vector_writes_a_one_exponent_spectrum_and_rosenstein_by_default() {
+    let (_dir, out) = common::run_study_text(
+        r#"
+name = "one"
+model = "duffing"
+[simulation]
+duration = 628.3185307179586
+[duffing]
+forcing_amplitude = 0.3
+"#,
+    );
+    let cases = &batches(&out.join("cases"))[0];
+    let spectrum = list(cases, "lyapunov_spectrum_per_s", 0).unwrap();
+    assert_eq!(
+        Some(spectrum.clone()),
+        Some(vec![number(cases, "lle_per_s", 0).unwrap()])
+    );
+    assert!(
+        number(cases, "lle_series_per_s", 0).is_some(),
+        "Rosenstein on by default"
+    );
+    let running = &batches(&out.join("lyapunov"))[0];
+    assert!(
+        running.column_by_name("spectrum_per_s").unwrap().is_null(0),
+        "k = 1: no list"
+    );
+}
