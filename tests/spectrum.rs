@@ -1,6 +1,7 @@
-//! The Lyapunov spectrum as written (`lyapunov.vectors = k`): the cases table's k exponents,
-//! their sum and the Kaplan–Yorke dimension, the lyapunov table's running spectrum; and
-//! `lyapunov.series = false` switching Rosenstein's estimate off.
+//! What issue 14's first part writes: the Lyapunov spectrum (`lyapunov.vectors = k`: the
+//! cases table's k exponents, their sum and the Kaplan–Yorke dimension, the lyapunov
+//! table's running spectrum), `lyapunov.series = false` switching Rosenstein's estimate
+//! off, and every per-case table carrying the case's label.
 
 mod common;
 
@@ -8,8 +9,8 @@ use std::fs::File;
 use std::path::Path;
 
 use arrow_array::cast::AsArray;
-use arrow_array::types::Float64Type;
-use arrow_array::{Array, RecordBatch};
+use arrow_array::types::{Float64Type, Int32Type};
+use arrow_array::{Array, ArrayAccessor, RecordBatch, StringArray};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 /// Every batch of every part of a table directory.
@@ -132,4 +133,47 @@ forcing_amplitude = 0.3
         running.column_by_name("spectrum_per_s").unwrap().is_null(0),
         "k = 1: no list"
     );
+}
+
+#[test]
+fn every_per_case_table_carries_the_case_label_beside_its_id() {
+    // A plot of one table needs no join: series, sections, lyapunov and limbs repeat the
+    // cases table's label (dictionary-encoded) next to case_id, row for row.
+    let (_dir, out) = common::run_study_text(
+        r#"
+name = "labels"
+[simulation]
+duration = 0.02
+[[grid]]
+diameter = [0.02, 0.03]
+"#,
+    );
+    let label_of = |b: &RecordBatch| -> Vec<(String, String)> {
+        let ids = b.column_by_name("case_id").unwrap().as_string::<i32>();
+        let labels = b
+            .column_by_name("label")
+            .expect("a label column")
+            .as_dictionary::<Int32Type>();
+        let words = labels
+            .downcast_dict::<StringArray>()
+            .expect("string labels");
+        (0..b.num_rows())
+            .map(|i| (ids.value(i).to_string(), words.value(i).to_string()))
+            .collect()
+    };
+    let truth: std::collections::BTreeMap<String, String> = batches(&out.join("cases"))
+        .iter()
+        .flat_map(label_of)
+        .collect();
+    assert_eq!(truth.len(), 2);
+    for table in ["series", "sections", "lyapunov", "limbs"] {
+        let rows: Vec<(String, String)> = batches(&out.join(table))
+            .iter()
+            .flat_map(label_of)
+            .collect();
+        assert!(!rows.is_empty(), "{table} has rows");
+        for (id, label) in rows {
+            assert_eq!(truth.get(&id), Some(&label), "{table}: {id}");
+        }
+    }
 }

@@ -6,9 +6,9 @@ use std::collections::HashMap;
 use arrow_array::RecordBatch;
 use arrow_schema::{DataType, Field};
 
-use super::{Table, f64_field};
+use super::{Table, f64_field, key_fields};
 use crate::case::result::CaseResult;
-use crate::output::schema::{CASE_ID, limbs};
+use crate::output::schema::limbs;
 use crate::study::ResolvedCase;
 use crate::study::value::Value;
 
@@ -17,10 +17,8 @@ pub fn limbs_batch(
     rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
 ) -> RecordBatch {
-    let mut fields = vec![
-        Field::new(CASE_ID, DataType::Utf8, false),
-        Field::new(limbs::LIMB, DataType::Int32, false),
-    ];
+    let mut fields = key_fields().to_vec();
+    fields.push(Field::new(limbs::LIMB, DataType::Int32, false));
     for name in limbs::EXTREMES {
         fields.push(f64_field(name, false));
     }
@@ -31,6 +29,7 @@ pub fn limbs_batch(
         for (i, l) in r.record.limbs.iter().enumerate() {
             let values = [
                 Value::Text(case.case_id.clone()),
+                Value::Text(case.label.clone()),
                 Value::Integer(i as i64 + 1),
                 Value::Real(l.max_tension_n),
                 Value::Real(l.max_tension_time_s),

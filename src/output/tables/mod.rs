@@ -23,6 +23,7 @@ use arrow_array::types::Int32Type;
 use arrow_array::{ArrayRef, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
 
+use super::schema::{self, CASE_ID};
 use crate::study::value::Value;
 
 /// Version of the table layouts; bumped when a column changes.
@@ -124,6 +125,15 @@ impl Table {
         let arrays = self.columns.into_iter().map(Column::finish).collect();
         RecordBatch::try_new(schema, arrays).expect("columns match the schema")
     }
+}
+
+/// The key every per-case table starts with: `case_id`, then the case's `label`
+/// (dictionary-encoded), so that one table plots alone without a join.
+fn key_fields() -> [Field; 2] {
+    [
+        Field::new(CASE_ID, DataType::Utf8, false),
+        Field::new(schema::cases::LABEL, super::columns::dictionary(), false),
+    ]
 }
 
 fn f64_field(name: &str, nullable: bool) -> Field {

@@ -8,11 +8,11 @@ use std::sync::Arc;
 use arrow_array::RecordBatch;
 use arrow_schema::{DataType, Field};
 
-use super::{Table, f64_field};
+use super::{Table, f64_field, key_fields};
 use crate::case::record::VELOCITY_OFFSET;
 use crate::case::result::CaseResult;
 use crate::output::columns::dictionary;
-use crate::output::schema::{CASE_ID, T_S, lyapunov, sections, series};
+use crate::output::schema::{T_S, lyapunov, sections, series};
 use crate::study::ModelKind;
 use crate::study::ResolvedCase;
 use crate::study::value::Value;
@@ -23,20 +23,21 @@ pub fn sections_batch(
     rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
 ) -> RecordBatch {
-    let fields = vec![
-        Field::new(CASE_ID, DataType::Utf8, false),
+    let mut fields = key_fields().to_vec();
+    fields.extend([
         Field::new(sections::SECTION, dictionary(), false),
         Field::new(sections::K, DataType::Int64, false),
         f64_field(T_S, false),
         f64_field(sections::VALUE, false),
         f64_field(sections::VELOCITY, false),
-    ];
+    ]);
     let mut t = Table::new(fields);
     for (case, r) in rows {
         for section in &r.sections {
             for (k, p) in section.points.iter().enumerate() {
                 let values = [
                     Value::Text(case.case_id.clone()),
+                    Value::Text(case.label.clone()),
                     Value::Text(section.name.clone()),
                     Value::Integer(k as i64),
                     Value::Real(p.t),
@@ -57,8 +58,8 @@ pub fn lyapunov_batch(
     rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
 ) -> RecordBatch {
-    let fields = vec![
-        Field::new(CASE_ID, DataType::Utf8, false),
+    let mut fields = key_fields().to_vec();
+    fields.extend([
         f64_field(T_S, false),
         f64_field(lyapunov::LLE_PER_S, false),
         Field::new(
@@ -66,13 +67,14 @@ pub fn lyapunov_batch(
             DataType::List(Arc::new(Field::new("item", DataType::Float64, true))),
             true,
         ),
-    ];
+    ]);
     let mut t = Table::new(fields);
     for (case, r) in rows {
         let Some(l) = &r.lyapunov else { continue };
         for (i, &(time, value)) in l.running.iter().enumerate() {
             let values = [
                 Some(Value::Text(case.case_id.clone())),
+                Some(Value::Text(case.label.clone())),
                 Some(Value::Real(time)),
                 Some(Value::Real(value)),
                 l.running_spectrum.get(i).map(|s| Value::Reals(s.clone())),
@@ -90,10 +92,8 @@ pub fn series_batch(
     rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
 ) -> RecordBatch {
-    let mut fields = vec![
-        Field::new(CASE_ID, DataType::Utf8, false),
-        f64_field(T_S, false),
-    ];
+    let mut fields = key_fields().to_vec();
+    fields.push(f64_field(T_S, false));
     fields.extend(series::STATE.iter().map(|n| f64_field(n, true)));
     let mut t = Table::new(fields);
     for (case, r) in rows {
@@ -101,11 +101,12 @@ pub fn series_batch(
         let series = r.record.series();
         for row in series.rows() {
             t.columns[0].push(Some(Value::Text(case.case_id.clone())));
-            t.columns[1].push(Some(Value::Real(row[0])));
+            t.columns[1].push(Some(Value::Text(case.label.clone())));
+            t.columns[2].push(Some(Value::Real(row[0])));
             for k in 0..series::STATE.len() {
                 // Duffing: x and vx only.
                 let present = mech || k == 0 || k == VELOCITY_OFFSET;
-                t.columns[2 + k].push(present.then(|| Value::Real(row[1 + k])));
+                t.columns[3 + k].push(present.then(|| Value::Real(row[1 + k])));
             }
         }
     }
