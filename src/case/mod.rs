@@ -67,15 +67,19 @@ pub fn run(
                 twin: twin.as_mut(),
             },
         );
-        let estimate = tangents
+        let lyapunov = tangents
             .as_ref()
             .map(|t| lyapunov::lyapunov_of(t, twin.as_ref(), transient));
-        (run, frequencies_hz, recorder, estimate)
+        Integrated {
+            run,
+            frequencies_hz,
+            record: recorder,
+            lyapunov,
+            transient_s: transient,
+        }
     }));
     match attempt {
-        Ok((run, frequencies_hz, record, lyapunov)) => {
-            finish(case, asked, run, frequencies_hz, record, lyapunov, started)
-        }
+        Ok(integrated) => finish(case, asked, integrated, started),
         Err(panic) => {
             *workspace = None; // it may be half-updated
             let what = panic
@@ -98,16 +102,30 @@ pub fn run(
     }
 }
 
-/// The status, indicators and sections of an integrated case.
-fn finish(
-    case: &ResolvedCase,
-    asked: Asked,
+/// What the integration of a case gives its indicators.
+struct Integrated {
     run: CaseRun,
     frequencies_hz: Option<[f64; REPORTED_MODES]>,
     record: Recorder,
     lyapunov: Option<result::Lyapunov>,
+    /// The λ₁ transient, s (the study's or the case's default).
+    transient_s: f64,
+}
+
+/// The status, indicators and sections of an integrated case.
+fn finish(
+    case: &ResolvedCase,
+    asked: Asked,
+    integrated: Integrated,
     started: Instant,
 ) -> CaseResult {
+    let Integrated {
+        run,
+        frequencies_hz,
+        record,
+        lyapunov,
+        transient_s,
+    } = integrated;
     let (status, mut message) = CaseResult::status_of(&run);
     if let (Status::Ok, true, Some((limb, t))) =
         (status, record.stopped_on_yield(), record.first_yield())
@@ -118,14 +136,6 @@ fn finish(
     }
     let series = record.series();
     let model = case.params.model;
-    let coordinates = coordinates::coordinates_of(
-        series.view(),
-        model,
-        asked.indicators.zero_one_c_count,
-        asked.indicators.lyapunov.series,
-        lyapunov::seed_of(case),
-        lyapunov.as_ref(),
-    );
     let forcing_period = (model == ModelKind::Duffing)
         .then(|| 2.0 * std::f64::consts::PI / case.params.duffing.forcing_frequency);
     let sections = sections::configured(
@@ -134,6 +144,22 @@ fn finish(
         model,
         forcing_period,
     );
+    let inputs = coordinates::Inputs {
+        model,
+        c_count: asked.indicators.zero_one_c_count,
+        rosenstein: asked.indicators.lyapunov.series,
+        seed: lyapunov::seed_of(case),
+        lyapunov: lyapunov.as_ref(),
+        stroboscopic: sections
+            .iter()
+            .filter_map(|s| {
+                let coordinate = s.name.strip_prefix(sections::STROBOSCOPIC)?;
+                Some((coordinate, &s.points[..]))
+            })
+            .collect(),
+        transient_s,
+    };
+    let coordinates = coordinates::coordinates_of(series.view(), &inputs);
     CaseResult {
         index: case.index,
         status,

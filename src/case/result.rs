@@ -61,6 +61,9 @@ pub struct Coordinate {
     pub name: &'static str,
     pub indicators: Option<crate::chaos::series::SeriesIndicators>,
     pub section: Vec<crate::chaos::sections::Crossing>,
+    /// The period of its stroboscopic section in forcing periods (`chaos::period`), when
+    /// the case has one and it repeats.
+    pub period: Option<usize>,
 }
 
 /// One case's results.

@@ -9,6 +9,9 @@ use crate::study::settings::{SectionSpec, coordinates};
 
 use ndarray::ArrayView2;
 
+/// The name of a stroboscopic section before its coordinate ("stroboscopic x").
+pub const STROBOSCOPIC: &str = "stroboscopic ";
+
 /// One section's points, named as the sections table writes it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Section {
@@ -72,7 +75,7 @@ pub fn configured(
                 for coordinate in coordinates(model) {
                     let (x, v) = columns(model, coordinate).expect("a model coordinate");
                     out.push(Section {
-                        name: format!("stroboscopic {coordinate}"),
+                        name: format!("{STROBOSCOPIC}{coordinate}"),
                         points: sections::stroboscopic(
                             t,
                             series.column(x),

@@ -119,6 +119,11 @@ pub mod cases {
     pub fn sections(axis: &str) -> String {
         format!("sections_{axis}")
     }
+    /// `period_x`: the period of the stroboscopic section in forcing periods (null: no
+    /// stroboscopic section, or no period ≤ 16 repeats).
+    pub fn period(axis: &str) -> String {
+        format!("period_{axis}")
+    }
 }
 
 /// `series`: one row per case and recorded sample, after `case_id` and `t_s`.

@@ -85,6 +85,7 @@ pub fn case_fields() -> Vec<Field> {
         f.push(f64_field(&cases::dominant_freq(axis), true));
         f.push(Field::new(cases::label(axis), dictionary(), true));
         f.push(Field::new(cases::sections(axis), DataType::Int64, true));
+        f.push(Field::new(cases::period(axis), DataType::Int64, true));
     }
     f.push(Field::new(cases::INDICATOR_NOTES, DataType::Utf8, true));
     f.push(Field::new(
@@ -228,6 +229,7 @@ pub fn cases_batch(
                     .map(|l| Value::Text(l.name().into())),
             );
             values.push(c.map(|c| Value::Integer(c.section.len() as i64)));
+            values.push(c.and_then(|c| c.period).map(|p| Value::Integer(p as i64)));
         }
         let notes = indicator_notes(r);
         values.push((!notes.is_empty()).then(|| Value::Text(notes.join("; "))));

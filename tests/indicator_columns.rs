@@ -177,3 +177,56 @@ diameter = [0.02, 0.03]
         }
     }
 }
+
+#[test]
+fn a_repeating_stroboscopic_section_makes_the_duffing_periodic_with_its_period() {
+    // F = 0.2: the period-1 orbit in one well; F = 0.4: the large period-1 orbit around
+    // both (labelled quasi-periodic before the section's period counted); F = 0.3: chaos,
+    // no period ≤ 16. 500 forcing periods, the section's points after 100.
+    let (_dir, out) = common::run_study_text(
+        r#"
+name = "periods"
+model = "duffing"
+[simulation]
+dt = 0.031415926535897934
+time_unit = 0.031415926535897934
+duration = 3141.592653589793
+initial = "rest"
+[indicators.lyapunov]
+transient = 628.3185307179586
+[indicators]
+sections = [{ kind = "stroboscopic" }]
+[[grid]]
+duffing.forcing_amplitude = [0.2, 0.3, 0.4]
+"#,
+    );
+    let cases = kedsweep::output::read::read_table(&out.join("cases"))
+        .unwrap()
+        .sorted_by("index");
+    let period = cases.numbers("period_x").unwrap();
+    let labels = cases.texts("label_x").unwrap();
+    assert_eq!(period[0], 1.0, "{period:?}");
+    assert!(period[1].is_nan(), "chaos has no period: {period:?}");
+    assert_eq!(period[2], 1.0, "{period:?}");
+    assert_eq!(labels, ["periodic", "chaotic", "periodic"]);
+    // The period-1 section is one point to the tolerance: its later half spreads at most
+    // 1e−6 of its size.
+    let sections = kedsweep::output::read::read_table(&out.join("sections")).unwrap();
+    let ids = sections.texts("case_id").unwrap();
+    let (t, x) = (
+        sections.numbers("t_s").unwrap(),
+        sections.numbers("value").unwrap(),
+    );
+    let first = &cases.texts("case_id").unwrap()[0];
+    let late: Vec<f64> = (0..ids.len())
+        .filter(|&i| &ids[i] == first && t[i] > 1900.0)
+        .map(|i| x[i])
+        .collect();
+    let (lo, hi) = late
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    assert!(
+        late.len() > 150 && hi - lo < 1e-6 * hi.abs().max(lo.abs()),
+        "{lo} … {hi}"
+    );
+}
