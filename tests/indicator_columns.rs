@@ -209,6 +209,31 @@ duffing.forcing_amplitude = [0.2, 0.3, 0.4]
     assert!(period[1].is_nan(), "chaos has no period: {period:?}");
     assert_eq!(period[2], 1.0, "{period:?}");
     assert_eq!(labels, ["periodic", "chaotic", "periodic"]);
+    // Its spectral peaks: the period-1 orbit's strongest line is the forcing, Ω/2π =
+    // 0.15915 Hz, within the bin width 1/T (T: the analysed 90 % of 3142 s, 3.5e−4 Hz);
+    // the shares are fractions that sum to at most 1.
+    let all = batches(&out.join("cases"));
+    let index = all[0]
+        .column_by_name("index")
+        .unwrap()
+        .as_primitive::<arrow_array::types::Int64Type>();
+    let row = (0..all[0].num_rows())
+        .find(|&i| index.value(i) == 0)
+        .unwrap();
+    let freqs = list(&all[0], "peak_freqs_x_hz", row).unwrap();
+    let shares = list(&all[0], "peak_shares_x", row).unwrap();
+    assert!(
+        (freqs[0] - 1.0 / std::f64::consts::TAU).abs() < 3.6e-4,
+        "{freqs:?}"
+    );
+    assert!(
+        freqs.len() <= 3 && freqs.len() == shares.len(),
+        "{freqs:?} {shares:?}"
+    );
+    assert!(
+        shares[0] > 0.5 && shares.iter().sum::<f64>() <= 1.0 + 1e-12,
+        "{shares:?}"
+    );
     // The period-1 section is one point to the tolerance: its later half spreads at most
     // 1e−6 of its size.
     let sections = kedsweep::output::read::read_table(&out.join("sections")).unwrap();

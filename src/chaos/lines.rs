@@ -30,6 +30,8 @@ pub const MAX_DENOMINATOR: usize = 4;
 pub struct Lines {
     /// Line frequencies, Hz, strongest first.
     pub frequencies_hz: Vec<f64>,
+    /// Each line's share of the oscillation's power (its ±3 bins), in the same order.
+    pub shares: Vec<f64>,
     /// Share of the oscillation's power (bins ≥ `MIN_CYCLES`) in the lines.
     pub fraction: f64,
     /// The bin width 1/T, Hz.
@@ -79,7 +81,8 @@ pub fn lines(x: ArrayView1<f64>, dt: f64) -> Option<Lines> {
         .map(|k| if peak(k) { power[k] } else { 0.0 })
         .collect();
     let resolution_hz = 1.0 / (n as f64 * dt);
-    let (mut frequencies_hz, mut captured, mut strongest) = (Vec::new(), 0.0, 0.0);
+    let (mut frequencies_hz, mut shares, mut captured, mut strongest) =
+        (Vec::new(), Vec::new(), 0.0, 0.0);
     while frequencies_hz.len() < MAX_LINES {
         let (k, &p) = candidate
             .iter()
@@ -93,7 +96,9 @@ pub fn lines(x: ArrayView1<f64>, dt: f64) -> Option<Lines> {
             k.saturating_sub(LINE_HALF_WIDTH),
             (k + LINE_HALF_WIDTH).min(power.len() - 1),
         );
-        captured += power[lo..=hi].iter().sum::<f64>();
+        let line: f64 = power[lo..=hi].iter().sum();
+        captured += line;
+        shares.push(line / total);
         power[lo..=hi].iter_mut().for_each(|p| *p = 0.0);
         candidate[lo..=hi].iter_mut().for_each(|p| *p = 0.0);
         let delta = if k >= 1 && k + 1 < magnitude.len() {
@@ -105,6 +110,7 @@ pub fn lines(x: ArrayView1<f64>, dt: f64) -> Option<Lines> {
     }
     Some(Lines {
         frequencies_hz,
+        shares,
         fraction: captured / total,
         resolution_hz,
     })
@@ -118,6 +124,27 @@ mod tests {
 
     fn series(f: impl Fn(f64) -> f64, n: usize, dt: f64) -> Array1<f64> {
         Array1::from_iter((0..n).map(|i| f(i as f64 * dt)))
+    }
+
+    #[test]
+    fn each_line_carries_its_share_of_the_power() {
+        // Amplitudes 1 and 0.5 at 1 and 2.5 Hz: powers 1 and 0.25, shares 0.8 and 0.2 (the
+        // Hann window's leakage stays within a line's ±3 bins to < 1e−3 on whole-bin tones).
+        let l = lines(
+            series(
+                |t| (2.0 * PI * t).sin() + 0.5 * (5.0 * PI * t).sin(),
+                10_000,
+                0.01,
+            )
+            .view(),
+            0.01,
+        )
+        .unwrap();
+        assert!((l.frequencies_hz[0] - 1.0).abs() < 0.01, "{l:?}");
+        assert!((l.frequencies_hz[1] - 2.5).abs() < 0.01, "{l:?}");
+        assert!((l.shares[0] - 0.8).abs() < 1e-3, "{l:?}");
+        assert!((l.shares[1] - 0.2).abs() < 1e-3, "{l:?}");
+        assert!((l.shares.iter().sum::<f64>() - l.fraction).abs() < 1e-12);
     }
 
     #[test]

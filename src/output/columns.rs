@@ -48,13 +48,18 @@ pub fn dictionary() -> DataType {
     DataType::Dictionary(Box::new(DataType::Int32), Box::new(DataType::Utf8))
 }
 
+/// A list-of-reals column type (vector parameters, spectra, spectral peaks).
+pub fn reals_list() -> DataType {
+    DataType::List(Arc::new(Field::new("item", DataType::Float64, true)))
+}
+
 /// The Arrow type of a parameter's column.
 pub fn column_type(param: &Param) -> DataType {
     match param.check {
         Check::Integer { .. } => DataType::Int32,
         Check::Name | Check::OneOf(_) => dictionary(),
         Check::Bool => DataType::Boolean,
-        Check::Reals(_) => DataType::List(Arc::new(Field::new("item", DataType::Float64, true))),
+        Check::Reals(_) => reals_list(),
         _ => DataType::Float64,
     }
 }

@@ -119,6 +119,14 @@ pub mod cases {
     pub fn sections(axis: &str) -> String {
         format!("sections_{axis}")
     }
+    /// `peak_freqs_x_hz`: the (up to 3) strongest spectral lines, strongest first.
+    pub fn peak_freqs(axis: &str) -> String {
+        format!("peak_freqs_{axis}_hz")
+    }
+    /// `peak_shares_x`: each of those lines' share of the oscillation's power.
+    pub fn peak_shares(axis: &str) -> String {
+        format!("peak_shares_{axis}")
+    }
     /// `period_x`: the period of the stroboscopic section in forcing periods (null: no
     /// stroboscopic section, or no period ≤ 16 repeats).
     pub fn period(axis: &str) -> String {

@@ -3,7 +3,6 @@
 //! axis's series indicators.
 
 use std::collections::HashMap;
-use std::sync::Arc;
 
 use arrow_array::RecordBatch;
 use arrow_schema::{DataType, Field};
@@ -13,12 +12,15 @@ use crate::case::result::{CaseResult, Lyapunov, REPORTED_MODES, Status};
 use crate::case::validity::Validity;
 use crate::chaos::convergence::LleStatus;
 use crate::chaos::dimension::kaplan_yorke;
-use crate::output::columns::{column_name, column_type, dictionary};
+use crate::output::columns::{column_name, column_type, dictionary, reals_list as reals};
 use crate::output::schema::{AXES, CASE_ID, cases};
 use crate::study::ModelKind;
 use crate::study::ResolvedCase;
 use crate::study::registry::PARAMS;
 use crate::study::value::Value;
+
+/// The spectral lines written per coordinate (strongest first).
+const PEAKS: usize = 3;
 
 /// The fields of the cases table, in order.
 pub fn case_fields() -> Vec<Field> {
@@ -86,13 +88,11 @@ pub fn case_fields() -> Vec<Field> {
         f.push(Field::new(cases::label(axis), dictionary(), true));
         f.push(Field::new(cases::sections(axis), DataType::Int64, true));
         f.push(Field::new(cases::period(axis), DataType::Int64, true));
+        f.push(Field::new(cases::peak_freqs(axis), reals(), true));
+        f.push(Field::new(cases::peak_shares(axis), reals(), true));
     }
     f.push(Field::new(cases::INDICATOR_NOTES, DataType::Utf8, true));
-    f.push(Field::new(
-        cases::LYAPUNOV_SPECTRUM_PER_S,
-        DataType::List(Arc::new(Field::new("item", DataType::Float64, true))),
-        true,
-    ));
+    f.push(Field::new(cases::LYAPUNOV_SPECTRUM_PER_S, reals(), true));
     f.push(f64_field(cases::LYAPUNOV_SUM_PER_S, true));
     f.push(f64_field(cases::KAPLAN_YORKE_DIMENSION, true));
     f
@@ -230,6 +230,12 @@ pub fn cases_batch(
             );
             values.push(c.map(|c| Value::Integer(c.section.len() as i64)));
             values.push(c.and_then(|c| c.period).map(|p| Value::Integer(p as i64)));
+            let peaks = ind.and_then(|i| i.lines.as_ref());
+            values.push(
+                peaks.map(|l| Value::Reals(l.frequencies_hz.iter().take(PEAKS).copied().collect())),
+            );
+            values
+                .push(peaks.map(|l| Value::Reals(l.shares.iter().take(PEAKS).copied().collect())));
         }
         let notes = indicator_notes(r);
         values.push((!notes.is_empty()).then(|| Value::Text(notes.join("; "))));

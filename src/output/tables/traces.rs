@@ -3,7 +3,6 @@
 //! `lyapunov` (the running tangent λ₁ at each counted renormalisation).
 
 use std::collections::HashMap;
-use std::sync::Arc;
 
 use arrow_array::RecordBatch;
 use arrow_schema::{DataType, Field};
@@ -11,7 +10,7 @@ use arrow_schema::{DataType, Field};
 use super::{Table, f64_field, key_fields};
 use crate::case::record::VELOCITY_OFFSET;
 use crate::case::result::CaseResult;
-use crate::output::columns::dictionary;
+use crate::output::columns::{dictionary, reals_list};
 use crate::output::schema::{T_S, lyapunov, sections, series};
 use crate::study::ModelKind;
 use crate::study::ResolvedCase;
@@ -62,11 +61,7 @@ pub fn lyapunov_batch(
     fields.extend([
         f64_field(T_S, false),
         f64_field(lyapunov::LLE_PER_S, false),
-        Field::new(
-            lyapunov::SPECTRUM_PER_S,
-            DataType::List(Arc::new(Field::new("item", DataType::Float64, true))),
-            true,
-        ),
+        Field::new(lyapunov::SPECTRUM_PER_S, reals_list(), true),
     ]);
     let mut t = Table::new(fields);
     for (case, r) in rows {
