@@ -254,4 +254,13 @@ duffing.forcing_amplitude = [0.2, 0.3, 0.4]
         late.len() > 150 && hi - lo < 1e-6 * hi.abs().max(lo.abs()),
         "{lo} … {hi}"
     );
+    // What a per-case sheet draws of it: x alone (y and z are not recorded for the Duffing
+    // model), and its stroboscopic section as the Poincaré map.
+    let run = kedsweep::output::run::Run::open(&out).unwrap();
+    let phases = run.phases(0).unwrap();
+    let drawn: Vec<bool> = phases.iter().map(|p| p.recorded()).collect();
+    assert_eq!(drawn, [true, false, false]);
+    assert_eq!(phases[0].section_kind, Some("stroboscopic"));
+    let points = ids.iter().filter(|id| *id == &run.case_ids()[0]).count();
+    assert_eq!(phases[0].sections.len(), points);
 }

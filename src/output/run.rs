@@ -38,6 +38,16 @@ pub struct Phase {
     pub velocity: Vec<f64>,
     /// (value, velocity) at the section points of this coordinate.
     pub sections: Vec<(f64, f64)>,
+    /// Which section those are: "velocity-zero" (preferred) or "stroboscopic"; none when
+    /// the case has neither for this coordinate.
+    pub section_kind: Option<&'static str>,
+}
+
+impl Phase {
+    /// Whether the run recorded this coordinate (the Duffing model records only x).
+    pub fn recorded(&self) -> bool {
+        self.displacement.iter().any(|x| x.is_finite())
+    }
 }
 
 /// A run read back.
@@ -160,12 +170,18 @@ impl Run {
                 self.sections.numbers(sections::VALUE),
                 self.sections.numbers(sections::VELOCITY),
             ) {
-                let wanted = format!("velocity-zero {axis}");
-                phase.sections = section_rows
-                    .iter()
-                    .filter(|&&i| names[i] == wanted)
-                    .map(|&i| (values[i], velocities[i]))
-                    .collect();
+                for kind in ["velocity-zero", "stroboscopic"] {
+                    let wanted = format!("{kind} {axis}");
+                    phase.sections = section_rows
+                        .iter()
+                        .filter(|&&i| names[i] == wanted)
+                        .map(|&i| (values[i], velocities[i]))
+                        .collect();
+                    if !phase.sections.is_empty() {
+                        phase.section_kind = Some(kind);
+                        break;
+                    }
+                }
             }
         }
         Ok(out)

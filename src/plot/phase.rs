@@ -1,6 +1,8 @@
-//! Phase-diagram sheets drawn with plotters on a bitmap: one row per case, one column per
-//! coordinate (x, y, z), displacement against velocity in a unit scaled to the data, the
-//! velocity-zero section points marked. Text uses the vendored DejaVu Sans.
+//! Phase-diagram sheets drawn with plotters on a bitmap: one row per case, one panel per
+//! recorded coordinate (x, y, z; the Duffing model: x), displacement against velocity in a
+//! unit scaled to the data with ticks formatted for their range, the velocity-zero section
+//! points marked — or, for a stroboscopic section, the Poincaré map itself (x against ẋ
+//! at the section times). Text uses the vendored DejaVu Sans.
 
 use std::path::Path;
 use std::sync::Once;
@@ -95,12 +97,14 @@ pub fn draw_sheet(path: &Path, title: &str, rows: &[Row]) -> Result<(), DrawErro
                     (20, 8),
                 )
                 .map_err(&err)?;
-            for ((k, phase), panel) in row
+            let recorded: Vec<(usize, &Phase)> = row
                 .phases
                 .iter()
                 .enumerate()
-                .zip(panels.split_evenly((1, 3)))
-            {
+                .filter(|(_, p)| p.recorded())
+                .collect();
+            let columns = recorded.len().max(1);
+            for (&(k, phase), panel) in recorded.iter().zip(panels.split_evenly((1, columns))) {
                 draw_panel(
                     &panel,
                     phase,
@@ -123,13 +127,29 @@ fn draw_panel<DB: DrawingBackend>(
     note: &str,
     colour: RGBColor,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    // A stroboscopic section is drawn as the Poincaré map it is: its points alone.
+    let poincare = phase.section_kind == Some("stroboscopic");
+    let (xs, vs): (Vec<f64>, Vec<f64>) = if poincare {
+        phase.sections.iter().copied().unzip()
+    } else {
+        (phase.displacement.clone(), phase.velocity.clone())
+    };
     let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let (sx, px) = scale(max_abs(&phase.displacement));
-    let (sv, pv) = scale(max_abs(&phase.velocity));
-    let (x0, x1) = range(phase.displacement.iter().map(|x| x * sx));
-    let (v0, v1) = range(phase.velocity.iter().map(|v| v * sv));
+    let (sx, px) = scale(max_abs(&xs));
+    let (sv, pv) = scale(max_abs(&vs));
+    let (x0, x1) = range(xs.iter().map(|x| x * sx));
+    let (v0, v1) = range(vs.iter().map(|v| v * sv));
+    let caption = if poincare {
+        format!(
+            "{axis}: {note}; Poincaré map, {} points",
+            phase.sections.len()
+        )
+    } else {
+        format!("{axis}: {note}")
+    };
+    let (x_step, v_step) = ((x1 - x0) / 6.0, (v1 - v0) / 6.0);
     let mut chart = ChartBuilder::on(area)
-        .caption(format!("{axis}: {note}"), ("sans-serif", 20))
+        .caption(caption, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(50)
         .y_label_area_size(80)
@@ -142,14 +162,21 @@ fn draw_panel<DB: DrawingBackend>(
         .axis_desc_style(("sans-serif", 18))
         .x_labels(6)
         .y_labels(6)
+        .x_label_formatter(&|x| tick(*x, x_step))
+        .y_label_formatter(&|v| tick(*v, v_step))
         .light_line_style(WHITE)
         .draw()?;
+    if poincare {
+        chart.draw_series(
+            phase
+                .sections
+                .iter()
+                .map(|&(x, v)| Circle::new((x * sx, v * sv), 2, colour.filled())),
+        )?;
+        return Ok(());
+    }
     chart.draw_series(LineSeries::new(
-        phase
-            .displacement
-            .iter()
-            .zip(&phase.velocity)
-            .map(|(x, v)| (x * sx, v * sv)),
+        xs.iter().zip(&vs).map(|(x, v)| (x * sx, v * sv)),
         colour.stroke_width(1),
     ))?;
     chart.draw_series(
@@ -161,9 +188,36 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(())
 }
 
+/// A tick label with as many decimals as ticks `step` apart need, and no more (no "-0",
+/// no trailing zeros: "-300" and "-20", not "-300.0" and "-20.0").
+fn tick(value: f64, step: f64) -> String {
+    let decimals = if step > 0.0 && step.is_finite() {
+        (-step.log10().floor()).max(0.0) as usize
+    } else {
+        0
+    };
+    let text = format!("{value:.decimals$}");
+    let text = if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    };
+    if text == "-0" { "0".into() } else { text }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ticks_show_the_decimals_their_spacing_needs() {
+        assert_eq!(tick(-300.0, 50.0), "-300");
+        assert_eq!(tick(-20.0, 50.0), "-20");
+        assert_eq!(tick(2.5, 0.5), "2.5");
+        assert_eq!(tick(2.0, 0.5), "2");
+        assert_eq!(tick(0.15, 0.025), "0.15");
+        assert_eq!(tick(-0.0001, 0.5), "0");
+    }
 
     #[test]
     fn scales_put_the_largest_value_between_1_and_1000() {

@@ -87,8 +87,16 @@ pub fn case_sheets(run: &Run, keys: &[String], dir: &Path) -> Result<FiguresSumm
         }];
         let index = run.number(cases::INDEX, row);
         let path = dir.join(format!("case-{index}-{label}.png"));
+        let recorded = || phases.iter().filter(|p| p.recorded());
+        let dots = if recorded().any(|p| p.section_kind == Some("stroboscopic")) {
+            "; Poincaré maps of the stroboscopic section"
+        } else if recorded().any(|p| p.section_kind.is_some()) {
+            "; dots: velocity-zero section"
+        } else {
+            ""
+        };
         let title = format!(
-            "{} case {index}: phase diagrams; dots: velocity-zero section",
+            "{} case {index}: phase diagrams{dots}",
             run.manifest.study_name
         );
         draw_sheet(&path, &title, &rows)?;
