@@ -4,7 +4,7 @@
 //! nothing on disk.
 
 mod common;
-use common::kedsweep;
+use common::{batches, kedsweep};
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 use arrow_array::types::Int32Type;
 use arrow_array::{
     Array, BooleanArray, DictionaryArray, Float64Array, Int32Array, Int64Array, ListArray,
-    RecordBatch, StringArray,
+    StringArray,
 };
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
@@ -27,30 +27,6 @@ fn write_study(dir: &Path, name: &str, body: &str) -> PathBuf {
 
 /// Six short cases.
 const SIX: &str = "[simulation]\nduration = 0.01\n[output]\nevery = 4\n[[grid]]\ndiameter = [0.015, 0.02, 0.03]\nplatform_mass = [30.0, 60.0]\n";
-
-fn batches(dir: &Path) -> Vec<RecordBatch> {
-    let mut parts: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    parts.sort();
-    parts
-        .iter()
-        .flat_map(|p| {
-            assert_eq!(
-                p.extension().unwrap(),
-                "parquet",
-                "only .parquet files in {}",
-                dir.display()
-            );
-            ParquetRecordBatchReaderBuilder::try_new(File::open(p).unwrap())
-                .unwrap()
-                .build()
-                .unwrap()
-                .map(|b| b.unwrap())
-        })
-        .collect()
-}
 
 /// A cell as exact text (floats by their bits).
 fn cell(a: &dyn Array, i: usize) -> String {

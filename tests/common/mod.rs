@@ -39,3 +39,31 @@ pub fn run_study_text(text: &str) -> (tempfile::TempDir, std::path::PathBuf) {
     run_study(&study, &out);
     (dir, out)
 }
+
+/// Every record batch of a table directory's parts, in part-name order; asserts that the
+/// directory holds only complete `.parquet` files.
+#[allow(dead_code)] // not every test binary that includes this module reads tables
+pub fn batches(dir: &std::path::Path) -> Vec<arrow_array::RecordBatch> {
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let mut parts: Vec<std::path::PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    parts.sort();
+    parts
+        .iter()
+        .flat_map(|p| {
+            assert_eq!(
+                p.extension().unwrap(),
+                "parquet",
+                "only .parquet files in {}",
+                dir.display()
+            );
+            ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(p).unwrap())
+                .unwrap()
+                .build()
+                .unwrap()
+                .map(|b| b.unwrap())
+        })
+        .collect()
+}
