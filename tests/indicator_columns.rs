@@ -242,3 +242,40 @@ duffing.forcing_amplitude = [0.2, 0.3, 0.4]
     let points = ids.iter().filter(|id| *id == &run.case_ids()[0]).count();
     assert_eq!(phases[0].sections.len(), points);
 }
+
+#[test]
+fn a_section_after_a_time_keeps_exactly_the_later_points() {
+    // The same Duffing run twice: once with every stroboscopic point, once from 300 s on.
+    let study = |after: &str| {
+        format!(
+            "name = \"after\"\nmodel = \"duffing\"\n[simulation]\nduration = 628.3185307179586\n[indicators]\nsections = [{{ kind = \"stroboscopic\"{after} }}]\n[duffing]\nforcing_amplitude = 0.3\n"
+        )
+    };
+    let points = |out: &std::path::Path| -> Vec<(u64, u64)> {
+        let t = kedsweep::output::read::read_table(&out.join("sections")).unwrap();
+        let (time, x) = (t.numbers("t_s").unwrap(), t.numbers("value").unwrap());
+        time.iter()
+            .zip(x)
+            .map(|(a, b)| (a.to_bits(), b.to_bits()))
+            .collect()
+    };
+    let (_a, all) = common::run_study_text(&study(""));
+    let (_b, late) = common::run_study_text(&study(", after = 300.0"));
+    let all = points(&all);
+    let late = points(&late);
+    let expected: Vec<(u64, u64)> = all
+        .iter()
+        .copied()
+        .filter(|(t, _)| f64::from_bits(*t) >= 300.0)
+        .collect();
+    assert!(
+        !late.is_empty() && late.len() < all.len(),
+        "{} of {}",
+        late.len(),
+        all.len()
+    );
+    assert_eq!(
+        late, expected,
+        "bit for bit the later points of the full section"
+    );
+}

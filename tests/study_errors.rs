@@ -277,3 +277,15 @@ fn platform_inertia_must_be_symmetric_positive_definite() {
     let ok = "name = \"x\"\n[mechanism]\nplatform_inertia = [[1.0, 0.1, 0.0], [0.1, 1.0, 0.0], [0.0, 0.0, 1.0]]\n";
     assert!(Study::from_text(Path::new("ok.toml"), ok.into(), &LoadOptions::default()).is_ok());
 }
+
+#[test]
+fn a_section_after_that_is_not_a_time_is_refused_at_its_key() {
+    let e = error(
+        "name = \"x\"\nmodel = \"duffing\"\n[indicators]\nsections = [{ kind = \"stroboscopic\", after = -1.0 }]\n",
+    );
+    assert!(
+        e.contains("indicators.sections[0].after: after = -1 s"),
+        "{e}"
+    );
+    assert!(e.contains("valid: a time ≥ 0 in s"), "{e}");
+}

@@ -5,7 +5,7 @@
 
 use crate::chaos::sections::{self, Crossing};
 use crate::study::ModelKind;
-use crate::study::settings::{SectionSpec, coordinates};
+use crate::study::settings::{SectionSetting, SectionSpec, coordinates};
 
 use ndarray::ArrayView2;
 
@@ -31,7 +31,7 @@ pub(super) fn columns(model: ModelKind, coordinate: &str) -> Option<(usize, usiz
 /// default stroboscopic period.
 pub fn configured(
     series: ArrayView2<f64>,
-    specs: &[SectionSpec],
+    settings: &[SectionSetting],
     model: ModelKind,
     forcing_period: Option<f64>,
 ) -> Vec<Section> {
@@ -40,8 +40,9 @@ pub fn configured(
     }
     let t = series.column(0);
     let mut out = Vec::new();
-    for spec in specs {
-        match spec {
+    for setting in settings {
+        let first = out.len();
+        match &setting.spec {
             SectionSpec::VelocityZero { coordinate } => {
                 if let Some((x, v)) = columns(model, coordinate) {
                     out.push(Section {
@@ -85,6 +86,11 @@ pub fn configured(
                         ),
                     });
                 }
+            }
+        }
+        if let Some(after) = setting.after {
+            for section in &mut out[first..] {
+                section.points.retain(|p| p.t >= after);
             }
         }
     }

@@ -87,7 +87,10 @@ pub fn to_toml(study: &Study) -> String {
     indicators.insert("lyapunov".into(), Toml::Table(lyapunov));
     let sections = ind.sections.iter().map(|s| {
         let mut t = Table::new();
-        match s {
+        if let Some(after) = s.after {
+            t.insert("after".into(), Toml::Float(after));
+        }
+        match &s.spec {
             SectionSpec::VelocityZero { coordinate } => {
                 t.insert("kind".into(), Toml::String("velocity-zero".into()));
                 t.insert("coordinate".into(), Toml::String(coordinate.clone()));

@@ -168,6 +168,7 @@ pub struct RawSection {
     pub level: Option<f64>,
     pub direction: Option<String>,
     pub period: Option<f64>,
+    pub after: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

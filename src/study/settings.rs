@@ -27,6 +27,14 @@ pub struct LyapunovSettings {
     pub series: bool,
 }
 
+/// A configured section and the time before which its points are left out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionSetting {
+    pub spec: SectionSpec,
+    /// Points before this time are not written, s (`after`; none: every point).
+    pub after: Option<f64>,
+}
+
 /// A Poincaré section.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SectionSpec {
@@ -47,7 +55,7 @@ pub use crate::chaos::sections::Direction;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Indicators {
     pub lyapunov: LyapunovSettings,
-    pub sections: Vec<SectionSpec>,
+    pub sections: Vec<SectionSetting>,
     /// Random c values of the 0–1 test (100).
     pub zero_one_c_count: usize,
 }
@@ -131,16 +139,39 @@ pub fn read_indicators(
     let sections = match raw.and_then(|r| r.sections.as_ref()) {
         None => match model {
             ModelKind::Mechanism => ["x", "y", "z"]
-                .map(|c| SectionSpec::VelocityZero {
-                    coordinate: c.into(),
+                .map(|c| SectionSetting {
+                    spec: SectionSpec::VelocityZero {
+                        coordinate: c.into(),
+                    },
+                    after: None,
                 })
                 .to_vec(),
-            ModelKind::Duffing => vec![SectionSpec::Stroboscopic { period: None }],
+            ModelKind::Duffing => vec![SectionSetting {
+                spec: SectionSpec::Stroboscopic { period: None },
+                after: None,
+            }],
         },
         Some(list) => list
             .iter()
             .enumerate()
-            .map(|(i, s)| read_section(source, model, at.clone().key("sections").index(i), s))
+            .map(|(i, s)| {
+                let at = at.clone().key("sections").index(i);
+                let after = match s.after {
+                    Some(a) if !(a.is_finite() && a >= 0.0) => {
+                        return Err(StudyError::at(
+                            source,
+                            &at.clone().key("after"),
+                            format!("after = {a} s"),
+                        )
+                        .valid("a time ≥ 0 in s: the section's points before it are left out"));
+                    }
+                    a => a,
+                };
+                Ok(SectionSetting {
+                    spec: read_section(source, model, at, s)?,
+                    after,
+                })
+            })
             .collect::<Result<_, _>>()?,
     };
     let zero_one_c_count = count(
