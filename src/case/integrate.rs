@@ -6,9 +6,10 @@
 use crate::chaos::convergence;
 use crate::duffing::DuffingSystem;
 use crate::fem::buckling::ModeSplit;
+use crate::fem::damping::{self, DampingError};
+use crate::fem::modal;
 use crate::fem::model::MechanismModel;
 use crate::fem::system::MechanismSystem;
-use crate::fem::{damping, modal};
 use crate::mechanism::trajectory::KinematicsCache;
 use crate::solve::factor::LltSymbolicCache;
 use crate::solve::newmark::{self, Observer, Outcome, Workspace};
@@ -122,11 +123,27 @@ pub fn model_of(case: &ResolvedCase) -> Option<MechanismModel> {
     case.mechanism().map(|inputs| MechanismModel::new(&inputs))
 }
 
-/// Integrates one case with its mechanism `model` when already built (else it is built
+/// A mechanism case's model and its Rayleigh coefficients, each computed once per case
+/// (modal damping runs a modal analysis for them); the error is the case's failure.
+pub struct MechanismSetup {
+    pub model: MechanismModel,
+    pub rayleigh: Result<(f64, f64), DampingError>,
+}
+
+impl MechanismSetup {
+    /// `None` for a Duffing case.
+    pub fn of(case: &ResolvedCase) -> Option<Self> {
+        let model = model_of(case)?;
+        let rayleigh = damping::coefficients(&case.params.damping, &model);
+        Some(MechanismSetup { model, rayleigh })
+    }
+}
+
+/// Integrates one case with its mechanism `setup` when already built (else it is built
 /// here), and the tangent vectors and the twin (MODEL.md §9) when given.
 pub fn integrate_with<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
     case: &ResolvedCase,
-    model: Option<MechanismModel>,
+    setup: Option<MechanismSetup>,
     workspace: &mut Option<Workspace>,
     shared: &Shared,
     observer: &mut O,
@@ -161,13 +178,16 @@ pub fn integrate_with<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
                 buckling_mode: None,
             }
         }
-        ModelKind::Mechanism => match model
-            .or_else(|| model_of(case))
-            .map(|model| MechanismSystem::from_model(model, &case.params.damping))
-        {
+        ModelKind::Mechanism => match setup.or_else(|| MechanismSetup::of(case)) {
             None => CaseRun::failed(format!("case {} is not a 4-ups-upu case", case.label)),
-            Some(Err(e)) => CaseRun::failed(e.to_string()),
-            Some(Ok(mut system)) => {
+            Some(MechanismSetup {
+                rayleigh: Err(e), ..
+            }) => CaseRun::failed(e.to_string()),
+            Some(MechanismSetup {
+                model,
+                rayleigh: Ok(rayleigh),
+            }) => {
+                let mut system = MechanismSystem::with_rayleigh(model, rayleigh);
                 let (a_m, a_k, n_dof) = (system.a_m, system.a_k, system.n_dof());
                 let table =
                     shared
@@ -200,19 +220,19 @@ pub fn integrate_with<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
     }
 }
 
-/// ζ₁ω₁, the slowest modal decay rate at t = 0 in 1/s, of a mechanism `model` whose lowest
-/// natural frequency is `f1_hz`: (a_M + a_K ω₁²)/2 (Rayleigh: the lowest mode decays
-/// slowest); the Duffing model's c/2m. None when the damping cannot be set up (the
-/// integration reports why).
+/// ζ₁ω₁, the slowest modal decay rate at t = 0 in 1/s, of a mechanism with Rayleigh
+/// coefficients `rayleigh` whose lowest natural frequency is `f1_hz`: (a_M + a_K ω₁²)/2
+/// (Rayleigh: the lowest mode decays slowest); the Duffing model's c/2m. None when the
+/// damping could not be set up (the integration reports why).
 pub fn decay_rate_at(
     case: &ResolvedCase,
-    model: Option<&MechanismModel>,
+    rayleigh: Option<(f64, f64)>,
     f1_hz: Option<f64>,
 ) -> Option<f64> {
     match case.params.model {
         ModelKind::Duffing => Some(0.5 * case.params.duffing.damping / case.params.duffing.mass),
         ModelKind::Mechanism => {
-            let (a_m, a_k) = damping::coefficients(&case.params.damping, model?).ok()?;
+            let (a_m, a_k) = rayleigh?;
             Some(damping::modal_decay_rate(
                 a_m,
                 a_k,
@@ -227,13 +247,14 @@ pub fn slowest_decay_rate(case: &ResolvedCase) -> Option<f64> {
     if case.params.model == ModelKind::Duffing {
         return decay_rate_at(case, None, None);
     }
-    let model = model_of(case)?;
+    let setup = MechanismSetup::of(case)?;
+    let model = &setup.model;
     let frozen = model.freeze(&model.pose(0.0));
-    let f1 = modal::modes(&model, &frozen, None, 1)
+    let f1 = modal::modes(model, &frozen, None, 1)
         .ok()?
         .first()?
         .frequency_hz;
-    decay_rate_at(case, Some(&model), Some(f1))
+    decay_rate_at(case, setup.rayleigh.ok(), Some(f1))
 }
 
 /// The λ₁ transient of a case: the study's `lyapunov.transient`, else

@@ -1,8 +1,8 @@
-//! One case, start to finish: build its model once (modes at t = 0, the λ₁ transient and
-//! the integrated system all come from it), integrate it with what rides along (tangent
-//! vectors, twin), record it, and compute its indicators and sections into a
-//! [`CaseResult`]. The same path serves the sweep, `kedsweep modes`-free single runs,
-//! the tests and the benches; a panic inside becomes a failed row.
+//! One case, start to finish: build its model and damping coefficients once (the modes at
+//! t = 0, the λ₁ transient and the integrated system all come from them), integrate it
+//! with what rides along (tangent vectors, twin), record it, and compute its indicators
+//! and sections into a [`CaseResult`]. The sweep and the tests run cases through here; a
+//! panic inside becomes a failed row.
 
 pub mod coordinates;
 pub mod integrate;
@@ -18,7 +18,7 @@ use crate::fem::modal;
 use crate::solve::newmark::Workspace;
 use crate::study::settings::Indicators;
 use crate::study::{ModelKind, ResolvedCase};
-pub use integrate::{CaseRun, Shared};
+pub use integrate::{CaseRun, MechanismSetup, Shared};
 use record::Recorder;
 use result::{CaseResult, REPORTED_MODES, Status};
 
@@ -42,15 +42,18 @@ pub fn run(
     let lyapunov_settings = &asked.indicators.lyapunov;
     let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         faer::set_global_parallelism(faer::Par::Seq);
-        let model = integrate::model_of(case);
-        let frequencies_hz = model.as_ref().and_then(|model| {
+        let setup = integrate::MechanismSetup::of(case);
+        let frequencies_hz = setup.as_ref().and_then(|MechanismSetup { model, .. }| {
             let frozen = model.freeze(&model.pose(0.0));
             let modes = modal::modes(model, &frozen, None, REPORTED_MODES).ok()?;
             (modes.len() == REPORTED_MODES).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
         });
-        let n_dof = model.as_ref().map_or(1, |m| m.n_dof());
+        let n_dof = setup.as_ref().map_or(1, |s| s.model.n_dof());
         let f1_hz = frequencies_hz.map(|f: [f64; REPORTED_MODES]| f[0]);
-        let rate = integrate::decay_rate_at(case, model.as_ref(), f1_hz);
+        let rayleigh = setup
+            .as_ref()
+            .and_then(|s| s.rayleigh.as_ref().ok().copied());
+        let rate = integrate::decay_rate_at(case, rayleigh, f1_hz);
         let transient = integrate::transient_of(case, lyapunov_settings.transient, rate);
         let mut tangents = lyapunov::tangents_for(case, lyapunov_settings, n_dof, transient);
         let mut twin = lyapunov::twin_for(case, lyapunov_settings, n_dof, transient);
@@ -58,7 +61,7 @@ pub fn run(
             Recorder::new(asked.every).stopping_on_yield(case.params.simulation.stop_on_yield);
         let run = integrate::integrate_with(
             case,
-            model,
+            setup,
             workspace,
             shared,
             &mut recorder,

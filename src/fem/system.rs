@@ -46,12 +46,17 @@ impl MechanismSystem {
         model: MechanismModel,
         damping: &DampingParams,
     ) -> Result<Self, DampingError> {
-        let (a_m, a_k) = damping::coefficients(damping, &model)?;
+        let rayleigh = damping::coefficients(damping, &model)?;
+        Ok(Self::with_rayleigh(model, rayleigh))
+    }
+
+    /// The system of a built model with its Rayleigh coefficients (a_M, a_K) already known.
+    pub fn with_rayleigh(model: MechanismModel, (a_m, a_k): (f64, f64)) -> Self {
         let pose = model.pose(0.0);
         let frozen = model.freeze(&pose);
         let loads = model.joint_loads(&frozen, &pose);
         let model_n_dof = model.n_dof();
-        Ok(MechanismSystem {
+        MechanismSystem {
             model,
             frozen,
             tangent_change: RefCell::default(),
@@ -60,7 +65,7 @@ impl MechanismSystem {
             scratch: vec![0.0; model_n_dof],
             a_m,
             a_k,
-        })
+        }
     }
 }
 
