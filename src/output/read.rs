@@ -11,6 +11,7 @@ use arrow_array::{
     Array, BooleanArray, DictionaryArray, Float32Array, Float64Array, Int32Array, Int64Array,
     StringArray,
 };
+use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use super::parquet::parts;
@@ -112,6 +113,12 @@ fn extend(into: &mut Column, from: Column) -> bool {
 
 /// One Parquet file as a table (columns of unsupported types are skipped).
 pub fn read_file(path: &Path) -> Result<Table, ReadError> {
+    read_file_columns(path, None)
+}
+
+/// One Parquet file as a table of the named columns only (`None`: every column); the
+/// others are not decoded.
+fn read_file_columns(path: &Path, only: Option<&[&str]>) -> Result<Table, ReadError> {
     let file = File::open(path).map_err(|source| ReadError::Io {
         path: path.to_path_buf(),
         source,
@@ -121,7 +128,13 @@ pub fn read_file(path: &Path) -> Result<Table, ReadError> {
         why,
     };
     let reader = ParquetRecordBatchReaderBuilder::try_new(file)
-        .and_then(|b| b.build())
+        .and_then(|b| match only {
+            None => b.build(),
+            Some(names) => {
+                let mask = ProjectionMask::columns(b.parquet_schema(), names.iter().copied());
+                b.with_projection(mask).build()
+            }
+        })
         .map_err(|e| parquet(e.to_string()))?;
     let mut table = Table::default();
     for batch in reader {
@@ -148,9 +161,9 @@ pub fn read_file(path: &Path) -> Result<Table, ReadError> {
 }
 
 /// `case_id → status` of every row of the cases table in `dir` (what `--resume` skips and
-/// `status` counts).
+/// `status` counts), reading those two columns only.
 pub fn case_statuses(dir: &Path) -> Result<HashMap<String, String>, ReadError> {
-    let table = read_table(dir)?;
+    let table = read_table_columns(dir, Some(&[CASE_ID, cases::STATUS]))?;
     if table.rows == 0 {
         return Ok(HashMap::new());
     }
@@ -167,13 +180,18 @@ pub fn case_statuses(dir: &Path) -> Result<HashMap<String, String>, ReadError> {
 
 /// Every part file of a table directory, concatenated in file-name order.
 pub fn read_table(dir: &Path) -> Result<Table, ReadError> {
+    read_table_columns(dir, None)
+}
+
+/// The same, of the named columns only (`None`: every column).
+pub fn read_table_columns(dir: &Path, only: Option<&[&str]>) -> Result<Table, ReadError> {
     let files = parts(dir).map_err(|source| ReadError::Io {
         path: dir.to_path_buf(),
         source,
     })?;
     let mut table = Table::default();
     for path in files {
-        let part = read_file(&path)?;
+        let part = read_file_columns(&path, only)?;
         if table.rows == 0 {
             table = part;
             continue;
