@@ -98,10 +98,7 @@ forcing_amplitude = 0.3
     );
     let cases = &batches(&out.join("cases"))[0];
     let spectrum = list(cases, "lyapunov_spectrum_per_s", 0).unwrap();
-    assert_eq!(
-        Some(spectrum.clone()),
-        Some(vec![number(cases, "lle_per_s", 0).unwrap()])
-    );
+    assert_eq!(spectrum, vec![number(cases, "lle_per_s", 0).unwrap()]);
     assert!(
         number(cases, "lle_series_per_s", 0).is_some(),
         "Rosenstein on by default"

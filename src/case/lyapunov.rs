@@ -10,7 +10,7 @@ use crate::study::settings::LyapunovSettings;
 
 /// A case's seed: its id read as hex.
 pub fn seed_of(case: &ResolvedCase) -> u64 {
-    u64::from_str_radix(&case.case_id, 16).unwrap_or(0)
+    u64::from_str_radix(&case.case_id, 16).expect("a case id is 16 hex digits")
 }
 
 /// The tangent settings of a case, its seed from the case id.

@@ -24,10 +24,8 @@ pub mod table {
 /// The column of a registry parameter in the cases table (`diameter` → `diameter_m`).
 /// Panics on a path the registry does not have: a misspelt path in the code, not input.
 pub fn parameter(path: &str) -> String {
-    match crate::study::registry::find(path) {
-        Some((_, param)) => super::columns::column_name(param),
-        None => panic!("`{path}` is not a registry parameter"),
-    }
+    use crate::study::registry::{PARAMS, index_of};
+    super::columns::column_name(&PARAMS[index_of(path)])
 }
 
 /// `cases`: one row per case.

@@ -129,14 +129,16 @@ fn draw_panel<DB: DrawingBackend>(
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     // A stroboscopic section is drawn as the Poincaré map it is: its points alone.
     let poincare = phase.section_kind == Some("stroboscopic");
-    let (xs, vs): (Vec<f64>, Vec<f64>) = if poincare {
-        phase.sections.iter().copied().unzip()
+    let points: (Vec<f64>, Vec<f64>);
+    let (xs, vs): (&[f64], &[f64]) = if poincare {
+        points = phase.sections.iter().copied().unzip();
+        (&points.0, &points.1)
     } else {
-        (phase.displacement.clone(), phase.velocity.clone())
+        (&phase.displacement, &phase.velocity)
     };
     let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let (sx, px) = scale(max_abs(&xs));
-    let (sv, pv) = scale(max_abs(&vs));
+    let (sx, px) = scale(max_abs(xs));
+    let (sv, pv) = scale(max_abs(vs));
     let (x0, x1) = range(xs.iter().map(|x| x * sx));
     let (v0, v1) = range(vs.iter().map(|v| v * sv));
     let caption = if poincare {
@@ -176,7 +178,7 @@ fn draw_panel<DB: DrawingBackend>(
         return Ok(());
     }
     chart.draw_series(LineSeries::new(
-        xs.iter().zip(&vs).map(|(x, v)| (x * sx, v * sv)),
+        xs.iter().zip(vs).map(|(x, v)| (x * sx, v * sv)),
         colour.stroke_width(1),
     ))?;
     chart.draw_series(

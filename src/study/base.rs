@@ -137,7 +137,7 @@ pub(super) fn base_params(
     }
     let mut params = CaseParams::defaults_for(model);
     for (path, value) in w {
-        let (_, param) = registry::find(path).expect("a study key is a registry parameter");
+        let param = &registry::PARAMS[registry::index_of(path)];
         let at = KeyPath::parse(path);
         let value = param.admits(&value).map_err(|refused| {
             let err = StudyError::at(
@@ -157,7 +157,7 @@ pub(super) fn base_params(
     }
     // Damping keys written in the file must mean something in the damping mode in effect.
     for (path, _) in raw_damping_keys(raw) {
-        let (_, param) = registry::find(path).expect("a damping key is a registry parameter");
+        let param = &registry::PARAMS[registry::index_of(path)];
         case::means_something(source, &KeyPath::parse(path), param, &params)?;
     }
     Ok(params)

@@ -100,10 +100,6 @@ fn origin(param: usize, assignments: &[Assignment]) -> KeyPath {
     assigned(param, assignments).unwrap_or_else(|| KeyPath::parse(PARAMS[param].toml_path))
 }
 
-fn param_index(path: &str) -> usize {
-    registry::index_of(path)
-}
-
 /// Applies the assignments over the base and checks the result.
 pub(super) fn resolve(
     ctx: &mut Context,
@@ -192,8 +188,8 @@ fn check_timing(
     let ratio = sim.time_unit / sim.dt;
     if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-9 * ratio.max(1.0) {
         let (unit, dt) = (
-            param_index("simulation.time_unit"),
-            param_index("simulation.dt"),
+            registry::index_of("simulation.time_unit"),
+            registry::index_of("simulation.dt"),
         );
         let at = assigned(unit, assignments)
             .or_else(|| assigned(dt, assignments))
@@ -214,7 +210,7 @@ fn check_timing(
     if sim.duration < sim.dt {
         return Err(StudyError::at(
             source,
-            &origin(param_index("simulation.duration"), assignments),
+            &origin(registry::index_of("simulation.duration"), assignments),
             format!(
                 "duration = {} s is shorter than one step dt = {} s",
                 sim.duration, sim.dt
@@ -228,7 +224,7 @@ fn check_timing(
     {
         return Err(StudyError::at(
             source,
-            &origin(param_index("damping.frequency_b_hz"), assignments),
+            &origin(registry::index_of("damping.frequency_b_hz"), assignments),
             "the two Rayleigh frequencies are equal",
         )
         .valid("two different frequencies in Hz"));
@@ -296,7 +292,7 @@ fn resolve_mechanism(
         if !symmetric || i[0] <= 0.0 || i[0] * i[4] - i[1] * i[3] <= 0.0 || det <= 0.0 {
             return Err(StudyError::at(
                 source,
-                &origin(param_index("mechanism.platform_inertia"), assignments),
+                &origin(registry::index_of("mechanism.platform_inertia"), assignments),
                 format!("platform_inertia {:?} is not a symmetric positive definite inertia", i),
             )
             .valid("a symmetric positive definite 3×3 inertia in kg·m² about the platform's centre of mass"));
@@ -308,7 +304,7 @@ fn resolve_mechanism(
         let times = (0..=sim.steps()).map(|n| n as f64 * sim.dt);
         if let Some(v) = stroke_violation(&geometry, &trajectory, times) {
             let (lo, hi) = (round_12(v.allowed.0), round_12(v.allowed.1));
-            return Err(StudyError::at(source, &origin(param_index("trajectory"), assignments), format!(
+            return Err(StudyError::at(source, &origin(registry::index_of("trajectory"), assignments), format!(
                 "trajectory \"{}\" leaves the limb stroke: limb {} is {} m long at t = {} s",
                 m.trajectory, v.limb, round_12(v.length), round_12(v.time)
             )).valid(format!(
@@ -333,7 +329,7 @@ fn named<'a, V>(
     map.get(name).ok_or_else(|| {
         StudyError::at(
             source,
-            &origin(param_index(param), assignments),
+            &origin(registry::index_of(param), assignments),
             format!("unknown {param} \"{name}\""),
         )
         .valid(format!(
