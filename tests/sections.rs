@@ -79,6 +79,12 @@ fn duffing_stroboscopic_section_is_a_strange_set_when_chaotic_and_one_point_when
     println!("0–1 K on the stroboscopic samples: chaotic {k_chaotic:.3}, periodic {k_periodic:.3}");
     assert!(k_chaotic > 0.9, "{k_chaotic}");
     assert!(k_periodic.abs() < 0.1, "{k_periodic}");
+    // The Duffing model records only x: the section's state columns say so (null).
+    assert_eq!(
+        sections.numbers("x_m").unwrap(),
+        sections.numbers("value").unwrap()
+    );
+    assert!(sections.numbers("y_m").unwrap().iter().all(|v| v.is_nan()));
 
     // The study asks for the twin trajectory too: its column is filled and agrees with the
     // tangent method (the same integration and window: 1e−3, far inside the 3 % the issue asks).
@@ -131,4 +137,30 @@ fn a_configured_hyperplane_section_lands_on_its_level_in_its_direction() {
         maxima.iter().all(|(_, vy, _)| vy.abs() < 1e-9),
         "ẏ = 0 at the maxima"
     );
+
+    // Every point carries the whole recorded state at its time: its own coordinate there
+    // is its value and velocity (the same Hermite cubic: to round-off), and the other
+    // coordinates are filled (y against ẏ at the z-crossings can be drawn from this table).
+    let names = sections.texts("section").unwrap();
+    let (value, velocity) = (
+        sections.numbers("value").unwrap(),
+        sections.numbers("velocity").unwrap(),
+    );
+    let column = |name: &str| sections.numbers(name).unwrap();
+    for i in 0..sections.rows {
+        let (own, own_rate) = if names[i].starts_with("hyperplane z") {
+            (column("z_m")[i], column("vz_m_s")[i])
+        } else {
+            (column("y_m")[i], column("vy_m_s")[i])
+        };
+        assert!(
+            (own - value[i]).abs() <= 1e-12 * value[i].abs().max(1e-9),
+            "{own} {}",
+            value[i]
+        );
+        assert!((own_rate - velocity[i]).abs() <= 1e-9 * velocity[i].abs().max(1e-6));
+        for name in ["x_m", "y_m", "z_m", "rx_rad", "vx_m_s", "wz_rad_s"] {
+            assert!(column(name)[i].is_finite(), "{name} at row {i}");
+        }
+    }
 }

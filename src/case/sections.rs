@@ -3,6 +3,7 @@
 //! interpolation of `chaos::sections`: velocity-zero and hyperplane sections of one
 //! coordinate, stroboscopic sections of every coordinate.
 
+use super::record::{SERIES_COLUMNS, VELOCITY_OFFSET};
 use crate::chaos::sections::{self, Crossing};
 use crate::study::ModelKind;
 use crate::study::settings::{SectionSetting, SectionSpec, coordinates};
@@ -12,12 +13,41 @@ use ndarray::ArrayView2;
 /// The name of a stroboscopic section before its coordinate ("stroboscopic x").
 pub const STROBOSCOPIC: &str = "stroboscopic ";
 
+/// The recorded state at a section point: every series column after t (x … wz).
+pub type PointState = [f64; SERIES_COLUMNS - 1];
+
 /// One section's points, named as the sections table writes it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Section {
     /// "velocity-zero x", "hyperplane z=0.001 up", "stroboscopic x".
     pub name: String,
     pub points: Vec<Crossing>,
+    /// Per point, every recorded coordinate and velocity interpolated at its time (so
+    /// y against ẏ can be drawn at the x-crossings).
+    pub states: Vec<PointState>,
+}
+
+impl Section {
+    fn new(name: String, points: Vec<Crossing>, series: ArrayView2<f64>) -> Section {
+        let t = series.column(0);
+        let states = points
+            .iter()
+            .map(|p| {
+                let mut state = [f64::NAN; SERIES_COLUMNS - 1];
+                for i in 0..VELOCITY_OFFSET {
+                    let (x, v) = super::record::recorded_columns(i);
+                    let (xi, vi) = sections::state_at(t, series.column(x), series.column(v), p.t);
+                    (state[x - 1], state[v - 1]) = (xi, vi);
+                }
+                state
+            })
+            .collect();
+        Section {
+            name,
+            points,
+            states,
+        }
+    }
 }
 
 /// The series columns of a coordinate: (displacement, velocity), after the time column.
@@ -45,10 +75,11 @@ pub fn configured(
         match &setting.spec {
             SectionSpec::VelocityZero { coordinate } => {
                 if let Some((x, v)) = columns(model, coordinate) {
-                    out.push(Section {
-                        name: format!("velocity-zero {coordinate}"),
-                        points: sections::velocity_zero(t, series.column(x), series.column(v)),
-                    });
+                    out.push(Section::new(
+                        format!("velocity-zero {coordinate}"),
+                        sections::velocity_zero(t, series.column(x), series.column(v)),
+                        series,
+                    ));
                 }
             }
             SectionSpec::Hyperplane {
@@ -57,16 +88,17 @@ pub fn configured(
                 direction,
             } => {
                 if let Some((x, v)) = columns(model, coordinate) {
-                    out.push(Section {
-                        name: format!("hyperplane {coordinate}={level} {}", direction.word()),
-                        points: sections::hyperplane(
+                    out.push(Section::new(
+                        format!("hyperplane {coordinate}={level} {}", direction.word()),
+                        sections::hyperplane(
                             t,
                             series.column(x),
                             series.column(v),
                             *level,
                             *direction,
                         ),
-                    });
+                        series,
+                    ));
                 }
             }
             SectionSpec::Stroboscopic { period } => {
@@ -75,22 +107,19 @@ pub fn configured(
                 };
                 for coordinate in coordinates(model) {
                     let (x, v) = columns(model, coordinate).expect("a model coordinate");
-                    out.push(Section {
-                        name: format!("{STROBOSCOPIC}{coordinate}"),
-                        points: sections::stroboscopic(
-                            t,
-                            series.column(x),
-                            series.column(v),
-                            period,
-                            0.0,
-                        ),
-                    });
+                    out.push(Section::new(
+                        format!("{STROBOSCOPIC}{coordinate}"),
+                        sections::stroboscopic(t, series.column(x), series.column(v), period, 0.0),
+                        series,
+                    ));
                 }
             }
         }
         if let Some(after) = setting.after {
             for section in &mut out[first..] {
-                section.points.retain(|p| p.t >= after);
+                let keep = section.points.partition_point(|p| p.t < after);
+                section.points.drain(..keep);
+                section.states.drain(..keep);
             }
         }
     }

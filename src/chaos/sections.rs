@@ -130,6 +130,25 @@ pub fn velocity_zero(t: ArrayView1<f64>, x: ArrayView1<f64>, v: ArrayView1<f64>)
     out
 }
 
+/// The Hermite-interpolated (value, velocity) of a sampled coordinate at time `at` inside
+/// the samples (`t` ascending): how a section point carries every other coordinate.
+pub fn state_at(t: ArrayView1<f64>, x: ArrayView1<f64>, v: ArrayView1<f64>, at: f64) -> (f64, f64) {
+    let n = t.len();
+    if n < 2 {
+        return (f64::NAN, f64::NAN);
+    }
+    // The interval [t[i], t[i+1]] holding `at` (the last one for `at` = t[n-1]).
+    let i = t
+        .as_slice()
+        .map_or_else(
+            || t.iter().position(|&s| s > at).unwrap_or(n),
+            |s| s.partition_point(|&s| s <= at),
+        )
+        .clamp(1, n - 1)
+        - 1;
+    hermite(t[i], t[i + 1], x[i], v[i], x[i + 1], v[i + 1], at)
+}
+
 /// The stroboscopic section: the state at t = t_first + k·period inside the samples.
 pub fn stroboscopic(
     t: ArrayView1<f64>,
@@ -231,5 +250,28 @@ mod tests {
             strobe.iter().all(|c| (c.x - 1.0).abs() < 1e-6),
             "{strobe:?}"
         );
+    }
+
+    #[test]
+    fn a_crossing_carries_the_other_coordinates_at_its_time() {
+        // At the maxima of sin(ωt) (t = (π/2 + 2πk)/ω), cos(ωt) = 0 and its rate is −ω;
+        // the cubic Hermite is O(h⁴) in value, O(h³) in rate: ≤ 1e−5 at h = 0.01 s,
+        // ω = 2π. At its own crossing a coordinate gives back the crossing's state.
+        let w = 2.0 * std::f64::consts::PI;
+        let (t, x, v) = sine(0.01, 500, w);
+        let (c, cv) = (t.mapv(|s| (w * s).cos()), t.mapv(|s| -w * (w * s).sin()));
+        let maxima = velocity_zero(t.view(), x.view(), v.view());
+        assert_eq!(maxima.len(), 5);
+        for m in &maxima {
+            let (other, rate) = state_at(t.view(), c.view(), cv.view(), m.t);
+            assert!(
+                other.abs() < 1e-5 && (rate + w).abs() < 1e-4,
+                "{other} {rate}"
+            );
+            let (own, own_rate) = state_at(t.view(), x.view(), v.view(), m.t);
+            assert!((own - m.x).abs() < 1e-14 && (own_rate - m.v).abs() < 1e-12);
+        }
+        let (end, _) = state_at(t.view(), x.view(), v.view(), t[t.len() - 1]);
+        assert_eq!(end, x[x.len() - 1]);
     }
 }

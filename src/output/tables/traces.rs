@@ -16,8 +16,15 @@ use crate::study::ModelKind;
 use crate::study::ResolvedCase;
 use crate::study::value::Value;
 
+/// Whether the model records state column `k` of `series::STATE` (Duffing: x and vx).
+fn recorded(model: ModelKind) -> impl Fn(usize) -> bool {
+    move |k| model == ModelKind::Mechanism || k == 0 || k == VELOCITY_OFFSET
+}
+
 /// The sections table: the points of the study's Poincaré sections per case (default: the
-/// velocity-zero sections of x, y, z; the Duffing model: its stroboscopic section).
+/// velocity-zero sections of x, y, z; the Duffing model: its stroboscopic section), each
+/// with the section's own coordinate (`value`, `velocity`) and then every recorded
+/// coordinate at the point's time under the series' names (`x_m` … `wz_rad_s`).
 pub fn sections_batch(
     rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
@@ -30,10 +37,12 @@ pub fn sections_batch(
         f64_field(sections::VALUE, false),
         f64_field(sections::VELOCITY, false),
     ]);
+    fields.extend(series::STATE.iter().map(|n| f64_field(n, true)));
     let mut t = Table::new(fields);
     for (case, r) in rows {
+        let present = recorded(case.params.model);
         for section in &r.sections {
-            for (k, p) in section.points.iter().enumerate() {
+            for (k, (p, state)) in section.points.iter().zip(&section.states).enumerate() {
                 let values = [
                     Value::Text(case.case_id.clone()),
                     Value::Text(case.label.clone()),
@@ -43,8 +52,12 @@ pub fn sections_batch(
                     Value::Real(p.x),
                     Value::Real(p.v),
                 ];
-                for (column, value) in t.columns.iter_mut().zip(values) {
+                let (key, rest) = t.columns.split_at_mut(values.len());
+                for (column, value) in key.iter_mut().zip(values) {
                     column.push(Some(value));
+                }
+                for (k, (column, &v)) in rest.iter_mut().zip(state).enumerate() {
+                    column.push(present(k).then_some(Value::Real(v)));
                 }
             }
         }
@@ -92,16 +105,14 @@ pub fn series_batch(
     fields.extend(series::STATE.iter().map(|n| f64_field(n, true)));
     let mut t = Table::new(fields);
     for (case, r) in rows {
-        let mech = case.params.model == ModelKind::Mechanism;
+        let present = recorded(case.params.model);
         let series = r.record.series();
         for row in series.rows() {
             t.columns[0].push(Some(Value::Text(case.case_id.clone())));
             t.columns[1].push(Some(Value::Text(case.label.clone())));
             t.columns[2].push(Some(Value::Real(row[0])));
             for k in 0..series::STATE.len() {
-                // Duffing: x and vx only.
-                let present = mech || k == 0 || k == VELOCITY_OFFSET;
-                t.columns[3 + k].push(present.then(|| Value::Real(row[1 + k])));
+                t.columns[3 + k].push(present(k).then(|| Value::Real(row[1 + k])));
             }
         }
     }
