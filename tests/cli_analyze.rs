@@ -107,6 +107,29 @@ fn analyze_reads_a_kedsweep_series_one_case_at_a_time() {
             rows[0]["k01"].as_f64().unwrap(),
         ));
     }
+    // The table directory reads the same: only the chosen case's rows (its row groups),
+    // the same report bit for bit.
+    let series_dir = out.join("series");
+    for case in plan["cases"].as_array().unwrap() {
+        let id = case["case_id"].as_str().unwrap();
+        let (code, from_dir, stderr) = kedsweep(&[
+            "analyze",
+            series_dir.to_str().unwrap(),
+            "--case",
+            id,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{stderr}");
+        let (_, from_file, _) =
+            kedsweep(&["analyze", part.to_str().unwrap(), "--case", id, "--json"]);
+        assert_eq!(from_dir, from_file);
+    }
+    let (code, _, stderr) = kedsweep(&["analyze", series_dir.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("holds 2 cases; choose one with --case"),
+        "{stderr}"
+    );
     assert_eq!(labels[0].0, "periodic", "F = 0.1: {labels:?}");
     assert!(labels[0].1 < 0.2, "{labels:?}");
     assert_eq!(labels[1].0, "chaotic", "F = 0.3: {labels:?}");

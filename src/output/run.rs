@@ -1,10 +1,15 @@
 //! A finished run read back for plotting and reporting: its manifest, the cases table,
-//! and per case the platform's x, y, z phase-plane series and section points.
+//! and per case — read on demand, that case's rows only — the platform's x, y, z
+//! phase-plane series and section points. Memory is one case's series, whatever the
+//! run's size.
 
 use std::path::{Path, PathBuf};
 
 use super::layout::{Manifest, OutDir};
-use super::read::{ReadError, Table, read_table};
+use std::collections::BTreeSet;
+use std::sync::Arc;
+
+use super::read::{ReadError, Table, read_table, read_table_where};
 use super::schema::{self, CASE_ID, cases, sections, series, table};
 
 /// The platform coordinates of a run: displacement and velocity columns, axis name.
@@ -55,8 +60,7 @@ pub struct Run {
     pub root: PathBuf,
     pub manifest: Manifest,
     pub cases: Table,
-    series: Table,
-    sections: Table,
+    out: OutDir,
 }
 
 fn need<'a, T: ?Sized>(
@@ -84,14 +88,11 @@ impl Run {
         if cases.rows == 0 {
             return Err(not_a_run("its cases table is empty".into()));
         }
-        let series = read_table(&out.table(table::SERIES))?;
-        let sections = read_table(&out.table(table::SECTIONS))?;
         let run = Run {
             root: root.to_path_buf(),
-            manifest: out.manifest,
+            manifest: out.manifest.clone(),
             cases,
-            series,
-            sections,
+            out,
         };
         for column in [CASE_ID, cases::LABEL, cases::STATUS] {
             need(run.cases.texts(column), root, table::CASES, column)?;
@@ -99,9 +100,19 @@ impl Run {
         Ok(run)
     }
 
-    /// The series table (every case, long format).
-    pub fn series(&self) -> &Table {
-        &self.series
+    /// The rows of case `row` in `table` (its named columns only; `None`: all).
+    pub fn rows_of(
+        &self,
+        table: &str,
+        row: usize,
+        columns: Option<&[&str]>,
+    ) -> Result<Table, RunReadError> {
+        let id = Arc::new(BTreeSet::from([self.case_ids()[row].clone()]));
+        Ok(read_table_where(
+            &self.out.table(table),
+            columns,
+            Some(&id),
+        )?)
     }
 
     pub fn case_ids(&self) -> &[String] {
@@ -156,26 +167,27 @@ impl Run {
 
     /// The phase-plane curves of x, y, z of one case, with their section points.
     pub fn phases(&self, row: usize) -> Result<[Phase; 3], RunReadError> {
-        let id = &self.case_ids()[row];
         let mut out: [Phase; 3] = Default::default();
-        let series_rows = self.series.rows_where(CASE_ID, id);
-        let section_rows = self.sections.rows_where(CASE_ID, id);
+        let mut columns: Vec<&str> = AXES.iter().flat_map(|(x, v, _)| [*x, *v]).collect();
+        let series = self.rows_of(table::SERIES, row, Some(&columns))?;
+        columns = vec![sections::SECTION, sections::VALUE, sections::VELOCITY];
+        let section_table = self.rows_of(table::SECTIONS, row, Some(&columns))?;
         for (phase, (x, v, axis)) in out.iter_mut().zip(AXES) {
-            let xs = need(self.series.numbers(x), &self.root, table::SERIES, x)?;
-            let vs = need(self.series.numbers(v), &self.root, table::SERIES, v)?;
-            phase.displacement = series_rows.iter().map(|&i| xs[i]).collect();
-            phase.velocity = series_rows.iter().map(|&i| vs[i]).collect();
+            if series.rows > 0 {
+                phase.displacement =
+                    need(series.numbers(x), &self.root, table::SERIES, x)?.to_vec();
+                phase.velocity = need(series.numbers(v), &self.root, table::SERIES, v)?.to_vec();
+            }
             if let (Some(names), Some(values), Some(velocities)) = (
-                self.sections.texts(sections::SECTION),
-                self.sections.numbers(sections::VALUE),
-                self.sections.numbers(sections::VELOCITY),
+                section_table.texts(sections::SECTION),
+                section_table.numbers(sections::VALUE),
+                section_table.numbers(sections::VELOCITY),
             ) {
                 for kind in ["velocity-zero", "stroboscopic"] {
                     let wanted = format!("{kind} {axis}");
-                    phase.sections = section_rows
-                        .iter()
-                        .filter(|&&i| names[i] == wanted)
-                        .map(|&i| (values[i], velocities[i]))
+                    phase.sections = (0..section_table.rows)
+                        .filter(|&i| names[i] == wanted)
+                        .map(|i| (values[i], velocities[i]))
                         .collect();
                     if !phase.sections.is_empty() {
                         phase.section_kind = Some(kind);

@@ -95,7 +95,11 @@ fn flush(
     let staging = out.staging();
     let write = |name_of_table: &str, b: arrow_array::RecordBatch| {
         let dir = out.table(name_of_table);
-        parquet::write_part(&b, &staging, &dir, &name).map_err(|source| RunError::Write {
+        let groups = match name_of_table {
+            table::SERIES => parquet::Groups::ByCase,
+            _ => parquet::Groups::Rows,
+        };
+        parquet::write_part(&b, &staging, &dir, &name, groups).map_err(|source| RunError::Write {
             path: dir.join(&name),
             source,
         })

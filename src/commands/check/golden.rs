@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::output::run::{Run, RunReadError};
-use crate::output::schema::{CASE_ID, T_S, cases, series, table};
+use crate::output::schema::{T_S, cases, series, table};
 
 /// At most this many series rows per case are kept.
 pub const SERIES_POINTS: usize = 100;
@@ -79,8 +79,8 @@ pub enum GoldenError {
 impl GoldenSet {
     /// The golden set of a finished run.
     pub fn of_run(run: &Run, numbers: &[&str]) -> Result<GoldenSet, RunReadError> {
-        let series = run.series();
         let mut cases = Vec::new();
+        let columns: Vec<&str> = std::iter::once(T_S).chain(SERIES).collect();
         for row in 0..run.cases.rows {
             let id = run.case_ids()[row].clone();
             let mut case = GoldenCase {
@@ -94,8 +94,8 @@ impl GoldenSet {
             for n in numbers {
                 case.numbers.insert((*n).into(), run.number(n, row));
             }
-            let rows = series.rows_where(CASE_ID, &id);
-            let stride = rows.len().div_ceil(SERIES_POINTS).max(1);
+            let series = run.rows_of(table::SERIES, row, Some(&columns))?;
+            let stride = series.rows.div_ceil(SERIES_POINTS).max(1);
             for column in std::iter::once(T_S).chain(SERIES) {
                 let values = series.numbers(column).ok_or_else(|| RunReadError::Column {
                     path: run.root.clone(),
@@ -104,7 +104,7 @@ impl GoldenSet {
                 })?;
                 case.series.insert(
                     column.into(),
-                    rows.iter().step_by(stride).map(|&i| values[i]).collect(),
+                    values.iter().step_by(stride).copied().collect(),
                 );
             }
             cases.push(case);

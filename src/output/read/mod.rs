@@ -1,20 +1,22 @@
-//! Reading a run's tables back: every part file of a table directory concatenated into
+//! Reading a run's tables back: the part files of a table directory concatenated into
 //! named columns (numbers as f64, strings and dictionaries as text, booleans), for
-//! `figures`, `check` and `analyze`.
+//! `figures`, `check`, `analyze` and `map` — only the columns asked for, and (`select`)
+//! only the rows of the cases asked for, or batch by batch.
+
+mod select;
+
+pub use select::{CaseSet, scan};
 
 use std::collections::{BTreeMap, HashMap};
-use std::fs::File;
 use std::path::{Path, PathBuf};
 
+use arrow_array::RecordBatch;
 use arrow_array::types::Int32Type;
 use arrow_array::{
     Array, BooleanArray, DictionaryArray, Float32Array, Float64Array, Int32Array, Int64Array,
     StringArray,
 };
-use parquet::arrow::ProjectionMask;
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
-use super::parquet::parts;
 use super::schema::{CASE_ID, cases};
 
 /// One column of a table read back.
@@ -111,52 +113,25 @@ fn extend(into: &mut Column, from: Column) -> bool {
     true
 }
 
-/// One Parquet file as a table (columns of unsupported types are skipped).
-pub fn read_file(path: &Path) -> Result<Table, ReadError> {
-    read_file_columns(path, None)
+/// One record batch as a table (columns of unsupported types are skipped).
+fn table_of(batch: &RecordBatch) -> Table {
+    let schema = batch.schema();
+    let mut table = Table {
+        columns: BTreeMap::new(),
+        rows: batch.num_rows(),
+    };
+    for (field, column) in schema.fields().iter().zip(batch.columns()) {
+        if let Some(values) = convert(column.as_ref()) {
+            table.columns.insert(field.name().clone(), values);
+        }
+    }
+    table
 }
 
-/// One Parquet file as a table of the named columns only (`None`: every column); the
-/// others are not decoded.
-fn read_file_columns(path: &Path, only: Option<&[&str]>) -> Result<Table, ReadError> {
-    let file = File::open(path).map_err(|source| ReadError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let parquet = |why: String| ReadError::Parquet {
-        path: path.to_path_buf(),
-        why,
-    };
-    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
-        .and_then(|b| match only {
-            None => b.build(),
-            Some(names) => {
-                let mask = ProjectionMask::columns(b.parquet_schema(), names.iter().copied());
-                b.with_projection(mask).build()
-            }
-        })
-        .map_err(|e| parquet(e.to_string()))?;
+/// One Parquet file as a table (columns of unsupported types are skipped).
+pub fn read_file(path: &Path) -> Result<Table, ReadError> {
     let mut table = Table::default();
-    for batch in reader {
-        let batch = batch.map_err(|e| parquet(e.to_string()))?;
-        let schema = batch.schema();
-        for (field, column) in schema.fields().iter().zip(batch.columns()) {
-            let Some(values) = convert(column.as_ref()) else {
-                continue;
-            };
-            match table.columns.get_mut(field.name()) {
-                Some(existing) => {
-                    if !extend(existing, values) {
-                        return Err(parquet(format!("column `{}` changes type", field.name())));
-                    }
-                }
-                None => {
-                    table.columns.insert(field.name().clone(), values);
-                }
-            }
-        }
-        table.rows += batch.num_rows();
-    }
+    select::scan_file(path, None, None, &mut |part| table.append(part, path))?;
     Ok(table)
 }
 
@@ -185,32 +160,45 @@ pub fn read_table(dir: &Path) -> Result<Table, ReadError> {
 
 /// The same, of the named columns only (`None`: every column).
 pub fn read_table_columns(dir: &Path, only: Option<&[&str]>) -> Result<Table, ReadError> {
-    let files = parts(dir).map_err(|source| ReadError::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    read_table_where(dir, only, None)
+}
+
+/// The named columns (`None`: every column) of the rows of the given cases (`None`:
+/// every case), concatenated in file-name order; memory is what is read, and a case's
+/// rows are found from the row groups' statistics (`select`).
+pub fn read_table_where(
+    dir: &Path,
+    only: Option<&[&str]>,
+    cases: Option<&CaseSet>,
+) -> Result<Table, ReadError> {
     let mut table = Table::default();
-    for path in files {
-        let part = read_file_columns(&path, only)?;
-        if table.rows == 0 {
-            table = part;
-            continue;
-        }
-        for (name, values) in part.columns {
-            let ok = table
-                .columns
-                .get_mut(&name)
-                .is_some_and(|existing| extend(existing, values));
-            if !ok {
-                return Err(ReadError::Column { path, column: name });
-            }
-        }
-        table.rows += part.rows;
-    }
+    select::scan(dir, only, cases, |part, path| table.append(part, path))?;
     Ok(table)
 }
 
 impl Table {
+    /// Appends the rows of `part` (the same columns; `path` names it in the error).
+    fn append(&mut self, part: Table, path: &Path) -> Result<(), ReadError> {
+        if self.rows == 0 && self.columns.is_empty() {
+            *self = part;
+            return Ok(());
+        }
+        for (name, values) in part.columns {
+            let ok = self
+                .columns
+                .get_mut(&name)
+                .is_some_and(|existing| extend(existing, values));
+            if !ok {
+                return Err(ReadError::Column {
+                    path: path.to_path_buf(),
+                    column: name,
+                });
+            }
+        }
+        self.rows += part.rows;
+        Ok(())
+    }
+
     pub fn numbers(&self, name: &str) -> Option<&[f64]> {
         match self.columns.get(name)? {
             Column::Number(v) => Some(v),

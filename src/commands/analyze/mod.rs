@@ -1,110 +1,19 @@
 //! `kedsweep analyze FILE`: the time-series indicators (Rosenstein λ₁ with its fit region,
 //! the 0–1 test, the dominant frequency, the velocity-zero section count, the label) of
 //! columns of a Parquet or CSV file — measured data as much as kedsweep's own series.
-//! A kedsweep series file holds many cases: `--case` picks one.
+//! A kedsweep series file or table directory (`OUT/series`) holds many cases: `--case`
+//! picks one, and only its rows are read (`input`).
 
-use std::collections::BTreeSet;
-use std::fs::File;
+mod input;
+
 use std::path::{Path, PathBuf};
 
-use arrow_array::{Array, StringArray};
 use ndarray::Array1;
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use crate::chaos::series::{SeriesIndicators, analyze_series};
-use crate::output::read::numeric;
 use crate::output::schema::series::velocity_of;
 use crate::output::schema::{CASE_ID, T_S, cases, table};
 use crate::study::error::closest;
-
-/// Numeric columns by name (in file order) and the case ids, if the file has them.
-struct Columns {
-    names: Vec<String>,
-    values: Vec<Vec<f64>>,
-    case_ids: Option<Vec<String>>,
-}
-
-fn read_parquet(path: &Path) -> anyhow::Result<Columns> {
-    let file =
-        File::open(path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
-    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
-        .and_then(|b| b.build())
-        .map_err(|e| anyhow::anyhow!("{}: not a readable Parquet file: {e}", path.display()))?;
-    let mut out = Columns {
-        names: Vec::new(),
-        values: Vec::new(),
-        case_ids: None,
-    };
-    for batch in reader {
-        let batch = batch.map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-        let schema = batch.schema();
-        for (field, column) in schema.fields().iter().zip(batch.columns()) {
-            let any = column.as_any();
-            let values = numeric(column.as_ref());
-            if let Some(values) = values {
-                match out.names.iter().position(|n| n == field.name()) {
-                    Some(k) => out.values[k].extend(values),
-                    None => {
-                        out.names.push(field.name().clone());
-                        out.values.push(values);
-                    }
-                }
-            } else if field.name() == CASE_ID {
-                if let Some(a) = any.downcast_ref::<StringArray>() {
-                    out.case_ids
-                        .get_or_insert_with(Vec::new)
-                        .extend((0..a.len()).map(|i| a.value(i).to_string()));
-                }
-            }
-        }
-    }
-    Ok(out)
-}
-
-fn read_csv(path: &Path) -> anyhow::Result<Columns> {
-    let mut reader = csv::Reader::from_path(path)
-        .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
-    let headers: Vec<String> = reader
-        .headers()
-        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let mut cells: Vec<Vec<String>> = vec![Vec::new(); headers.len()];
-    for (row, record) in reader.records().enumerate() {
-        let record =
-            record.map_err(|e| anyhow::anyhow!("{}: row {}: {e}", path.display(), row + 2))?;
-        for (k, cell) in record.iter().enumerate().take(headers.len()) {
-            cells[k].push(cell.trim().to_string());
-        }
-    }
-    let mut out = Columns {
-        names: Vec::new(),
-        values: Vec::new(),
-        case_ids: None,
-    };
-    for (name, column) in headers.into_iter().zip(cells) {
-        let parsed: Option<Vec<f64>> = column
-            .iter()
-            .map(|c| {
-                if c.is_empty() {
-                    Some(f64::NAN)
-                } else {
-                    c.parse().ok()
-                }
-            })
-            .collect();
-        match parsed {
-            Some(values) => {
-                out.names.push(name);
-                out.values.push(values);
-            }
-            None if name == CASE_ID => out.case_ids = Some(column),
-            None => {}
-        }
-    }
-    Ok(out)
-}
 
 /// The indicators of one column.
 pub struct ColumnReport {
@@ -131,49 +40,17 @@ pub fn analyze(
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
-    let mut table = match ext.as_str() {
-        "parquet" | "pq" => read_parquet(file)?,
-        "csv" => read_csv(file)?,
+    let (table, case_id) = match ext.as_str() {
+        _ if file.is_dir() => input::read_parquet(file, case)?,
+        "parquet" | "pq" => input::read_parquet(file, case)?,
+        "csv" => (input::read_csv(file)?, None),
         _ => {
             return Err(anyhow::anyhow!(
-                "{}: unknown format; valid: a .parquet or .csv file",
+                "{}: unknown format; valid: a .parquet or .csv file, or a table directory (OUT/series)",
                 file.display()
             ));
         }
     };
-    // Rows of one case.
-    let mut case_id = None;
-    if let Some(ids) = table.case_ids.take() {
-        let distinct: BTreeSet<&String> = ids.iter().collect();
-        let keep = match (case, distinct.len()) {
-            (Some(c), _) if distinct.contains(&c.to_string()) => c.to_string(),
-            (Some(c), _) => {
-                return Err(anyhow::anyhow!(
-                    "--case {c}: not in {}; it holds {}",
-                    file.display(),
-                    distinct
-                        .iter()
-                        .take(5)
-                        .map(|s| s.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ));
-            }
-            (None, 1) => ids[0].clone(),
-            (None, n) => {
-                return Err(anyhow::anyhow!(
-                    "{} holds {n} cases; choose one with --case, e.g. --case {}",
-                    file.display(),
-                    distinct.iter().next().map(|s| s.as_str()).unwrap_or("")
-                ));
-            }
-        };
-        let rows: Vec<usize> = (0..ids.len()).filter(|&i| ids[i] == keep).collect();
-        case_id = Some(keep);
-        for v in &mut table.values {
-            *v = rows.iter().map(|&i| v[i]).collect();
-        }
-    }
     let names: Vec<&str> = table.names.iter().map(String::as_str).collect();
     let find = |name: &str| -> anyhow::Result<usize> {
         names.iter().position(|n| *n == name).ok_or_else(|| {
@@ -235,12 +112,18 @@ pub fn analyze(
     Ok(Analysis { reports, case_id })
 }
 
-/// The tangent-method λ₁ of `case_id` from the cases table of the run that `series_file`
-/// belongs to (`OUT/series/part.parquet` → `OUT/cases/`): λ₁ ± its 95 % interval, the
-/// status and window, the twin's difference; none outside a kedsweep run.
-pub fn tangent_summary(series_file: &Path, case_id: &str) -> Option<String> {
-    let cases_dir = series_file.parent()?.parent()?.join(table::CASES);
-    let cases = crate::output::read::read_table(&cases_dir).ok()?;
+/// The tangent-method λ₁ of `case_id` from the cases table of the run that `series`
+/// belongs to (`OUT/series/part.parquet` or `OUT/series` → `OUT/cases/`): λ₁ ± its 95 %
+/// interval, the status and window, the twin's difference; none outside a kedsweep run.
+pub fn tangent_summary(series: &Path, case_id: &str) -> Option<String> {
+    let table_dir = if series.is_dir() {
+        series
+    } else {
+        series.parent()?
+    };
+    let cases_dir = table_dir.parent()?.join(table::CASES);
+    let wanted = std::sync::Arc::new(std::collections::BTreeSet::from([case_id.to_string()]));
+    let cases = crate::output::read::read_table_where(&cases_dir, None, Some(&wanted)).ok()?;
     let row = *cases.rows_where(CASE_ID, case_id).first()?;
     let number = |name: &str| {
         cases
@@ -332,7 +215,7 @@ pub fn to_text(reports: &[ColumnReport]) -> String {
 /// `kedsweep analyze FILE`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// A .parquet or .csv file with a time column.
+    /// A .parquet or .csv file with a time column, or a table directory (OUT/series).
     file: PathBuf,
     /// Columns to analyse (default: every numeric column but time and velocities).
     #[arg(long = "column", value_name = "NAME")]
