@@ -35,6 +35,9 @@ pub enum Command {
     Check(commands::check::Args),
     /// Natural frequencies and energy splits of one case at one time.
     Modes(commands::modes::Args),
+    /// A run as a sweep: bifurcation diagrams over λ₁ (one parameter), λ₁ and regime
+    /// maps (two), one figure per facet.
+    Map(commands::map::Args),
 }
 
 /// Runs one command and returns the process exit code.
@@ -47,6 +50,7 @@ pub fn run(cli: Cli) -> i32 {
         Command::Figures(args) => commands::figures::run(args),
         Command::Check(args) => commands::check::run(args),
         Command::Modes(args) => commands::modes::run(args),
+        Command::Map(args) => commands::map::run(args),
     };
     match outcome {
         Ok(code) => code.code(),

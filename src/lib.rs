@@ -29,6 +29,7 @@ pub mod cli;
 pub mod commands;
 pub mod duffing;
 pub mod fem;
+pub mod map;
 pub mod mechanism;
 pub mod output;
 pub mod plot;

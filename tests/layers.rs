@@ -14,7 +14,7 @@ const LAYERS: &[&[&str]] = &[
     &["case"],
     &["output"],
     &["sweep", "plot"],
-    &["reproduction"],
+    &["reproduction", "map"],
     &["commands"],
     &["cli", "lib", "main"],
 ];

@@ -6,6 +6,7 @@
 pub mod analyze;
 pub mod check;
 pub mod figures;
+pub mod map;
 pub mod modes;
 pub mod plan;
 pub mod run;

@@ -1,9 +1,14 @@
 //! Pictures of a finished run: phase-diagram sheets (plotters, written as indexed PNGs),
 //! their captions from the cases table, and per-case sheets (`kedsweep figures --case`).
-//! The paper's figures are drawn with the same sheets by `reproduction`.
+//! The paper's figures are drawn with the same sheets by `reproduction`. The maps of a
+//! sweep (`kedsweep map`): bifurcation diagrams over λ₁, and λ₁ / regime maps.
 
+pub mod bifurcation;
+pub mod canvas;
 mod indexed_png;
+pub mod palette;
 pub mod phase;
+pub mod regimes;
 pub mod sheets;
 
 use std::path::{Path, PathBuf};

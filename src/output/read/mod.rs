@@ -1,5 +1,5 @@
 //! Reading a run's tables back: the part files of a table directory concatenated into
-//! named columns (numbers as f64, strings and dictionaries as text, booleans), for
+//! named columns (numbers as f64, strings and dictionaries as text, booleans, lists of reals), for
 //! `figures`, `check`, `analyze` and `map` — only the columns asked for, and (`select`)
 //! only the rows of the cases asked for, or batch by batch.
 
@@ -14,7 +14,7 @@ use arrow_array::RecordBatch;
 use arrow_array::types::Int32Type;
 use arrow_array::{
     Array, BooleanArray, DictionaryArray, Float32Array, Float64Array, Int32Array, Int64Array,
-    StringArray,
+    ListArray, StringArray,
 };
 
 use super::schema::{CASE_ID, cases};
@@ -28,6 +28,8 @@ pub enum Column {
     Text(Vec<String>),
     /// Booleans (nulls as `None`).
     Bool(Vec<Option<bool>>),
+    /// Lists of reals (spectra, spectral peaks; nulls as `None`).
+    Lists(Vec<Option<Vec<f64>>>),
 }
 
 /// A table: its columns by name, all of the same length.
@@ -95,6 +97,17 @@ fn convert(column: &dyn Array) -> Option<Column> {
     if let Some(v) = text(column) {
         return Some(Column::Text(v));
     }
+    if let Some(l) = column.as_any().downcast_ref::<ListArray>() {
+        return Some(Column::Lists(
+            (0..l.len())
+                .map(|i| {
+                    (!l.is_null(i))
+                        .then(|| numeric(l.value(i).as_ref()))
+                        .flatten()
+                })
+                .collect(),
+        ));
+    }
     let b = column.as_any().downcast_ref::<BooleanArray>()?;
     Some(Column::Bool(
         (0..b.len())
@@ -108,6 +121,7 @@ fn extend(into: &mut Column, from: Column) -> bool {
         (Column::Number(a), Column::Number(b)) => a.extend(b),
         (Column::Text(a), Column::Text(b)) => a.extend(b),
         (Column::Bool(a), Column::Bool(b)) => a.extend(b),
+        (Column::Lists(a), Column::Lists(b)) => a.extend(b),
         _ => return false,
     }
     true
@@ -213,6 +227,13 @@ impl Table {
         }
     }
 
+    pub fn lists(&self, name: &str) -> Option<&[Option<Vec<f64>>]> {
+        match self.columns.get(name)? {
+            Column::Lists(v) => Some(v),
+            _ => None,
+        }
+    }
+
     pub fn bools(&self, name: &str) -> Option<&[Option<bool>]> {
         match self.columns.get(name)? {
             Column::Bool(v) => Some(v),
@@ -239,6 +260,7 @@ impl Table {
             Column::Number(v) => Column::Number(order.iter().map(|&i| v[i]).collect()),
             Column::Text(v) => Column::Text(order.iter().map(|&i| v[i].clone()).collect()),
             Column::Bool(v) => Column::Bool(order.iter().map(|&i| v[i]).collect()),
+            Column::Lists(v) => Column::Lists(order.iter().map(|&i| v[i].clone()).collect()),
         };
         Table {
             columns: self
