@@ -26,7 +26,7 @@ pub struct Args {
     #[arg(long, value_name = "NAME")]
     section: Option<String>,
     /// Leave out section points before this time, s (default: each case's λ₁ transient).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     after: Option<f64>,
     /// Where the PNGs go (default OUT/maps).
     #[arg(long, value_name = "DIR")]

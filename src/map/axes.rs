@@ -3,7 +3,7 @@
 //! numeric parameters as axes, any other varied one as facets. A varied parameter that is
 //! neither is an error that names it.
 
-use std::collections::BTreeSet;
+use std::collections::HashMap;
 use std::path::Path;
 
 use crate::output::columns::column_name;
@@ -55,38 +55,54 @@ fn numeric(param: &Param) -> bool {
 }
 
 /// Every varied parameter of the cases table in `dir`, in registry order (one pass over
-/// the parameter columns, keeping only their distinct values).
+/// the parameter columns, keeping a small id per value). A parameter whose default derives
+/// from another (the piston diameter from the limb diameter, the platform inertia from its
+/// mass) and whose values follow a varied one's is not counted: it is no axis of its own.
 pub fn varied(dir: &Path) -> Result<Vec<Varied>, ReadError> {
     let columns: Vec<String> = PARAMS.iter().map(column_name).collect();
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let mut distinct: Vec<BTreeSet<String>> = vec![BTreeSet::new(); PARAMS.len()];
+    let mut ids: Vec<HashMap<String, u32>> = vec![HashMap::new(); PARAMS.len()];
+    let mut rows: Vec<Vec<u32>> = vec![Vec::new(); PARAMS.len()];
     scan(dir, Some(&names), None, |part, _| {
         for (k, name) in names.iter().enumerate() {
-            let seen = &mut distinct[k];
-            match part.columns.get(*name) {
-                Some(Column::Number(v)) => seen.extend(
-                    v.iter()
-                        .filter(|x| !x.is_nan())
-                        .map(|x| x.to_bits().to_string()),
-                ),
-                Some(Column::Text(v)) => seen.extend(v.iter().filter(|s| !s.is_empty()).cloned()),
-                Some(Column::Bool(v)) => seen.extend(v.iter().flatten().map(|b| b.to_string())),
-                Some(Column::Lists(v)) => seen.extend(v.iter().map(|l| format!("{l:?}"))),
-                None => {}
+            let Some(column) = part.columns.get(*name) else {
+                continue;
+            };
+            for r in 0..part.rows {
+                let key = match column {
+                    Column::Number(v) => v[r].to_bits().to_string(),
+                    Column::Text(v) => v[r].clone(),
+                    Column::Bool(v) => format!("{:?}", v[r]),
+                    Column::Lists(v) => format!("{:?}", v[r]),
+                };
+                let next = ids[k].len() as u32;
+                rows[k].push(*ids[k].entry(key).or_insert(next));
             }
         }
         Ok(())
     })?;
-    Ok(PARAMS
-        .iter()
-        .zip(columns)
-        .zip(distinct)
-        .filter(|(_, d)| d.len() > 1)
-        .map(|((param, column), d)| Varied {
-            param,
-            column,
-            numeric: numeric(param),
-            values: d.len(),
+    let varies = |k: usize| ids[k].len() > 1;
+    // Whether column `d`'s value is a function of column `p`'s.
+    let follows = |d: usize, p: usize| {
+        let mut image: HashMap<u32, u32> = HashMap::new();
+        rows[p].len() == rows[d].len()
+            && rows[p]
+                .iter()
+                .zip(&rows[d])
+                .all(|(a, b)| *image.entry(*a).or_insert(*b) == *b)
+    };
+    Ok((0..PARAMS.len())
+        .filter(|&k| varies(k))
+        .filter(|&k| {
+            PARAMS[k].derived.is_none()
+                || !(0..PARAMS.len())
+                    .any(|p| p != k && varies(p) && PARAMS[p].derived.is_none() && follows(k, p))
+        })
+        .map(|k| Varied {
+            param: &PARAMS[k],
+            column: columns[k].clone(),
+            numeric: numeric(&PARAMS[k]),
+            values: ids[k].len(),
         })
         .collect())
 }

@@ -193,22 +193,19 @@ fn draw_map(area: &Area, figure: &RegimeFigure, limit: Option<f64>) -> Result<()
             });
         }
     }
-    let dark = RGBColor(60, 60, 60);
+    let hatch = RGBColor(90, 90, 90);
     for c in figure.cells {
         let Some(((xa, ya), (xb, yb))) = bounds(c) else {
             continue;
         };
         let (w, h) = (xb - xa, yb - ya);
         if limit.is_some() && c.ran && !c.converged {
+            // Three short strokes in the cell's lower-left corner: "///".
             for k in 1..4 {
-                let s = k as f64 / 4.0;
+                let s = 0.12 * k as f64;
                 chart.draw_series(std::iter::once(PathElement::new(
                     vec![(xa + s * w, ya), (xa, ya + s * h)],
-                    dark.stroke_width(1),
-                )))?;
-                chart.draw_series(std::iter::once(PathElement::new(
-                    vec![(xb, yb - s * h), (xb - s * w, yb)],
-                    dark.stroke_width(1),
+                    hatch.stroke_width(1),
                 )))?;
             }
         }
@@ -259,7 +256,8 @@ fn draw_map(area: &Area, figure: &RegimeFigure, limit: Option<f64>) -> Result<()
 fn draw_bar(area: &Area, limit: f64) -> Result<(), Failure> {
     let step = limit / STEPS as f64;
     let mut chart = ChartBuilder::on(area)
-        .margin_top(60)
+        .caption("λ₁ [1/s]", ("sans-serif", 16))
+        .margin_top(40)
         .margin_bottom(65)
         .y_label_area_size(70)
         .build_cartesian_2d(0.0..1.0, -limit..limit)?;
