@@ -44,7 +44,7 @@ pub fn run(args: Args) -> Outcome {
         plot::create_dir(&dir)?;
         reproduction::reproduce(&options, &dir)?
     } else {
-        let run = Run::open(&args.out)?;
+        let run = Run::open_cases(&args.out, &args.cases)?;
         plot::create_dir(&dir)?;
         sheets::case_sheets(&run, &args.cases, &dir)?
     };

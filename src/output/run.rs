@@ -9,7 +9,7 @@ use super::layout::{Manifest, OutDir};
 use std::collections::BTreeSet;
 use std::sync::Arc;
 
-use super::read::{ReadError, Table, read_table, read_table_where};
+use super::read::{ReadError, Table, read_table_columns, read_table_where};
 use super::schema::{self, CASE_ID, cases, sections, series, table};
 
 /// The platform coordinates of a run: displacement and velocity columns, axis name.
@@ -77,15 +77,41 @@ fn need<'a, T: ?Sized>(
 }
 
 impl Run {
+    /// The run at `root` with every case's row of the cases table.
     pub fn open(root: &Path) -> Result<Run, RunReadError> {
+        Run::open_with(root, None)
+    }
+
+    /// The run at `root` with the rows of the cases that `keys` name (index or case id)
+    /// only: what `figures --case` reads of a large run (two columns of every case, then
+    /// those cases' rows).
+    pub fn open_cases(root: &Path, keys: &[String]) -> Result<Run, RunReadError> {
+        let dir = root.join(table::CASES);
+        let ids = read_table_columns(&dir, Some(&[CASE_ID, cases::INDEX]))?;
+        let (id, index) = (ids.texts(CASE_ID), ids.numbers(cases::INDEX));
+        let mut wanted = BTreeSet::new();
+        if let (Some(id), Some(index)) = (id, index) {
+            for key in keys {
+                let as_index = key.parse::<u64>().ok().map(|i| i as f64);
+                for row in 0..ids.rows {
+                    if id[row] == *key || as_index == Some(index[row]) {
+                        wanted.insert(id[row].clone());
+                    }
+                }
+            }
+        }
+        Run::open_with(root, Some(&Arc::new(wanted)))
+    }
+
+    fn open_with(root: &Path, only: Option<&super::read::CaseSet>) -> Result<Run, RunReadError> {
         let not_a_run = |why: String| RunReadError::NotARun {
             path: root.to_path_buf(),
             why,
         };
         let out = OutDir::open(root).map_err(|e| not_a_run(e.to_string()))?;
         // In study order: the parts are written in completion order, which varies.
-        let cases = read_table(&out.table(table::CASES))?.sorted_by(cases::INDEX);
-        if cases.rows == 0 {
+        let cases = read_table_where(&out.table(table::CASES), None, only)?.sorted_by(cases::INDEX);
+        if cases.rows == 0 && only.is_none() {
             return Err(not_a_run("its cases table is empty".into()));
         }
         let run = Run {
@@ -94,7 +120,10 @@ impl Run {
             cases,
             out,
         };
-        for column in [CASE_ID, cases::LABEL, cases::STATUS] {
+        for column in [CASE_ID, cases::LABEL, cases::STATUS]
+            .iter()
+            .filter(|_| run.cases.rows > 0)
+        {
             need(run.cases.texts(column), root, table::CASES, column)?;
         }
         Ok(run)

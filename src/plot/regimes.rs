@@ -112,10 +112,17 @@ pub fn draw_regimes(path: &Path, figure: &RegimeFigure) -> Result<(), DrawError>
         )?;
         let (left, right) = body.split_horizontally(1040);
         let (heat, bar) = left.split_horizontally(900);
+        // The scale spans the valid cases' λ₁ (all cases' when none is valid): a case far
+        // outside the model's validity (λ₁ = 12.7 1/s at a joint displacement of 500 %)
+        // saturates instead of washing the valid ones out.
+        let any_valid = figure
+            .cells
+            .iter()
+            .any(|c| c.ran && c.valid && c.lambda.is_finite());
         let limit = figure
             .cells
             .iter()
-            .filter(|c| c.ran && c.lambda.is_finite())
+            .filter(|c| c.ran && c.lambda.is_finite() && (c.valid || !any_valid))
             .fold(0.0f64, |m, c| m.max(c.lambda.abs()));
         let limit = if limit > 0.0 { limit } else { 1.0 };
         draw_map(&heat, figure, Some(limit))?;

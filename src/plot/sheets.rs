@@ -69,12 +69,11 @@ pub fn case_sheets(run: &Run, keys: &[String], dir: &Path) -> Result<FiguresSumm
     let mut summary = FiguresSummary::default();
     for key in keys {
         let row = run.find_case(key).ok_or_else(|| {
+            let count = run.manifest.case_count;
             FiguresError::Input(format!(
-                "--case {key}: {} has no case with that index or case id (it has {} cases, indices {}…{})",
+                "--case {key}: {} has no case with that index or case id (it has {count} cases, indices 0…{})",
                 run.root.display(),
-                run.cases.rows,
-                run.cases.numbers(cases::INDEX).map_or(0.0, |v| v.iter().fold(f64::INFINITY, |a, &b| a.min(b))),
-                run.cases.numbers(cases::INDEX).map_or(0.0, |v| v.iter().fold(0.0f64, |a, &b| a.max(b))),
+                count.saturating_sub(1),
             ))
         })?;
         let phases = run.phases(row)?;
