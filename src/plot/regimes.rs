@@ -200,19 +200,22 @@ fn draw_map(area: &Area, figure: &RegimeFigure, limit: Option<f64>) -> Result<()
             });
         }
     }
-    let hatch = RGBColor(90, 90, 90);
     for c in figure.cells {
         let Some(((xa, ya), (xb, yb))) = bounds(c) else {
             continue;
         };
         let (w, h) = (xb - xa, yb - ya);
-        if limit.is_some() && c.ran && !c.converged {
-            // Three short strokes in the cell's lower-left corner: "///".
+        if let (Some(l), true, false) = (limit, c.ran, c.converged) {
+            // Three strokes across the cell's lower-left corner, "///", black on a light
+            // cell and white on a dark one.
+            let RGBColor(r, g, b) = diverging(c.lambda, l);
+            let light = 0.299 * r as f64 + 0.587 * g as f64 + 0.114 * b as f64 > 140.0;
+            let hatch = if light { BLACK } else { WHITE };
             for k in 1..4 {
-                let s = 0.12 * k as f64;
+                let s = 0.15 * k as f64;
                 chart.draw_series(std::iter::once(PathElement::new(
                     vec![(xa + s * w, ya), (xa, ya + s * h)],
-                    hatch.stroke_width(1),
+                    hatch.stroke_width(2),
                 )))?;
             }
         }
