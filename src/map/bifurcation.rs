@@ -137,7 +137,7 @@ pub(super) fn draw(
     let stem = |(g, s): (usize, usize)| {
         let mut stem = format!(
             "bifurcation-{}-{}",
-            slug(&ctx.axes.x.param.path),
+            slug(ctx.axes.x.param.path),
             slug(&names[s])
         );
         stem.push_str(&ctx.facet_suffix(&keys[g]));

@@ -32,8 +32,8 @@ pub(super) fn draw(
             .collect();
         let stem = format!(
             "lambda-{}-{}{}",
-            slug(&ctx.axes.x.param.path),
-            slug(&y.param.path),
+            slug(ctx.axes.x.param.path),
+            slug(y.param.path),
             ctx.facet_suffix(facet)
         );
         let figure = RegimeFigure {

@@ -132,12 +132,9 @@ pub(super) fn read_csv(path: &Path) -> anyhow::Result<Columns> {
                 }
             })
             .collect();
-        match parsed {
-            Some(values) => {
-                out.names.push(name);
-                out.values.push(values);
-            }
-            None => {}
+        if let Some(values) = parsed {
+            out.names.push(name);
+            out.values.push(values);
         }
     }
     Ok(out)
