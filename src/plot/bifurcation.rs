@@ -10,7 +10,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::DrawError;
-use super::canvas::{Area, Failure, draw_png, range, scale, tick};
+use super::canvas::{Area, Failure, draw_png, legend, range, scale, xy_chart};
 use super::palette::{legend_group, legend_rank, regime_colour};
 
 /// Raster cells of a panel: about one per pixel of its plotting area.
@@ -149,34 +149,23 @@ fn draw_points(
     let (sy, py) = scale(raster.y.0.abs().max(raster.y.1.abs()));
     let (x0, x1) = (raster.x.0 * sx, raster.x.1 * sx);
     let (y0, y1) = (raster.y.0 * sy, raster.y.1 * sy);
-    let (xs, ys) = ((x1 - x0) / 8.0, (y1 - y0) / 6.0);
-    let mut chart = ChartBuilder::on(area)
-        .caption(
-            format!(
-                "{section}: {} points{}",
-                raster.points,
-                if raster.any_outside() {
-                    " (grey: cases outside the model's validity)"
-                } else {
-                    ""
-                }
-            ),
-            ("sans-serif", 20),
-        )
-        .margin(15)
-        .x_label_area_size(50)
-        .y_label_area_size(90)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(format!("{name} at the section [{py}{unit}]"))
-        .label_style(("sans-serif", 16))
-        .axis_desc_style(("sans-serif", 18))
-        .x_label_formatter(&|x| tick(*x, xs))
-        .y_label_formatter(&|y| tick(*y, ys))
-        .light_line_style(WHITE)
-        .draw()?;
+    let caption = format!(
+        "{section}: {} points{}",
+        raster.points,
+        if raster.any_outside() {
+            " (grey: cases outside the model's validity)"
+        } else {
+            ""
+        }
+    );
+    let y_desc = format!("{name} at the section [{py}{unit}]");
+    let mut chart = xy_chart(
+        area,
+        &caption,
+        ((x0, x1), (y0, y1)),
+        (x_desc, &y_desc),
+        true,
+    )?;
     let grey = RGBColor(150, 150, 150);
     chart.draw_series(raster.dots().map(|(x, y, inside)| {
         let colour = if inside { BLACK } else { grey };
@@ -199,7 +188,6 @@ fn draw_lambda(
             .chain([0.0]),
     );
     let (x0, x1) = (x_range.0 * sx, x_range.1 * sx);
-    let (xs, ys) = ((x1 - x0) / 8.0, (y1 - y0) / 6.0);
     let k = figure
         .lambda
         .iter()
@@ -211,31 +199,21 @@ fn draw_lambda(
     } else {
         "λ₁".into()
     };
-    let mut chart = ChartBuilder::on(area)
-        .caption(
-            format!(
-                "{what}: ● converged, ○ not converged, × outside validity{}",
-                match figure.not_run.len() {
-                    0 => String::new(),
-                    n => format!("; × along the bottom: {n} cases that did not run through"),
-                }
-            ),
-            ("sans-serif", 20),
-        )
-        .margin(15)
-        .x_label_area_size(50)
-        .y_label_area_size(90)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(format!("{what} [1/s]"))
-        .label_style(("sans-serif", 16))
-        .axis_desc_style(("sans-serif", 18))
-        .x_label_formatter(&|x| tick(*x, xs))
-        .y_label_formatter(&|y| tick(*y, ys))
-        .light_line_style(WHITE)
-        .draw()?;
+    let caption = format!(
+        "{what}: ● converged, ○ not converged, × outside validity{}",
+        match figure.not_run.len() {
+            0 => String::new(),
+            n => format!("; × along the bottom: {n} cases that did not run through"),
+        }
+    );
+    let y_desc = format!("{what} [1/s]");
+    let mut chart = xy_chart(
+        area,
+        &caption,
+        ((x0, x1), (y0, y1)),
+        (x_desc, &y_desc),
+        true,
+    )?;
     chart.draw_series(LineSeries::new(
         [(x0, 0.0), (x1, 0.0)],
         BLACK.stroke_width(1),
@@ -295,12 +273,5 @@ fn draw_lambda(
             .iter()
             .map(|(x, _)| Cross::new((x * sx, bottom), 6, BLACK.stroke_width(2))),
     )?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .draw()?;
-    Ok(())
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)
 }

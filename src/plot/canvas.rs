@@ -6,6 +6,7 @@ use std::path::Path;
 use std::sync::Once;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::DrawError;
@@ -25,6 +26,56 @@ pub fn register_font() {
 pub type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
 /// A failure to draw on it.
 pub type Failure = DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>;
+
+/// A chart of plain numbers on both axes.
+pub type Chart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A captioned chart over `x` × `y` (already in display units) with its axis names and
+/// tick labels formatted for 8 x and 6 y steps; `grid` draws the light grid lines.
+pub fn xy_chart<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: &str,
+    (x, y): ((f64, f64), (f64, f64)),
+    (x_desc, y_desc): (&str, &str),
+    grid: bool,
+) -> Result<Chart<'a, 'b>, Failure> {
+    let (xs, ys) = ((x.1 - x.0) / 8.0, (y.1 - y.0) / 6.0);
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(90)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)?;
+    let (x_tick, y_tick) = (|v: &f64| tick(*v, xs), |v: &f64| tick(*v, ys));
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
+        .x_label_formatter(&x_tick)
+        .y_label_formatter(&y_tick)
+        .light_line_style(WHITE);
+    if !grid {
+        mesh.disable_mesh();
+    }
+    mesh.draw()?;
+    Ok(chart)
+}
+
+/// The chart's series legend at `position`, on a near-white box.
+pub fn legend<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    position: SeriesLabelPosition,
+) -> Result<(), Failure> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .draw()
+}
 
 /// A figure of `width` × `height` pixels drawn by `draw` on a white bitmap and written to
 /// `path` as an indexed PNG.

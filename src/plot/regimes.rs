@@ -9,7 +9,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::DrawError;
-use super::canvas::{Area, Failure, draw_png, scale, tick};
+use super::canvas::{Area, Failure, draw_png, legend, scale, tick, xy_chart};
 use super::palette::{STEPS, diverging, legend_group, legend_rank, regime_colour};
 
 /// One case of the map.
@@ -146,23 +146,15 @@ fn draw_map(area: &Area, figure: &RegimeFigure, limit: Option<f64>) -> Result<()
         }
         None => "regime (most complex label of x, y, z)",
     };
-    let (xstep, ystep) = ((x1 - x0) / 8.0, (y1 - y0) / 8.0);
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, ("sans-serif", 18))
-        .margin(15)
-        .x_label_area_size(50)
-        .y_label_area_size(90)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(format!("{} [{px}{}]", figure.x_name.0, figure.x_name.1))
-        .y_desc(format!("{} [{py}{}]", figure.y_name.0, figure.y_name.1))
-        .label_style(("sans-serif", 16))
-        .axis_desc_style(("sans-serif", 18))
-        .x_label_formatter(&|x| tick(*x, xstep))
-        .y_label_formatter(&|y| tick(*y, ystep))
-        .disable_mesh()
-        .draw()?;
+    let x_desc = format!("{} [{px}{}]", figure.x_name.0, figure.x_name.1);
+    let y_desc = format!("{} [{py}{}]", figure.y_name.0, figure.y_name.1);
+    let mut chart = xy_chart(
+        area,
+        caption,
+        ((x0, x1), (y0, y1)),
+        (&x_desc, &y_desc),
+        false,
+    )?;
     let index = |v: &[f64], x: f64| v.binary_search_by(|p| p.total_cmp(&x)).ok();
     let bounds = |c: &Cell| {
         let (i, j) = (index(&xs, c.x)?, index(&ys, c.y)?);
@@ -251,13 +243,7 @@ fn draw_map(area: &Area, figure: &RegimeFigure, limit: Option<f64>) -> Result<()
             )))?;
         }
     } else {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .draw()?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
     Ok(())
 }
