@@ -17,8 +17,9 @@
 //! - [`output`]: the tables' schema (every column once), the Parquet writers, the output
 //!   directory and the reader of a finished run; [`sweep`]: every case of a study across
 //!   cores, streamed to the writer in batches, resumable;
-//! - [`plot`]: phase-diagram sheets; [`reproduction`]: the paper's claims, verdicts and
-//!   REPRODUCTION.md;
+//! - [`plot`]: phase-diagram sheets, bifurcation diagrams, λ₁ / regime maps;
+//!   [`reproduction`]: the paper's claims, verdicts and REPRODUCTION.md; [`map`]: a run
+//!   looked at as a sweep (`kedsweep map`);
 //! - [`commands`]: one module per subcommand; [`cli`]: clap and the dispatch.
 //!
 //! `docs/MODEL.md` is the model; `README.md` the user's guide.
