@@ -289,3 +289,41 @@ fn a_section_after_that_is_not_a_time_is_refused_at_its_key() {
     );
     assert!(e.contains("valid: a time ≥ 0 in s"), "{e}");
 }
+
+#[test]
+fn parameter_sets_that_give_one_case_id_are_refused_unless_they_are_the_same() {
+    // A grid over the solver: the case id leaves the solver out (same physics), so the
+    // two values would silently be one case; the study is refused at the second value.
+    let e = error("name = \"x\"\n[[grid]]\nsimulation.solver = [\"sparse\", \"dense\"]\n");
+    assert!(
+        e.starts_with("bad.toml:3:32: grid[0].simulation.solver[1]: this case and the case at grid[0].simulation.solver[0] would be one case (id "),
+        "{e}"
+    );
+    assert!(
+        e.contains(
+            "differ only in simulation.solver = \"dense\" vs \"sparse\", which does not enter the case id"
+        ),
+        "{e}"
+    );
+    assert!(
+        e.contains("valid: one value of simulation.solver per study"),
+        "{e}"
+    );
+    // The same damping written two ways in one study: same physics, told, refused.
+    let plain = Study::from_text(
+        Path::new("p.toml"),
+        "name = \"p\"\n".into(),
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let (a_m, a_k) = plain.cases[0].params.damping.coefficients().unwrap();
+    let e = error(&format!(
+        "name = \"x\"\n[[case]]\n[[case]]\ndamping.mode = \"coefficients\"\ndamping.a_m = {a_m:?}\ndamping.a_k = {a_k:?}\n"
+    ));
+    assert!(e.contains("which give the same physics"), "{e}");
+    // The same parameter set twice (overlapping blocks) is one case, silently.
+    let twice = "name = \"x\"\n[[grid]]\ndiameter = [0.02, 0.03]\n[[grid]]\ndiameter = [0.02]\n";
+    let study =
+        Study::from_text(Path::new("t.toml"), twice.into(), &LoadOptions::default()).unwrap();
+    assert_eq!(study.cases.len(), 2);
+}

@@ -2,11 +2,13 @@
 //! fully resolved, checked and identified. Pipeline: read → deserialise (unknown keys
 //! refused) → base parameters (MODEL.md defaults + the study's sections) → materials and
 //! trajectories → expansion (grid blocks, explicit cases, samples) → per-case resolution
-//! and checks → duplicates removed by case id → labels.
+//! and checks → duplicates removed by case id (two different parameter sets with one id
+//! are refused: `coincide`) → labels.
 
 pub mod axis;
 mod base;
 pub mod case;
+mod coincide;
 pub mod error;
 pub mod expand;
 pub mod identity;
@@ -17,7 +19,7 @@ pub mod settings;
 pub mod source;
 pub mod value;
 
-use std::collections::{BTreeMap, HashSet};
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -134,12 +136,22 @@ impl Study {
             motions: Default::default(),
             strokes: Default::default(),
         };
-        let mut seen = HashSet::new();
-        let mut cases = Vec::new();
+        // Case id → position; a later case with a known id is dropped when it is the
+        // same parameter set, refused otherwise (`coincide`).
+        let mut seen: HashMap<String, usize> = HashMap::new();
+        let mut cases: Vec<ResolvedCase> = Vec::new();
+        let mut written: Vec<&[expand::Assignment]> = Vec::new();
         for assignments in &assignment_lists {
             let case = case::resolve(&mut ctx, assignments)?;
-            if seen.insert(case.case_id.clone()) {
-                cases.push(case);
+            match seen.get(&case.case_id) {
+                Some(&i) => {
+                    coincide::check(&source, (&cases[i], written[i]), (&case, assignments))?
+                }
+                None => {
+                    seen.insert(case.case_id.clone(), cases.len());
+                    cases.push(case);
+                    written.push(assignments);
+                }
             }
         }
         let assigned: HashSet<usize> = assignment_lists.iter().flatten().map(|a| a.param).collect();
