@@ -307,3 +307,64 @@ fn readme_documents_every_parameter() {
         );
     }
 }
+
+#[test]
+fn linked_axes_are_taken_element_by_element_and_crossed_with_the_rest() {
+    // diameter and piston diameter together (3 pairs), crossed with 2 masses: 6 cases.
+    let study = load(
+        r#"name = "zip"
+[[grid]]
+diameter = [0.02, 0.03, 0.04]
+piston_diameter = [0.015, 0.022, 0.03]
+platform_mass = [30.0, 40.0]
+linked = [["diameter", "piston_diameter"]]
+"#,
+    )
+    .unwrap();
+    let got: Vec<(f64, f64, f64)> = study
+        .cases
+        .iter()
+        .map(|c| {
+            let m = &c.params.mechanism;
+            (m.diameter, m.piston_diameter.unwrap(), m.platform_mass)
+        })
+        .collect();
+    assert_eq!(
+        got,
+        [
+            (0.02, 0.015, 30.0),
+            (0.02, 0.015, 40.0),
+            (0.03, 0.022, 30.0),
+            (0.03, 0.022, 40.0),
+            (0.04, 0.03, 30.0),
+            (0.04, 0.03, 40.0)
+        ]
+    );
+    // Unequal lengths, an axis the block does not have, a group of one: refused at the key.
+    let bad = |linked: &str, piston: &str| {
+        let text = format!(
+            "name = \"zip\"\n[[grid]]\ndiameter = [0.02, 0.03]\npiston_diameter = {piston}\nlinked = {linked}\n"
+        );
+        match Study::from_text(
+            Path::new("z.toml"),
+            text,
+            &kedsweep::study::LoadOptions::default(),
+        ) {
+            Ok(_) => panic!("accepted linked = {linked}"),
+            Err(e) => e.to_string(),
+        }
+    };
+    let e = bad("[[\"diameter\", \"piston_diameter\"]]", "[0.015]");
+    assert!(
+        e.starts_with("z.toml:5:11: grid[0].linked[0]: linked lists of unequal length: diameter has 2, piston_diameter has 1"),
+        "{e}"
+    );
+    let e = bad("[[\"diameter\", \"platform_mass\"]]", "[0.015, 0.02]");
+    assert!(
+        e.contains("\"platform_mass\" is not an axis of this block")
+            && e.contains("valid: one of its axes: diameter, piston_diameter"),
+        "{e}"
+    );
+    let e = bad("[[\"diameter\"]]", "[0.015, 0.02]");
+    assert!(e.contains("is not a group of two or more axes"), "{e}");
+}

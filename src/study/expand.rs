@@ -5,6 +5,7 @@
 
 use super::axis::{self, Axis, Span, read_span};
 use super::error::StudyError;
+use super::linked;
 use super::registry::{self, Check};
 use super::source::{KeyPath, SourceMap};
 use super::value::Value;
@@ -54,15 +55,7 @@ pub fn flatten(table: &toml::Table, at: &KeyPath) -> Vec<(String, toml::Value, K
 
 /// The number of cases all blocks give before duplicates are removed.
 pub fn count(grid: &[toml::Table], cases: usize, sample: Option<u64>) -> u128 {
-    let grid: u128 = grid
-        .iter()
-        .map(|b| {
-            flatten(b, &KeyPath::default())
-                .iter()
-                .map(|(_, v, _)| axis::count(v))
-                .product::<u128>()
-        })
-        .sum();
+    let grid: u128 = grid.iter().map(linked::count).sum();
     grid + cases as u128 + sample.unwrap_or(0) as u128
 }
 
@@ -93,8 +86,9 @@ pub fn grid(
             return Err(StudyError::at(source, &at, "an empty [[grid]] block")
                 .valid("at least one axis, e.g. diameter = [0.01, 0.04]"));
         }
+        let (block, linked) = linked::split(block);
         let mut axes: Vec<Axis> = Vec::new();
-        for (name, spec, key) in flatten(block, &at) {
+        for (name, spec, key) in flatten(&block, &at) {
             let index = lookup(source, &key, &name)?;
             let axis = axis::read(source, &key, index, &registry::PARAMS[index], &spec)?;
             if axes.iter().any(|a| a.param == index) {
@@ -110,30 +104,35 @@ pub fn grid(
             }
             axes.push(axis);
         }
-        // Odometer over the axes, last axis fastest.
-        let mut digits = vec![0usize; axes.len()];
+        // Odometer over the dimensions (an axis, or a group of linked axes taken element
+        // by element), last fastest.
+        let dims = linked::dimensions(source, &at, linked.as_ref(), &axes)?;
+        let mut digits = vec![0usize; dims.len()];
         loop {
-            out.push(
-                axes.iter()
-                    .zip(&digits)
-                    .map(|(a, &d)| {
-                        let (value, origin) = a.values[d].clone();
-                        Assignment {
-                            param: a.param,
-                            value,
-                            origin,
-                        }
-                    })
-                    .collect(),
-            );
-            let mut k = axes.len();
+            let mut assignments: Vec<Assignment> = dims
+                .iter()
+                .zip(&digits)
+                .flat_map(|(dim, &d)| dim.iter().map(move |&a| (a, d)))
+                .map(|(a, d)| {
+                    let (value, origin) = axes[a].values[d].clone();
+                    Assignment {
+                        param: axes[a].param,
+                        value,
+                        origin,
+                    }
+                })
+                .collect();
+            // In the order the axes were written (labels and errors read as the block).
+            assignments.sort_by_key(|x| axes.iter().position(|a| a.param == x.param));
+            out.push(assignments);
+            let mut k = dims.len();
             loop {
                 if k == 0 {
                     break;
                 }
                 k -= 1;
                 digits[k] += 1;
-                if digits[k] < axes[k].values.len() {
+                if digits[k] < axes[dims[k][0]].values.len() {
                     break;
                 }
                 digits[k] = 0;

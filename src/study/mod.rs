@@ -12,6 +12,7 @@ mod coincide;
 pub mod error;
 pub mod expand;
 pub mod identity;
+mod linked;
 pub mod params;
 pub mod registry;
 pub mod schema;
