@@ -219,6 +219,29 @@ fn read_range(
         .collect()
 }
 
+/// A grid, case or sample table's entries as `(dotted name, value, key path)`. TOML's
+/// dotted keys (`duffing.forcing_amplitude = …`) arrive as nested tables and are joined
+/// back; a table with `from`, `to` or `steps` is a range, not a namespace.
+pub fn flatten(table: &toml::Table, at: &KeyPath) -> Vec<(String, toml::Value, KeyPath)> {
+    let mut out = Vec::new();
+    for (name, value) in table {
+        let key = at.clone().key(name);
+        match value {
+            toml::Value::Table(inner)
+                if !["from", "to", "steps"]
+                    .iter()
+                    .any(|k| inner.contains_key(*k)) =>
+            {
+                for (sub, v, k) in flatten(inner, &key) {
+                    out.push((format!("{name}.{sub}"), v, k));
+                }
+            }
+            _ => out.push((name.clone(), value.clone(), key)),
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

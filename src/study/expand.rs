@@ -3,7 +3,7 @@
 //! parameter assignments over the study's base parameters. Counted before built, so
 //! an oversized grid is refused before it takes memory.
 
-use super::axis::{self, Axis, Span, read_span};
+use super::axis::{self, Axis, Span, flatten, read_span};
 use super::error::StudyError;
 use super::linked;
 use super::registry::{self, Check};
@@ -28,29 +28,6 @@ fn lookup(source: &SourceMap, at: &KeyPath, name: &str) -> Result<usize, StudyEr
             .valid("trajectory, material, diameter, platform_mass, or a dotted path such as simulation.dt, damping.ratio, duffing.forcing_amplitude (see the README's parameter list)")
             .suggest(name, registry::all_names())
     })
-}
-
-/// A grid, case or sample table's entries as `(dotted name, value, key path)`. TOML's
-/// dotted keys (`duffing.forcing_amplitude = …`) arrive as nested tables and are joined
-/// back; a table with `from`, `to` or `steps` is a range, not a namespace.
-pub fn flatten(table: &toml::Table, at: &KeyPath) -> Vec<(String, toml::Value, KeyPath)> {
-    let mut out = Vec::new();
-    for (name, value) in table {
-        let key = at.clone().key(name);
-        match value {
-            toml::Value::Table(inner)
-                if !["from", "to", "steps"]
-                    .iter()
-                    .any(|k| inner.contains_key(*k)) =>
-            {
-                for (sub, v, k) in flatten(inner, &key) {
-                    out.push((format!("{name}.{sub}"), v, k));
-                }
-            }
-            _ => out.push((name.clone(), value.clone(), key)),
-        }
-    }
-    out
 }
 
 /// The number of cases all blocks give before duplicates are removed.

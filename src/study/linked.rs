@@ -3,9 +3,8 @@
 //! diameter) instead of crossing them; the group is then crossed with the block's other
 //! axes. Every list of a group must have the same length.
 
-use super::axis::{self, Axis};
+use super::axis::{self, Axis, flatten};
 use super::error::StudyError;
-use super::expand::flatten;
 use super::registry;
 use super::source::{KeyPath, SourceMap};
 
