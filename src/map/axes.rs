@@ -54,6 +54,34 @@ fn numeric(param: &Param) -> bool {
     )
 }
 
+/// A small id per distinct value of one column (numbers by their bits, the rest by
+/// text; a text is copied only the first time it is seen).
+#[derive(Default)]
+struct Ids {
+    bits: HashMap<u64, u32>,
+    texts: HashMap<String, u32>,
+}
+
+impl Ids {
+    fn len(&self) -> usize {
+        self.bits.len() + self.texts.len()
+    }
+
+    fn of_bits(&mut self, bits: u64) -> u32 {
+        let next = self.len() as u32;
+        *self.bits.entry(bits).or_insert(next)
+    }
+
+    fn of_text(&mut self, text: &str) -> u32 {
+        if let Some(&id) = self.texts.get(text) {
+            return id;
+        }
+        let next = self.len() as u32;
+        self.texts.insert(text.to_string(), next);
+        next
+    }
+}
+
 /// Every varied parameter of the cases table in `dir`, in registry order (one pass over
 /// the parameter columns, keeping a small id per value). A parameter whose default derives
 /// from another (the piston diameter from the limb diameter, the platform inertia from its
@@ -61,23 +89,20 @@ fn numeric(param: &Param) -> bool {
 pub fn varied(dir: &Path) -> Result<Vec<Varied>, ReadError> {
     let columns: Vec<String> = PARAMS.iter().map(column_name).collect();
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let mut ids: Vec<HashMap<String, u32>> = vec![HashMap::new(); PARAMS.len()];
+    let mut ids: Vec<Ids> = (0..PARAMS.len()).map(|_| Ids::default()).collect();
     let mut rows: Vec<Vec<u32>> = vec![Vec::new(); PARAMS.len()];
     scan(dir, Some(&names), None, |part, _| {
         for (k, name) in names.iter().enumerate() {
             let Some(column) = part.columns.get(*name) else {
                 continue;
             };
-            for r in 0..part.rows {
-                let key = match column {
-                    Column::Number(v) => v[r].to_bits().to_string(),
-                    Column::Text(v) => v[r].clone(),
-                    Column::Bool(v) => format!("{:?}", v[r]),
-                    Column::Lists(v) => format!("{:?}", v[r]),
-                };
-                let next = ids[k].len() as u32;
-                rows[k].push(*ids[k].entry(key).or_insert(next));
-            }
+            let ids = &mut ids[k];
+            rows[k].extend((0..part.rows).map(|r| match column {
+                Column::Number(v) => ids.of_bits(v[r].to_bits()),
+                Column::Text(v) => ids.of_text(&v[r]),
+                Column::Bool(v) => ids.of_text(&format!("{:?}", v[r])),
+                Column::Lists(v) => ids.of_text(&format!("{:?}", v[r])),
+            }));
         }
         Ok(())
     })?;

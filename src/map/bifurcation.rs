@@ -188,15 +188,14 @@ pub(super) fn draw(
                     Cell::Number(v),
                     Cell::Bool(c.valid),
                 ])
-                .map_err(|e| MapError::Input(format!("cannot write map data: {e}")))?;
+                .map_err(|e| ctx.write_error(file.path(), e))?;
             }
             Ok(())
         },
     )?;
     for file in data.into_values() {
-        let path = file
-            .finish()
-            .map_err(|e| MapError::Input(format!("cannot write map data: {e}")))?;
+        let at = file.path().to_path_buf();
+        let path = file.finish().map_err(|e| ctx.write_error(&at, e))?;
         files.push(path);
     }
     // The figures: each raster above its group's λ panel.

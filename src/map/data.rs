@@ -113,6 +113,11 @@ impl DataFile {
         })
     }
 
+    /// Where it is written.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
     /// Adds a row (one cell per column, in order).
     pub fn push(&mut self, row: &[Cell]) -> std::io::Result<()> {
         for (b, cell) in self.builders.iter_mut().zip(row) {

@@ -60,7 +60,6 @@ pub struct Run {
     pub root: PathBuf,
     pub manifest: Manifest,
     pub cases: Table,
-    out: OutDir,
 }
 
 fn need<'a, T: ?Sized>(
@@ -116,9 +115,8 @@ impl Run {
         }
         let run = Run {
             root: root.to_path_buf(),
-            manifest: out.manifest.clone(),
+            manifest: out.manifest,
             cases,
-            out,
         };
         for column in [CASE_ID, cases::LABEL, cases::STATUS]
             .iter()
@@ -138,7 +136,7 @@ impl Run {
     ) -> Result<Table, RunReadError> {
         let id = Arc::new(BTreeSet::from([self.case_ids()[row].clone()]));
         Ok(read_table_where(
-            &self.out.table(table),
+            &self.root.join(table),
             columns,
             Some(&id),
         )?)
