@@ -6,7 +6,6 @@ use rayon::prelude::*;
 
 use crate::chaos::convergence;
 use crate::study::Study;
-use crate::study::registry::PARAMS;
 
 /// `{ "study", "model", "count", "varied", "cases": [{ "index", "case_id", "label",
 /// "parameters": { path: value } }], "warnings": [{ "index", "message", … }] }`.
@@ -18,7 +17,7 @@ pub fn to_json(study: &Study, warnings: &[ShortWindow]) -> serde_json::Value {
             let parameters: serde_json::Map<String, serde_json::Value> = case
                 .parameters()
                 .into_iter()
-                .map(|(path, value)| (path.to_string(), value.to_json()))
+                .map(|(path, value)| (path, value.to_json()))
                 .collect();
             serde_json::json!({
                 "index": case.index,
@@ -32,7 +31,7 @@ pub fn to_json(study: &Study, warnings: &[ShortWindow]) -> serde_json::Value {
         "study": study.name,
         "model": study.model.name(),
         "count": study.cases.len(),
-        "varied": study.varied.iter().map(|&i| PARAMS[i].path).collect::<Vec<_>>(),
+        "varied": study.varied.iter().map(|&i| study.registry.param(i).path).collect::<Vec<_>>(),
         "cases": cases,
         "warnings": warnings.iter().map(|w| serde_json::json!({
             "index": w.index,
@@ -50,7 +49,12 @@ pub fn to_json(study: &Study, warnings: &[ShortWindow]) -> serde_json::Value {
 /// A table: index, case id, label and every varied parameter.
 pub fn to_text(study: &Study) -> String {
     let mut header = vec!["index".to_string(), "case_id".into(), "label".into()];
-    header.extend(study.varied.iter().map(|&i| PARAMS[i].path.to_string()));
+    header.extend(
+        study
+            .varied
+            .iter()
+            .map(|&i| study.registry.param(i).path.to_string()),
+    );
     let mut rows = vec![header];
     for case in &study.cases {
         let mut row = vec![
@@ -62,7 +66,7 @@ pub fn to_text(study: &Study) -> String {
             study
                 .varied
                 .iter()
-                .map(|&i| match (PARAMS[i].get)(&case.params) {
+                .map(|&i| match study.registry.param(i).get(&case.params) {
                     crate::study::value::Value::Text(s) => s,
                     v => v.to_string(),
                 }),

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use crate::output::columns::column_name;
 use crate::output::read::{Column, ReadError, scan};
-use crate::study::registry::{Check, PARAMS, Param, find};
+use crate::study::registry::{Check, PARAMS, Param, Registry, find};
 
 /// A parameter that takes more than one value in the run.
 #[derive(Clone)]
@@ -86,11 +86,12 @@ impl Ids {
 /// the parameter columns, keeping a small id per value). A parameter whose default derives
 /// from another (the piston diameter from the limb diameter, the platform inertia from its
 /// mass) and whose values follow a varied one's is not counted: it is no axis of its own.
-pub fn varied(dir: &Path) -> Result<Vec<Varied>, ReadError> {
-    let columns: Vec<String> = PARAMS.iter().map(column_name).collect();
+pub fn varied(dir: &Path, registry: &Registry) -> Result<Vec<Varied>, ReadError> {
+    let params: Vec<&'static Param> = registry.iter().map(|(_, p)| p).collect();
+    let columns: Vec<String> = params.iter().map(|p| column_name(p)).collect();
     let names: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let mut ids: Vec<Ids> = (0..PARAMS.len()).map(|_| Ids::default()).collect();
-    let mut rows: Vec<Vec<u32>> = vec![Vec::new(); PARAMS.len()];
+    let mut ids: Vec<Ids> = (0..params.len()).map(|_| Ids::default()).collect();
+    let mut rows: Vec<Vec<u32>> = vec![Vec::new(); params.len()];
     scan(dir, Some(&names), None, |part, _| {
         for (k, name) in names.iter().enumerate() {
             let Some(column) = part.columns.get(*name) else {
@@ -116,17 +117,17 @@ pub fn varied(dir: &Path) -> Result<Vec<Varied>, ReadError> {
                 .zip(&rows[d])
                 .all(|(a, b)| *image.entry(*a).or_insert(*b) == *b)
     };
-    Ok((0..PARAMS.len())
+    Ok((0..params.len())
         .filter(|&k| varies(k))
         .filter(|&k| {
-            PARAMS[k].derived.is_none()
-                || !(0..PARAMS.len())
-                    .any(|p| p != k && varies(p) && PARAMS[p].derived.is_none() && follows(k, p))
+            params[k].derived.is_none()
+                || !(0..params.len())
+                    .any(|p| p != k && varies(p) && params[p].derived.is_none() && follows(k, p))
         })
         .map(|k| Varied {
-            param: &PARAMS[k],
+            param: params[k],
             column: columns[k].clone(),
-            numeric: numeric(&PARAMS[k]),
+            numeric: numeric(params[k]),
             values: ids[k].len(),
         })
         .collect())
@@ -146,6 +147,12 @@ fn list(varied: &[Varied]) -> String {
 /// The varied parameter a command-line name means (a path as in the study file, or its
 /// column name), or a message saying what is valid.
 fn pick(varied: &[Varied], name: &str, flag: &str) -> Result<Varied, String> {
+    if let Some(v) = varied
+        .iter()
+        .find(|v| v.param.path == name || v.param.toml_path == name || v.column == name)
+    {
+        return Ok(v.clone());
+    }
     let param = find(name)
         .map(|(_, p)| p)
         .or_else(|| PARAMS.iter().find(|p| column_name(p) == name));

@@ -183,7 +183,13 @@ pub fn map(options: &MapOptions) -> Result<MapSummary, MapError> {
         )));
     }
     let cases_dir = out.table(table::CASES);
-    let varied = axes::varied(&cases_dir)?;
+    let registry = crate::study::Study::registry_of(&OutDir::study_path(run)).map_err(|e| {
+        MapError::Input(format!(
+            "{}: its study.toml does not read: {e}",
+            run.display()
+        ))
+    })?;
+    let varied = axes::varied(&cases_dir, &registry)?;
     let axes = axes::choose(
         &varied,
         options.x.as_deref(),

@@ -1,7 +1,8 @@
 //! One scalar expression in `t` (MODEL.md §2 grammar), parsed by exmex and
 //! differentiated symbolically twice, so values, first and second derivatives are exact.
 //!
-//! Names: `t`, and `pi` (also exmex's `PI`, `π`). exmex cannot differentiate `abs`, so
+//! Names: `t`, `pi` (also exmex's `PI`, `π`) and the trajectory's declared parameters
+//! (numbers bound per case; derivatives are in `t` only). exmex cannot differentiate `abs`, so
 //! `abs(u)` is rewritten to `sqrt((u)^2)` before parsing: the same value everywhere, and
 //! the exact derivative `sign(u)·u'` wherever u ≠ 0 (at u = 0 the derivative of |u| does
 //! not exist; the evaluation there is non-finite and validation reports it).
@@ -17,11 +18,29 @@ pub struct Expression {
     value: Box<FlatEx<f64>>,
     /// (d/dt, d²/dt²), absent when the expression does not contain `t`.
     derivatives: Option<Box<(FlatEx<f64>, FlatEx<f64>)>>,
-    /// Positions of `t` and `pi` in exmex's sorted variable list.
-    slot_t: Option<usize>,
-    slot_pi: Option<usize>,
-    n_vars: usize,
+    /// What fills each of exmex's variables, in its sorted order.
+    slots: Vec<Slot>,
 }
+
+/// What one exmex variable of an expression is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Slot {
+    Time,
+    Pi,
+    /// The declared parameter at this position.
+    Parameter(usize),
+}
+
+/// The most parameters one trajectory may declare.
+pub const MAX_PARAMETERS: usize = 16;
+
+/// Names a parameter may not take: the time, π, exmex's constants and every function
+/// name of the grammar.
+pub const RESERVED: &[&str] = &[
+    "t", "pi", "PI", "E", "TAU", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh",
+    "tanh", "asinh", "acosh", "atanh", "exp", "ln", "log", "log2", "log10", "sqrt", "cbrt", "abs",
+    "signum", "floor", "ceil", "round", "trunc", "fract", "min", "max",
+];
 
 /// Why an expression was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -39,21 +58,36 @@ pub const VALID_NAMES: &str =
     "t (time, s), pi; operators + - * / ^ and sin cos tan exp ln sqrt abs";
 
 impl Expression {
+    /// Parses an expression in `t` and `pi` only.
     pub fn parse(text: &str) -> Result<Self, ExpressionError> {
+        Self::parse_with(text, &[])
+    }
+
+    /// Parses an expression in `t`, `pi` and the named parameters.
+    pub fn parse_with(text: &str, parameters: &[&str]) -> Result<Self, ExpressionError> {
         let rewritten = rewrite_abs(text);
         let value = FlatEx::<f64>::parse(&rewritten).map_err(|e| ExpressionError::Parse {
             text: text.to_string(),
             reason: e.to_string(),
         })?;
         let names: Vec<String> = value.var_names().to_vec();
-        if let Some(name) = names.iter().find(|n| !matches!(n.as_str(), "t" | "pi")) {
-            return Err(ExpressionError::UnknownName {
-                text: text.into(),
-                name: name.clone(),
+        let mut slots = Vec::with_capacity(names.len());
+        for name in &names {
+            slots.push(match name.as_str() {
+                "t" => Slot::Time,
+                "pi" => Slot::Pi,
+                other => match parameters.iter().position(|p| *p == other) {
+                    Some(i) => Slot::Parameter(i),
+                    None => {
+                        return Err(ExpressionError::UnknownName {
+                            text: text.into(),
+                            name: name.clone(),
+                        });
+                    }
+                },
             });
         }
-        let slot_t = names.iter().position(|n| n == "t");
-        let slot_pi = names.iter().position(|n| n == "pi");
+        let slot_t = slots.iter().position(|s| *s == Slot::Time);
         let derivatives = match slot_t {
             None => None,
             Some(i) => {
@@ -70,9 +104,15 @@ impl Expression {
             text: text.to_string(),
             value: Box::new(value),
             derivatives,
-            slot_t,
-            slot_pi,
-            n_vars: names.len(),
+            slots,
+        })
+    }
+
+    /// The positions, among the declared parameters, of those this expression uses.
+    pub fn parameters_used(&self) -> impl Iterator<Item = usize> + '_ {
+        self.slots.iter().filter_map(|s| match s {
+            Slot::Parameter(i) => Some(*i),
+            _ => None,
         })
     }
 
@@ -81,27 +121,36 @@ impl Expression {
         &self.text
     }
 
-    fn vars(&self, t: f64) -> [f64; 2] {
-        let mut vars = [0.0; 2];
-        if let Some(i) = self.slot_t {
-            vars[i] = t;
-        }
-        if let Some(i) = self.slot_pi {
-            vars[i] = std::f64::consts::PI;
+    fn vars(&self, t: f64, parameters: &[f64]) -> [f64; MAX_PARAMETERS + 2] {
+        let mut vars = [0.0; MAX_PARAMETERS + 2];
+        for (var, slot) in vars.iter_mut().zip(&self.slots) {
+            *var = match slot {
+                Slot::Time => t,
+                Slot::Pi => std::f64::consts::PI,
+                Slot::Parameter(i) => parameters.get(*i).copied().unwrap_or(f64::NAN),
+            };
         }
         vars
     }
 
     /// The value at time t (NaN if exmex fails to evaluate).
     pub fn value(&self, t: f64) -> f64 {
-        let vars = self.vars(t);
-        self.value.eval(&vars[..self.n_vars]).unwrap_or(f64::NAN)
+        let vars = self.vars(t, &[]);
+        self.value
+            .eval(&vars[..self.slots.len()])
+            .unwrap_or(f64::NAN)
     }
 
     /// `[f(t), f'(t), f''(t)]`, all exact.
     pub fn jet(&self, t: f64) -> [f64; 3] {
-        let vars = self.vars(t);
-        let vars = &vars[..self.n_vars];
+        self.jet_with(t, &[])
+    }
+
+    /// `[f(t), f'(t), f''(t)]` with the declared parameters at `parameters` (in
+    /// declaration order), all exact.
+    pub fn jet_with(&self, t: f64, parameters: &[f64]) -> [f64; 3] {
+        let vars = self.vars(t, parameters);
+        let vars = &vars[..self.slots.len()];
         let eval = |e: &FlatEx<f64>| e.eval(vars).unwrap_or(f64::NAN);
         match self.derivatives.as_deref() {
             None => [eval(&self.value), 0.0, 0.0],
@@ -204,6 +253,22 @@ mod tests {
         assert!(matches!(
             Expression::parse("0.1*sin(2*t"),
             Err(ExpressionError::Parse { .. })
+        ));
+    }
+
+    #[test]
+    fn declared_parameters_are_numbers_and_derivatives_stay_in_t() {
+        let e = Expression::parse_with("r*sin(2*pi*f*t)", &["f", "r"]).unwrap();
+        assert_eq!(e.parameters_used().collect::<Vec<_>>(), vec![1, 0]);
+        let (f, r, t) = (1.5_f64, 0.05_f64, 0.3_f64);
+        let w = 2.0 * std::f64::consts::PI * f;
+        let [v, d1, d2] = e.jet_with(t, &[f, r]);
+        assert!((v - r * (w * t).sin()).abs() < TOL);
+        assert!((d1 - r * w * (w * t).cos()).abs() < TOL);
+        assert!((d2 + r * w * w * (w * t).sin()).abs() < TOL);
+        assert!(matches!(
+            Expression::parse_with("r*sin(omega*t)", &["r"]),
+            Err(ExpressionError::UnknownName { name, .. }) if name == "omega"
         ));
     }
 

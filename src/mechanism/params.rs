@@ -1,13 +1,25 @@
 //! The mechanism's parameters with the defaults of MODEL.md §1, §3, §5: geometry, limb
 //! section and mesh, platform, validity limits. SI units.
 
+use super::presets::Material;
+
 /// Geometry, section, mesh and platform of the mechanism (MODEL.md §1, §3, §5).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MechanismParams {
     /// Trajectory name (built-in `eq21`, `eq22`, `eq23` or a study's own).
     pub trajectory: String,
+    /// Values of the trajectories' declared parameters by `trajectory.parameter`
+    /// (absent: the declared default).
+    pub trajectory_parameters: std::collections::BTreeMap<String, f64>,
+    /// Time scale s of the trajectory: the motion run s times faster, x(s·t) (1).
+    pub trajectory_time_scale: f64,
+    /// Amplitude factor a of the trajectory: the deviation from the start pose scaled (1).
+    pub trajectory_amplitude: f64,
     /// Limb material name (built-in `steel`, `aluminium` or a study's own).
     pub material: String,
+    /// The material's constants overridden (`None`: the named material's): E, G (Pa),
+    /// ρ (kg/m³), σ_y (Pa).
+    pub material_override: MaterialOverride,
     /// Base Hooke-joint radius of the UPU limb 1, m (0.780).
     pub base_radius_upu: f64,
     /// Base Hooke-joint radius of the UPS limbs 2–5, m (0.720).
@@ -42,6 +54,27 @@ pub struct MechanismParams {
     pub rotation_limit: f64,
 }
 
+/// Material constants set over the named material's (`None`: the material's own).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct MaterialOverride {
+    pub youngs_modulus: Option<f64>,
+    pub shear_modulus: Option<f64>,
+    pub density: Option<f64>,
+    pub yield_strength: Option<f64>,
+}
+
+impl MaterialOverride {
+    /// The named material with these constants set over it.
+    pub fn apply(&self, m: Material) -> Material {
+        Material {
+            youngs_modulus: self.youngs_modulus.unwrap_or(m.youngs_modulus),
+            shear_modulus: self.shear_modulus.unwrap_or(m.shear_modulus),
+            density: self.density.unwrap_or(m.density),
+            yield_strength: self.yield_strength.unwrap_or(m.yield_strength),
+        }
+    }
+}
+
 /// The paper's platform inertia (Eq. 16 / §4.1), kg·m², row-major.
 pub const PAPER_PLATFORM_INERTIA: [f64; 9] = [
     0.948, 0.81e-8, 0.56e-2, 0.81e-8, 0.66424, 1.166e-7, 0.56e-2, 1.166e-7, 0.64,
@@ -53,7 +86,11 @@ impl Default for MechanismParams {
     fn default() -> Self {
         MechanismParams {
             trajectory: "eq21".into(),
+            trajectory_parameters: Default::default(),
+            trajectory_time_scale: 1.0,
+            trajectory_amplitude: 1.0,
             material: "steel".into(),
+            material_override: MaterialOverride::default(),
             base_radius_upu: 0.780,
             base_radius_ups: 0.720,
             platform_radius: 0.200,

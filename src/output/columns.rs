@@ -23,12 +23,40 @@ fn unit_suffix(unit: &str) -> &'static str {
         "m/s" => "_m_s",
         "m/s²" => "_m_s2",
         "kg·m²" => "_kg_m2",
+        "Pa" => "_pa",
+        "kg/m³" => "_kg_m3",
         _ => "",
     }
 }
 
+/// A declared unit as a column suffix: the known ones as for built-in parameters, any
+/// other lower-cased with every run of other characters as `_` (`"mm"` → `_mm`).
+fn declared_suffix(unit: &str) -> String {
+    let known = unit_suffix(unit);
+    if !known.is_empty() || unit.is_empty() {
+        return known.to_string();
+    }
+    let mut slug = String::new();
+    for c in unit.chars() {
+        if c.is_ascii_alphanumeric() {
+            slug.push(c.to_ascii_lowercase());
+        } else if !slug.ends_with('_') {
+            slug.push('_');
+        }
+    }
+    format!("_{}", slug.trim_matches('_'))
+}
+
 /// The column name of a parameter.
 pub fn column_name(param: &Param) -> String {
+    if let Some(declared) = param.path.strip_prefix("trajectories.") {
+        // `trajectories.orbit.frequency` in Hz → `trajectory_orbit_frequency_hz`.
+        return format!(
+            "trajectory_{}{}",
+            declared.replace('.', "_"),
+            declared_suffix(param.unit)
+        );
+    }
     let path = param
         .path
         .strip_prefix("mechanism.")

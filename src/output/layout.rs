@@ -99,6 +99,11 @@ impl OutDir {
         root.join("manifest.json")
     }
 
+    /// `OUT/study.toml`, the resolved study.
+    pub fn study_path(root: &Path) -> PathBuf {
+        root.join("study.toml")
+    }
+
     /// Reads an existing output directory.
     pub fn open(root: &Path) -> Result<OutDir, LayoutError> {
         let path = OutDir::manifest_path(root);

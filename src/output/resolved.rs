@@ -32,6 +32,38 @@ fn section<'a>(root: &'a mut Table, name: &str) -> &'a mut Table {
         .expect("a section table")
 }
 
+/// A `[[grid]]`/`[[case]]` list or `[sample]` with every dotted key (`damping.ratio`,
+/// `trajectories.orbit.frequency`) written as one quoted key, so the axes keep the order
+/// they were written in (TOML puts sub-tables after plain keys, which would reorder the
+/// axes and so the cases).
+fn in_written_order(v: &Toml) -> Toml {
+    let flat = |t: &Table| -> Table {
+        crate::study::axis::flatten(t, &Default::default())
+            .into_iter()
+            .map(|(name, value, _)| (name, value))
+            .collect()
+    };
+    match v {
+        Toml::Array(items) => Toml::Array(
+            items
+                .iter()
+                .map(|i| {
+                    i.as_table()
+                        .map_or_else(|| i.clone(), |t| Toml::Table(flat(t)))
+                })
+                .collect(),
+        ),
+        Toml::Table(t) => {
+            let mut out = t.clone();
+            if let Some(Toml::Table(ranges)) = t.get("ranges") {
+                out.insert("ranges".into(), Toml::Table(flat(ranges)));
+            }
+            Toml::Table(out)
+        }
+        other => other.clone(),
+    }
+}
+
 pub fn to_toml(study: &Study) -> String {
     let mut root = Table::new();
     root.insert("name".into(), Toml::String(study.name.clone()));
@@ -47,10 +79,21 @@ pub fn to_toml(study: &Study) -> String {
             continue;
         }
         let (sec, key) = param.toml_path.split_once('.').expect("section.key");
-        section(&mut root, sec).insert(
-            key.into(),
-            to_toml_value(param.toml_path, (param.get)(base)),
-        );
+        section(&mut root, sec).insert(key.into(), to_toml_value(param.toml_path, param.get(base)));
+    }
+    if !base.mechanism.trajectory_parameters.is_empty() {
+        // Declared parameters set in [mechanism]: trajectories.NAME.PARAMETER = x.
+        let mut by_trajectory = Table::new();
+        for (key, x) in &base.mechanism.trajectory_parameters {
+            let (name, parameter) = key.split_once('.').expect("trajectory.parameter");
+            by_trajectory
+                .entry(name.to_string())
+                .or_insert_with(|| Toml::Table(Table::new()))
+                .as_table_mut()
+                .expect("a table")
+                .insert(parameter.into(), Toml::Float(*x));
+        }
+        section(&mut root, "mechanism").insert("trajectories".into(), Toml::Table(by_trajectory));
     }
     if study.model == crate::study::ModelKind::Mechanism {
         let materials = section(&mut root, "materials");
@@ -67,6 +110,20 @@ pub fn to_toml(study: &Study) -> String {
             let mut table = Table::new();
             for (key, e) in ["x", "y", "z", "alpha", "beta"].iter().zip(t.components()) {
                 table.insert(key.to_string(), Toml::String(e.text().to_string()));
+            }
+            if !t.declared().is_empty() {
+                let mut defaults = Table::new();
+                let mut units = Table::new();
+                for d in t.declared() {
+                    defaults.insert(d.name.clone(), Toml::Float(d.default));
+                    if !d.unit.is_empty() {
+                        units.insert(d.name.clone(), Toml::String(d.unit.clone()));
+                    }
+                }
+                table.insert("parameters".into(), Toml::Table(defaults));
+                if !units.is_empty() {
+                    table.insert("units".into(), Toml::Table(units));
+                }
             }
             trajectories.insert(name.clone(), Toml::Table(table));
         }
@@ -124,7 +181,7 @@ pub fn to_toml(study: &Study) -> String {
     if let Ok(source) = study.source_text.parse::<Table>() {
         for key in ["grid", "case", "sample"] {
             if let Some(v) = source.get(key) {
-                root.insert(key.into(), v.clone());
+                root.insert(key.into(), in_written_order(v));
             }
         }
     }

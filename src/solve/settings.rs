@@ -36,6 +36,9 @@ pub struct SimulationParams {
     pub nonlinear: bool,
     /// Gravity in {A}, m/s² ((−9.81, 0, 0): x is the base normal).
     pub gravity: Vec<f64>,
+    /// |g| set over `gravity`'s length, m/s² (`None`: `gravity` as given); the direction
+    /// stays `gravity`'s.
+    pub gravity_magnitude: Option<f64>,
     pub solver: Solver,
     /// End a mechanism case at its first limb yield (false): its motion beyond cannot
     /// happen in an elastic limb.
@@ -54,6 +57,7 @@ impl SimulationParams {
             initial: Initial::Static,
             nonlinear: true,
             gravity: vec![-9.81, 0.0, 0.0],
+            gravity_magnitude: None,
             solver: Solver::Sparse,
             stop_on_yield: false,
         }
@@ -71,6 +75,24 @@ impl SimulationParams {
             gravity: vec![0.0, 0.0, 0.0],
             ..Self::mechanism()
         }
+    }
+
+    /// The gravity vector in effect: `gravity`, scaled to `gravity_magnitude` when set.
+    pub fn effective_gravity(&self) -> [f64; 3] {
+        let g = [self.gravity[0], self.gravity[1], self.gravity[2]];
+        match self.gravity_magnitude {
+            None => g,
+            Some(magnitude) => {
+                let length = g.iter().map(|x| x * x).sum::<f64>().sqrt();
+                g.map(|x| x / length * magnitude)
+            }
+        }
+    }
+
+    /// |g| in effect, m/s².
+    pub fn gravity_length(&self) -> f64 {
+        self.gravity_magnitude
+            .unwrap_or_else(|| self.gravity.iter().map(|x| x * x).sum::<f64>().sqrt())
     }
 
     /// Number of steps: t_n = n·dt for n = 0..=steps, the last step time ≤ duration.

@@ -55,6 +55,7 @@ impl From<[[f64; 3]; 3]> for Value {
 /// MODEL.md defaults overlaid with the study's sections, each value checked where written.
 pub(super) fn base_params(
     source: &SourceMap,
+    registry: &registry::Registry,
     raw: &RawStudy,
     model: ModelKind,
 ) -> Result<CaseParams, StudyError> {
@@ -65,7 +66,13 @@ pub(super) fn base_params(
         raw.mechanism,
         [
             trajectory,
+            trajectory_time_scale,
+            trajectory_amplitude,
             material,
+            youngs_modulus,
+            shear_modulus,
+            density,
+            yield_strength,
             base_radius_upu,
             base_radius_ups,
             platform_radius,
@@ -111,6 +118,7 @@ pub(super) fn base_params(
             initial,
             nonlinear,
             gravity,
+            gravity_magnitude,
             solver,
             stop_on_yield
         ]
@@ -153,7 +161,26 @@ pub(super) fn base_params(
                 _ => err,
             }
         })?;
-        (param.set)(&mut params, value);
+        param.set(&mut params, value);
+    }
+    // Declared trajectory parameters set in [mechanism]: trajectories.NAME.PARAMETER = x.
+    if let Some(table) = raw.mechanism.as_ref().and_then(|m| m.trajectories.as_ref()) {
+        let at = KeyPath::default().key("mechanism").key("trajectories");
+        for (name, value, key) in super::axis::flatten(table, &at) {
+            let path = format!("trajectories.{name}");
+            let Some((_, param)) = registry.find(&path) else {
+                return Err(StudyError::at(source, &key, format!("unknown parameter `{path}`"))
+                    .valid("trajectories.NAME.PARAMETER for a parameter that [trajectories.NAME] declares in its `parameters`")
+                    .suggest(&path, registry.declared().iter().map(|p| p.path)));
+            };
+            let admitted = Value::from_toml(&value)
+                .and_then(|v| param.admits(&v).ok())
+                .ok_or_else(|| {
+                    StudyError::at(source, &key, format!("{value} is not a valid `{path}`"))
+                        .valid(param.valid_text())
+                })?;
+            param.set(&mut params, admitted);
+        }
     }
     // Damping keys written in the file must mean something in the damping mode in effect.
     for (path, _) in raw_damping_keys(raw) {

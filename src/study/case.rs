@@ -9,7 +9,7 @@ use super::error::StudyError;
 use super::expand::Assignment;
 use super::identity::case_id;
 use super::params::{CaseParams, ModelKind};
-use super::registry::{self, PARAMS, applicable};
+use super::registry::{self, PARAMS, Registry};
 use super::source::{KeyPath, SourceMap};
 use super::value::Value;
 use crate::fem::damping::DampingMode;
@@ -38,12 +38,11 @@ pub struct ResolvedCase {
 impl ResolvedCase {
     /// What this case's mechanism model is built from; `None` for a Duffing case.
     pub fn mechanism(&self) -> Option<MechanismInputs<'_>> {
-        let g = &self.params.simulation.gravity;
         Some(MechanismInputs {
             mechanism: &self.params.mechanism,
             material: self.material?,
             trajectory: self.trajectory.clone()?,
-            gravity: [g[0], g[1], g[2]],
+            gravity: self.params.simulation.effective_gravity(),
             nonlinear: self.params.simulation.nonlinear,
         })
     }
@@ -51,11 +50,29 @@ impl ResolvedCase {
     /// Every resolved parameter that applies to this case's model, by dotted path.
     /// The material's constants follow `material` as `material.youngs_modulus` (Pa),
     /// `material.shear_modulus` (Pa), `material.density` (kg/m³) and
-    /// `material.yield_strength` (Pa).
-    pub fn parameters(&self) -> Vec<(&'static str, Value)> {
-        let mut out: Vec<(&'static str, Value)> = applicable(&self.params)
-            .map(|p| (p.path, (p.get)(&self.params)))
+    /// `material.yield_strength` (Pa); the trajectory's declared parameters follow
+    /// `mechanism.trajectory_amplitude` as `trajectories.NAME.PARAMETER`.
+    pub fn parameters(&self) -> Vec<(String, Value)> {
+        let mut out: Vec<(String, Value)> = PARAMS
+            .iter()
+            .filter(|p| p.applies(&self.params))
+            .map(|p| (p.path.to_string(), p.get(&self.params)))
+            // An override not set (the material's constant follows below).
+            .filter(|(_, v)| !matches!(v, Value::Real(x) if x.is_nan()))
             .collect();
+        if let Some(t) = &self.trajectory {
+            let at = out
+                .iter()
+                .position(|(p, _)| p == "mechanism.trajectory_amplitude")
+                .map_or(out.len(), |i| i + 1);
+            let declared = t.declared().iter().zip(t.values()).map(|(d, v)| {
+                (
+                    format!("trajectories.{}.{}", t.name, d.name),
+                    Value::Real(*v),
+                )
+            });
+            out.splice(at..at, declared);
+        }
         if let Some(m) = &self.material {
             let at = out
                 .iter()
@@ -66,7 +83,8 @@ impl ResolvedCase {
                 ("material.shear_modulus", Value::Real(m.shear_modulus)),
                 ("material.density", Value::Real(m.density)),
                 ("material.yield_strength", Value::Real(m.yield_strength)),
-            ];
+            ]
+            .map(|(p, v)| (p.to_string(), v));
             out.splice(at..at, constants);
         }
         out
@@ -76,11 +94,12 @@ impl ResolvedCase {
 /// What a case is checked against while it is resolved.
 pub(super) struct Context<'a> {
     pub source: &'a SourceMap,
+    pub registry: &'a Registry,
     pub base: &'a CaseParams,
     pub materials: &'a BTreeMap<String, Material>,
     pub trajectories: &'a BTreeMap<String, Arc<Trajectory>>,
     /// Fingerprints of the trajectories checked at every step time, by
-    /// (trajectory, dt bits, duration bits).
+    /// (trajectory binding, dt bits, duration bits).
     pub motions: HashMap<(String, u64, u64), String>,
     /// (motion fingerprint, geometry) pairs whose limb strokes were checked.
     pub strokes: HashSet<(String, String)>,
@@ -94,8 +113,8 @@ fn assigned(param: usize, assignments: &[Assignment]) -> Option<KeyPath> {
         .map(|a| a.origin.clone())
 }
 
-/// Where a parameter's value of this case was written: its grid/case/sample entry, else
-/// its key outside the grids.
+/// Where a built-in parameter's value of this case was written: its grid/case/sample
+/// entry, else its key outside the grids.
 fn origin(param: usize, assignments: &[Assignment]) -> KeyPath {
     assigned(param, assignments).unwrap_or_else(|| KeyPath::parse(PARAMS[param].toml_path))
 }
@@ -108,7 +127,7 @@ pub(super) fn resolve(
     let source = ctx.source;
     let mut params = ctx.base.clone();
     for a in assignments {
-        let param = &PARAMS[a.param];
+        let param = ctx.registry.param(a.param);
         if !param.applies_to(params.model) {
             let owner = param.model.map_or("", |m| m.name());
             return Err(StudyError::at(
@@ -130,12 +149,13 @@ pub(super) fn resolve(
             )
             .valid(refused.valid)
         })?;
-        (param.set)(&mut params, value);
+        param.set(&mut params, value);
     }
     for a in assignments {
-        means_something(source, &a.origin, &PARAMS[a.param], &params)?;
+        means_something(source, &a.origin, ctx.registry.param(a.param), &params)?;
     }
     check_timing(source, &params, assignments)?;
+    check_gravity(source, &params, assignments)?;
     let (material, trajectory, motion) = match params.model {
         ModelKind::Duffing => (None, None, None),
         ModelKind::Mechanism => {
@@ -162,6 +182,21 @@ pub(super) fn means_something(
     param: &registry::Param,
     params: &CaseParams,
 ) -> Result<(), StudyError> {
+    if let Some(trajectory) = param.declared_by() {
+        if trajectory != params.mechanism.trajectory {
+            return Err(StudyError::at(
+                source,
+                at,
+                format!(
+                    "`{}` has no effect on a case whose trajectory is \"{}\"",
+                    param.path, params.mechanism.trajectory
+                ),
+            )
+            .valid(format!(
+                "set it only in cases of trajectory \"{trajectory}\" (e.g. a [[grid]] block with trajectory = \"{trajectory}\")"
+            )));
+        }
+    }
     match param.damping {
         Some(use_) if !param.applies_in(params.damping.mode) => {
             let mode = registry::damping_mode_name(params.damping.mode);
@@ -232,6 +267,30 @@ fn check_timing(
     Ok(())
 }
 
+/// A gravity magnitude needs a direction.
+fn check_gravity(
+    source: &SourceMap,
+    p: &CaseParams,
+    assignments: &[Assignment],
+) -> Result<(), StudyError> {
+    let sim = &p.simulation;
+    match sim.gravity_magnitude {
+        Some(g) if g > 0.0 && sim.gravity.iter().all(|x| *x == 0.0) => Err(StudyError::at(
+            source,
+            &origin(
+                registry::index_of("simulation.gravity_magnitude"),
+                assignments,
+            ),
+            format!(
+                "gravity_magnitude = {g} m/s² has no direction: simulation.gravity is {:?}",
+                sim.gravity
+            ),
+        )
+        .valid("a non-zero simulation.gravity giving the direction, e.g. [-1, 0, 0]")),
+        _ => Ok(()),
+    }
+}
+
 /// `x` rounded to 12 significant digits, for messages without float noise.
 fn round_12(x: f64) -> f64 {
     format!("{x:.11e}").parse().unwrap_or(x)
@@ -244,29 +303,27 @@ fn resolve_mechanism(
 ) -> Result<(Material, Arc<Trajectory>, String), StudyError> {
     let source = ctx.source;
     let m = &p.mechanism;
-    let material = *named(
+    let material = m.material_override.apply(*named(
         ctx.materials,
         "material",
         &m.material,
         "materials",
         source,
         assignments,
-    )?;
-    let trajectory = named(
-        ctx.trajectories,
-        "trajectory",
-        &m.trajectory,
-        "trajectories",
-        source,
-        assignments,
-    )?
-    .clone();
-    let sim = &p.simulation;
-    let key = (
-        m.trajectory.clone(),
-        sim.dt.to_bits(),
-        sim.duration.to_bits(),
+    )?);
+    let trajectory = bind(
+        named(
+            ctx.trajectories,
+            "trajectory",
+            &m.trajectory,
+            "trajectories",
+            source,
+            assignments,
+        )?,
+        m,
     );
+    let sim = &p.simulation;
+    let key = (trajectory.key(), sim.dt.to_bits(), sim.duration.to_bits());
     let motion = match ctx.motions.get(&key) {
         Some(fingerprint) => fingerprint.clone(),
         None => {
@@ -304,8 +361,29 @@ fn resolve_mechanism(
         let times = (0..=sim.steps()).map(|n| n as f64 * sim.dt);
         if let Some(v) = stroke_violation(&geometry, &trajectory, times) {
             let (lo, hi) = (round_12(v.allowed.0), round_12(v.allowed.1));
-            return Err(StudyError::at(source, &origin(registry::index_of("trajectory"), assignments), format!(
-                "trajectory \"{}\" leaves the limb stroke: limb {} is {} m long at t = {} s",
+            // The case's own trajectory values, and the key of the last one written.
+            let own: Vec<&Assignment> = assignments
+                .iter()
+                .filter(|a| {
+                    let param = ctx.registry.param(a.param);
+                    param.declared_by().is_some() || param.path.starts_with("mechanism.trajectory_")
+                })
+                .collect();
+            let at = own.last().map_or_else(
+                || origin(registry::index_of("trajectory"), assignments),
+                |a| a.origin.clone(),
+            );
+            let with = if own.is_empty() {
+                String::new()
+            } else {
+                let values: Vec<String> = own
+                    .iter()
+                    .map(|a| format!("{} = {}", ctx.registry.param(a.param).path, a.value))
+                    .collect();
+                format!(" with {}", values.join(", "))
+            };
+            return Err(StudyError::at(source, &at, format!(
+                "trajectory \"{}\"{with} leaves the limb stroke: limb {} is {} m long at t = {} s",
                 m.trajectory, v.limb, round_12(v.length), round_12(v.time)
             )).valid(format!(
                 "a trajectory whose limb lengths stay within max(l_p, l_c) = {lo} m ≤ l ≤ l_c + l_p = {hi} m at every step time"
@@ -314,6 +392,27 @@ fn resolve_mechanism(
         ctx.strokes.insert(stroke_key);
     }
     Ok((material, trajectory, motion))
+}
+
+/// The study's trajectory bound to this case's values of its declared parameters, time
+/// scale and amplitude (the study's own when they are its defaults, so cases share it).
+fn bind(named: &Arc<Trajectory>, m: &crate::mechanism::params::MechanismParams) -> Arc<Trajectory> {
+    let values: Vec<f64> = named
+        .declared()
+        .iter()
+        .map(|d| {
+            let key = format!("{}.{}", m.trajectory, d.name);
+            m.trajectory_parameters
+                .get(&key)
+                .copied()
+                .unwrap_or(d.default)
+        })
+        .collect();
+    let (s, a) = (m.trajectory_time_scale, m.trajectory_amplitude);
+    if values.as_slice() == named.values() && s == 1.0 && a == 1.0 {
+        return named.clone();
+    }
+    Arc::new(named.bind(values, s, a))
 }
 
 /// The study's entry `name` of a named table (materials, trajectories), or an error at

@@ -9,19 +9,20 @@
 use super::case::ResolvedCase;
 use super::error::StudyError;
 use super::expand::Assignment;
-use super::registry::{Identity, PARAMS};
+use super::registry::{Identity, Registry};
 use super::source::{KeyPath, SourceMap};
 
 /// The first parameter whose value differs between two cases (path, value in `a`, in `b`).
-fn first_difference(a: &ResolvedCase, b: &ResolvedCase) -> Option<(usize, String, String)> {
-    PARAMS.iter().enumerate().find_map(|(i, p)| {
+fn first_difference(
+    registry: &Registry,
+    a: &ResolvedCase,
+    b: &ResolvedCase,
+) -> Option<(usize, String, String)> {
+    registry.iter().find_map(|(i, p)| {
         if !(p.applies(&a.params) || p.applies(&b.params)) {
             return None;
         }
-        let (va, vb) = (
-            (p.get)(&a.params).canonical(),
-            (p.get)(&b.params).canonical(),
-        );
+        let (va, vb) = (p.get(&a.params).canonical(), p.get(&b.params).canonical());
         (va != vb).then_some((i, va, vb))
     })
 }
@@ -39,14 +40,15 @@ fn origin(assignments: &[Assignment], param: usize) -> Option<&KeyPath> {
 /// parameter set (the later is dropped), else the error, at the later one's key.
 pub fn check(
     source: &SourceMap,
+    registry: &Registry,
     (earlier, earlier_at): (&ResolvedCase, &[Assignment]),
     (later, later_at): (&ResolvedCase, &[Assignment]),
 ) -> Result<(), StudyError> {
-    let Some((param, a, b)) = first_difference(earlier, later) else {
+    let Some((param, a, b)) = first_difference(registry, earlier, later) else {
         return Ok(());
     };
-    let path = PARAMS[param].path;
-    let why = match PARAMS[param].identity {
+    let path = registry.param(param).path;
+    let why = match registry.param(param).identity {
         Identity::Excluded => {
             "which does not enter the case id (it does not change the simulated physics)"
         }

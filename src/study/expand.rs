@@ -6,7 +6,7 @@
 use super::axis::{self, Axis, Span, flatten, read_span};
 use super::error::StudyError;
 use super::linked;
-use super::registry::{self, Check};
+use super::registry::{Check, Registry};
 use super::source::{KeyPath, SourceMap};
 use super::value::Value;
 use crate::rng::SplitMix64;
@@ -22,12 +22,44 @@ pub struct Assignment {
 /// The default cap on the number of cases (`--max-cases` raises it).
 pub const DEFAULT_MAX_CASES: u64 = 1_000_000;
 
-fn lookup(source: &SourceMap, at: &KeyPath, name: &str) -> Result<usize, StudyError> {
-    registry::find(name).map(|(i, _)| i).ok_or_else(|| {
-        StudyError::at(source, at, format!("unknown parameter `{name}`"))
-            .valid("trajectory, material, diameter, platform_mass, or a dotted path such as simulation.dt, damping.ratio, duffing.forcing_amplitude (see the README's parameter list)")
-            .suggest(name, registry::all_names())
-    })
+fn lookup(
+    source: &SourceMap,
+    registry: &Registry,
+    at: &KeyPath,
+    name: &str,
+) -> Result<usize, StudyError> {
+    if let Some((i, _)) = registry.find(name) {
+        return Ok(i);
+    }
+    if let Some(why) = not_an_axis(name) {
+        return Err(StudyError::at(
+            source,
+            at,
+            format!("`{name}` cannot be swept: {why}"),
+        )
+        .valid("one value per study in its own section; parameters that can be swept are listed in the README (\"Parameters\")"));
+    }
+    Err(StudyError::at(source, at, format!("unknown parameter `{name}`"))
+        .valid("trajectory, material, diameter, platform_mass, or a dotted path such as simulation.dt, damping.ratio, duffing.forcing_amplitude, trajectories.NAME.PARAMETER (see the README's parameter list)")
+        .suggest(name, registry.all_names()))
+}
+
+/// Why a setting that is no case parameter cannot be an axis, if `name` is one.
+fn not_an_axis(name: &str) -> Option<&'static str> {
+    let section = name.split('.').next().unwrap_or(name);
+    match section {
+        "indicators" | "lyapunov" | "sections" => Some(
+            "indicator settings are computed from a case's simulated motion and stay outside the case id, so cases that differ only in them would be one case; set them in [indicators] once per study, and compare settings with `kedsweep analyze` on one run's series",
+        ),
+        "output" => Some(
+            "output settings say what is written, not what is simulated, and stay outside the case id; set them in [output] once per study",
+        ),
+        "name" | "description" | "model" => Some("it names the study, not a case"),
+        "grid" | "case" | "sample" | "materials" => {
+            Some("it is a table of the study, not a parameter")
+        }
+        _ => None,
+    }
 }
 
 /// The number of cases all blocks give before duplicates are removed.
@@ -54,6 +86,7 @@ pub fn check_count(source: &SourceMap, total: u128, max_cases: u64) -> Result<()
 /// Expands the `[[grid]]` blocks.
 pub fn grid(
     source: &SourceMap,
+    registry: &Registry,
     blocks: &[toml::Table],
 ) -> Result<Vec<Vec<Assignment>>, StudyError> {
     let mut out = Vec::new();
@@ -66,15 +99,15 @@ pub fn grid(
         let (block, linked) = linked::split(block);
         let mut axes: Vec<Axis> = Vec::new();
         for (name, spec, key) in flatten(&block, &at) {
-            let index = lookup(source, &key, &name)?;
-            let axis = axis::read(source, &key, index, &registry::PARAMS[index], &spec)?;
+            let index = lookup(source, registry, &key, &name)?;
+            let axis = axis::read(source, &key, index, registry.param(index), &spec)?;
             if axes.iter().any(|a| a.param == index) {
                 return Err(StudyError::at(
                     source,
                     &key,
                     format!(
                         "`{}` is given twice in this block",
-                        registry::PARAMS[index].path
+                        registry.param(index).path
                     ),
                 )
                 .valid("each parameter once per [[grid]] block"));
@@ -83,7 +116,7 @@ pub fn grid(
         }
         // Odometer over the dimensions (an axis, or a group of linked axes taken element
         // by element), last fastest.
-        let dims = linked::dimensions(source, &at, linked.as_ref(), &axes)?;
+        let dims = linked::dimensions(source, registry, &at, linked.as_ref(), &axes)?;
         let mut digits = vec![0usize; dims.len()];
         loop {
             let mut assignments: Vec<Assignment> = dims
@@ -125,6 +158,7 @@ pub fn grid(
 /// The explicit `[[case]]` entries: one value per key.
 pub fn cases(
     source: &SourceMap,
+    registry: &Registry,
     entries: &[toml::Table],
 ) -> Result<Vec<Vec<Assignment>>, StudyError> {
     entries
@@ -134,10 +168,10 @@ pub fn cases(
             flatten(entry, &KeyPath::default().key("case").index(c))
                 .into_iter()
                 .map(|(name, v, key)| {
-                    let param = lookup(source, &key, &name)?;
+                    let param = lookup(source, registry, &key, &name)?;
                     let value = Value::from_toml(&v).ok_or_else(|| {
                         StudyError::at(source, &key, format!("{v} is not a parameter value"))
-                            .valid(registry::PARAMS[param].valid_text())
+                            .valid(registry.param(param).valid_text())
                     })?;
                     Ok(Assignment {
                         param,
@@ -168,6 +202,7 @@ pub struct Sample {
 
 pub fn read_sample(
     source: &SourceMap,
+    registry: &Registry,
     raw: &super::schema::RawSample,
 ) -> Result<Sample, StudyError> {
     let at = KeyPath::default().key("sample");
@@ -195,9 +230,9 @@ pub fn read_sample(
     let mut ranges = Vec::new();
     for (name, spec, key) in flatten(&raw.ranges, &at.clone().key("ranges")) {
         let name = name.as_str();
-        let param = lookup(source, &key, name)?;
+        let param = lookup(source, registry, &key, name)?;
         if !matches!(
-            registry::PARAMS[param].check,
+            registry.param(param).check,
             Check::Positive | Check::NonNegative | Check::Finite | Check::Range { .. }
         ) {
             return Err(StudyError::at(source, &key, format!("`{name}` cannot be sampled"))

@@ -2,7 +2,7 @@
 //! how the study was written) and its human label from the parameters the study varies.
 
 use super::params::{CaseParams, ModelKind};
-use super::registry::{Identity, PARAMS, applicable};
+use super::registry::{Identity, Registry, applicable};
 use super::value::Value;
 use crate::fem::damping::DampingMode;
 use crate::mechanism::presets::Material;
@@ -24,7 +24,7 @@ pub fn case_id(p: &CaseParams, material: Option<&Material>, motion: Option<&str>
         if !by_value {
             continue;
         }
-        text.push_str(&format!("{}={}\n", param.path, (param.get)(p).canonical()));
+        text.push_str(&format!("{}={}\n", param.path, param.get(p).canonical()));
     }
     if p.model == ModelKind::Mechanism {
         if let Some((a_m, a_k)) = p.damping.coefficients() {
@@ -34,6 +34,12 @@ pub fn case_id(p: &CaseParams, material: Option<&Material>, motion: Option<&str>
                 Value::Real(a_k).canonical()
             ));
         }
+    }
+    if let Some(g) = p.simulation.gravity_magnitude {
+        text.push_str(&format!(
+            "gravity_magnitude={}\n",
+            Value::Real(g).canonical()
+        ));
     }
     if let Some(m) = material {
         let r = |x: f64| Value::Real(x).canonical();
@@ -79,7 +85,7 @@ fn short(x: f64) -> String {
 
 /// The label of a case: `trajectory-material-dD-mM` for the mechanism, `duffing` for the
 /// Duffing model, then `-name=value` for every other parameter the study varies.
-pub fn label(p: &CaseParams, varied: &[usize]) -> String {
+pub fn label(registry: &Registry, p: &CaseParams, varied: &[usize]) -> String {
     let m = &p.mechanism;
     let mut label = match p.model {
         ModelKind::Mechanism => format!(
@@ -92,12 +98,12 @@ pub fn label(p: &CaseParams, varied: &[usize]) -> String {
         ModelKind::Duffing => "duffing".to_string(),
     };
     for &i in varied {
-        let param = &PARAMS[i];
+        let param = registry.param(i);
         if ["trajectory", "material", "diameter", "platform_mass"].contains(&param.path) {
             continue;
         }
         let name = param.path.rsplit('.').next().unwrap_or(param.path);
-        let value = match (param.get)(p) {
+        let value = match param.get(p) {
             Value::Text(s) => s,
             Value::Real(x) => short(x),
             other => other.to_string().replace(' ', ""),

@@ -5,7 +5,7 @@
 
 use super::axis::{self, Axis, flatten};
 use super::error::StudyError;
-use super::registry;
+use super::registry::Registry;
 use super::source::{KeyPath, SourceMap};
 
 /// The block key that names the linked groups.
@@ -22,6 +22,7 @@ pub fn split(block: &toml::Table) -> (toml::Table, Option<toml::Value>) {
 /// positions in `axes` of its members, in the order the axes were written.
 pub fn dimensions(
     source: &SourceMap,
+    registry: &Registry,
     at: &KeyPath,
     linked: Option<&toml::Value>,
     axes: &[Axis],
@@ -39,7 +40,7 @@ pub fn dimensions(
     };
     let names = |g: &[usize]| -> Vec<&str> {
         g.iter()
-            .map(|&a| registry::PARAMS[axes[a].param].path)
+            .map(|&a| registry.param(axes[a].param).path)
             .collect()
     };
     for (g, group) in list.iter().enumerate() {
@@ -55,13 +56,10 @@ pub fn dimensions(
         let mut positions = Vec::new();
         for (m, name) in members.iter().enumerate() {
             let at_member = at_group.clone().index(m);
-            let param = name.as_str().and_then(registry::find).map(|(i, _)| i);
+            let param = name.as_str().and_then(|n| registry.find(n)).map(|(i, _)| i);
             let position = param.and_then(|p| axes.iter().position(|a| a.param == p));
             let Some(position) = position else {
-                let all: Vec<&str> = axes
-                    .iter()
-                    .map(|a| registry::PARAMS[a.param].path)
-                    .collect();
+                let all: Vec<&str> = axes.iter().map(|a| registry.param(a.param).path).collect();
                 return Err(StudyError::at(
                     source,
                     &at_member,

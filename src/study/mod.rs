@@ -28,9 +28,9 @@ pub use case::ResolvedCase;
 pub use error::StudyError;
 pub use params::{CaseParams, ModelKind};
 
-use crate::mechanism::expression::VALID_NAMES;
+use crate::mechanism::expression::{MAX_PARAMETERS, RESERVED, VALID_NAMES};
 use crate::mechanism::presets::{self, Material, TrajectoryText};
-use crate::mechanism::trajectory::Trajectory;
+use crate::mechanism::trajectory::{Declared, Trajectory, TrajectoryError};
 use schema::{RawModel, RawStudy};
 use settings::{Indicators, Output};
 use source::{KeyPath, SourceMap};
@@ -61,6 +61,9 @@ pub struct Study {
     pub source_text: String,
     pub materials: BTreeMap<String, Material>,
     pub trajectories: BTreeMap<String, Arc<Trajectory>>,
+    /// Every parameter of this study: the built-in table, then what its trajectories
+    /// declare. `varied` and the expansion's assignments index it.
+    pub registry: registry::Registry,
     /// The parameters every case starts from.
     pub base: CaseParams,
     pub indicators: Indicators,
@@ -103,16 +106,17 @@ impl Study {
             RawModel::Duffing => ModelKind::Duffing,
         };
         check_sections(&source, &raw, model)?;
-        let base = base::base_params(&source, &raw, model)?;
         let materials = materials(&source, &raw)?;
         let trajectories = trajectories(&source, &raw)?;
+        let registry = registry::Registry::of_trajectories(&trajectories);
+        let base = base::base_params(&source, &registry, &raw, model)?;
         let indicators = settings::read_indicators(&source, model, raw.indicators.as_ref())?;
         let output = settings::read_output(&source, raw.output.as_ref())?;
 
         let sample = raw
             .sample
             .as_ref()
-            .map(|s| expand::read_sample(&source, s))
+            .map(|s| expand::read_sample(&source, &registry, s))
             .transpose()?;
         let total = expand::count(
             &raw.grid,
@@ -120,8 +124,8 @@ impl Study {
             sample.as_ref().map(|s| s.n as u64),
         );
         expand::check_count(&source, total, options.max_cases)?;
-        let mut assignment_lists = expand::grid(&source, &raw.grid)?;
-        assignment_lists.extend(expand::cases(&source, &raw.case)?);
+        let mut assignment_lists = expand::grid(&source, &registry, &raw.grid)?;
+        assignment_lists.extend(expand::cases(&source, &registry, &raw.case)?);
         if let Some(sample) = &sample {
             assignment_lists.extend(expand::sample(sample));
         }
@@ -131,6 +135,7 @@ impl Study {
 
         let mut ctx = case::Context {
             source: &source,
+            registry: &registry,
             base: &base,
             materials: &materials,
             trajectories: &trajectories,
@@ -145,9 +150,12 @@ impl Study {
         for assignments in &assignment_lists {
             let case = case::resolve(&mut ctx, assignments)?;
             match seen.get(&case.case_id) {
-                Some(&i) => {
-                    coincide::check(&source, (&cases[i], written[i]), (&case, assignments))?
-                }
+                Some(&i) => coincide::check(
+                    &source,
+                    &registry,
+                    (&cases[i], written[i]),
+                    (&case, assignments),
+                )?,
                 None => {
                     seen.insert(case.case_id.clone(), cases.len());
                     cases.push(case);
@@ -156,10 +164,10 @@ impl Study {
             }
         }
         let assigned: HashSet<usize> = assignment_lists.iter().flatten().map(|a| a.param).collect();
-        let varied = varied(&cases, &assigned);
+        let varied = varied(&registry, &cases, &assigned);
         for (index, case) in cases.iter_mut().enumerate() {
             case.index = index;
-            case.label = identity::label(&case.params, &varied);
+            case.label = identity::label(&registry, &case.params, &varied);
         }
         Ok(Study {
             name: raw.name,
@@ -169,12 +177,46 @@ impl Study {
             source_text: source.text,
             materials,
             trajectories,
+            registry,
             base,
             indicators,
             output,
             cases,
             varied,
         })
+    }
+}
+
+impl Study {
+    /// The parameters of the study file at `path` (a run's `OUT/study.toml`), read
+    /// without expanding its cases: the built-in table and its trajectories' declared
+    /// parameters.
+    pub fn registry_of(path: &Path) -> Result<registry::Registry, StudyError> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            StudyError::general(format!("cannot read study file {}: {e}", path.display()))
+        })?;
+        let source = SourceMap::new(path, text);
+        let raw: RawStudy =
+            toml::from_str(&source.text).map_err(|e| error::from_toml(&source, &e))?;
+        Ok(registry::Registry::of_trajectories(&trajectories(
+            &source, &raw,
+        )?))
+    }
+
+    /// The declared parameters the cases table writes: those of every trajectory some
+    /// case runs (the same for every shard of the study).
+    pub fn declared_columns(&self) -> Vec<&'static registry::Param> {
+        let used: HashSet<&str> = self
+            .cases
+            .iter()
+            .map(|c| c.params.mechanism.trajectory.as_str())
+            .collect();
+        self.registry
+            .declared()
+            .iter()
+            .copied()
+            .filter(|p| p.declared_by().is_some_and(|t| used.contains(t)))
+            .collect()
     }
 }
 
@@ -281,31 +323,95 @@ fn trajectories(
             alpha: t.alpha.as_ref().map_or_else(zero, |e| e.text()),
             beta: t.beta.as_ref().map_or_else(zero, |e| e.text()),
         };
-        let parsed = Trajectory::parse(name, &text).map_err(|(component, e)| {
-            let at = KeyPath::default()
-                .key("trajectories")
-                .key(name)
-                .key(component);
-            StudyError::at(source, &at, e.to_string()).valid(VALID_NAMES)
+        let at = KeyPath::default().key("trajectories").key(name);
+        let declared = declarations(source, &at, t)?;
+        let names: Vec<String> = declared.iter().map(|d| d.name.clone()).collect();
+        let parsed = Trajectory::declare(name, &text, declared).map_err(|e| {
+            let parameter = |p: &str| at.clone().key("parameters").key(p);
+            let (key, valid) = match &e {
+                TrajectoryError::Component(component, _) => (
+                    at.clone().key(component),
+                    if names.is_empty() {
+                        VALID_NAMES.to_string()
+                    } else {
+                        format!("{VALID_NAMES}, and the declared parameters {}", names.join(", "))
+                    },
+                ),
+                TrajectoryError::Unused(p) => (parameter(p), "every declared parameter used by an expression (a parameter swept without effect would give cases of one motion), or not declared".to_string()),
+                TrajectoryError::Reserved(p) | TrajectoryError::NotAName(p) => (parameter(p), format!("a name of letters, digits and _ starting with a letter, other than {}", RESERVED.join(", "))),
+                TrajectoryError::NotFinite(p, _) => (parameter(p), "a finite default".to_string()),
+                TrajectoryError::TooMany(_) => (at.clone().key("parameters"), format!("at most {MAX_PARAMETERS} parameters")),
+            };
+            StudyError::at(source, &key, format!("trajectory \"{name}\": {e}")).valid(valid)
         })?;
         out.insert(name.clone(), Arc::new(parsed));
     }
     Ok(out)
 }
 
+/// A user trajectory's declared parameters: `parameters = { name = default }` with
+/// optional `units = { name = "unit" }`.
+fn declarations(
+    source: &SourceMap,
+    at: &KeyPath,
+    t: &schema::RawTrajectory,
+) -> Result<Vec<Declared>, StudyError> {
+    let mut out = Vec::new();
+    for (name, value) in t.parameters.iter().flatten() {
+        let default = match value {
+            toml::Value::Float(x) => *x,
+            toml::Value::Integer(i) => *i as f64,
+            other => {
+                return Err(StudyError::at(
+                    source,
+                    &at.clone().key("parameters").key(name),
+                    format!("{other} is not a number"),
+                )
+                .valid("a finite number: the parameter's default"));
+            }
+        };
+        let unit = t.units.as_ref().and_then(|u| u.get(name)).cloned();
+        out.push(Declared {
+            name: name.clone(),
+            default,
+            unit: unit.unwrap_or_default(),
+        });
+    }
+    for unit in t.units.iter().flat_map(|u| u.keys()) {
+        if !out.iter().any(|d| &d.name == unit) {
+            return Err(StudyError::at(
+                source,
+                &at.clone().key("units").key(unit),
+                format!("a unit for `{unit}`, which `parameters` does not declare"),
+            )
+            .valid(format!(
+                "units of declared parameters only: {}",
+                out.iter()
+                    .map(|d| d.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+    }
+    Ok(out)
+}
+
 /// The parameters the study assigns whose value is not the same in every case (values
 /// derived from them, like a scaled platform inertia, are not listed).
-fn varied(cases: &[ResolvedCase], assigned: &HashSet<usize>) -> Vec<usize> {
+fn varied(
+    registry: &registry::Registry,
+    cases: &[ResolvedCase],
+    assigned: &HashSet<usize>,
+) -> Vec<usize> {
     let Some(first) = cases.first() else {
         return Vec::new();
     };
-    registry::PARAMS
+    registry
         .iter()
-        .enumerate()
         .filter(|(i, p)| {
             assigned.contains(i) && {
-                let v0 = (p.get)(&first.params);
-                cases.iter().any(|c| (p.get)(&c.params) != v0)
+                let v0 = p.get(&first.params);
+                cases.iter().any(|c| p.get(&c.params) != v0)
             }
         })
         .map(|(i, _)| i)

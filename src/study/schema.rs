@@ -45,7 +45,15 @@ pub enum RawModel {
 #[serde(deny_unknown_fields)]
 pub struct RawMechanism {
     pub trajectory: Option<String>,
+    pub trajectory_time_scale: Option<f64>,
+    pub trajectory_amplitude: Option<f64>,
+    /// Values of trajectories' declared parameters, `trajectories.NAME.PARAMETER = x`.
+    pub trajectories: Option<toml::Table>,
     pub material: Option<String>,
+    pub youngs_modulus: Option<f64>,
+    pub shear_modulus: Option<f64>,
+    pub density: Option<f64>,
+    pub yield_strength: Option<f64>,
     pub base_radius_upu: Option<f64>,
     pub base_radius_ups: Option<f64>,
     pub platform_radius: Option<f64>,
@@ -87,6 +95,7 @@ pub struct RawSimulation {
     pub initial: Option<String>,
     pub nonlinear: Option<bool>,
     pub gravity: Option<Vec<f64>>,
+    pub gravity_magnitude: Option<f64>,
     pub solver: Option<String>,
     pub stop_on_yield: Option<bool>,
 }
@@ -133,6 +142,10 @@ impl RawExpression {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawTrajectory {
+    /// Named parameters with their defaults, `{ radius = 0.05, frequency = 1.0 }`.
+    pub parameters: Option<toml::Table>,
+    /// Their units, `{ radius = "m", frequency = "Hz" }` (named in columns and messages).
+    pub units: Option<BTreeMap<String, String>>,
     pub x: RawExpression,
     pub y: RawExpression,
     pub z: RawExpression,

@@ -124,7 +124,11 @@ fn flush(
     )?;
     write(
         table::CASES,
-        tables::cases_batch(&rows, tables::metadata(table::CASES, hash, &study.name)),
+        tables::cases_batch(
+            &study.declared_columns(),
+            &rows,
+            tables::metadata(table::CASES, hash, &study.name),
+        ),
     )?;
     batch.clear();
     Ok(())

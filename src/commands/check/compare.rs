@@ -313,7 +313,7 @@ mod tests {
     #[test]
     fn every_compared_quantity_is_a_column_the_writer_defines() {
         // A misspelt name would read as NaN on both sides and never drift.
-        let fields: Vec<String> = crate::output::tables::case_fields()
+        let fields: Vec<String> = crate::output::tables::case_fields(&[])
             .iter()
             .map(|f| f.name().clone())
             .collect();

@@ -16,14 +16,25 @@ use crate::output::columns::{column_name, column_type, dictionary, reals_list as
 use crate::output::schema::{AXES, CASE_ID, cases};
 use crate::study::ModelKind;
 use crate::study::ResolvedCase;
-use crate::study::registry::PARAMS;
+use crate::study::registry::{PARAMS, Param};
 use crate::study::value::Value;
 
 /// The spectral lines written per coordinate (strongest first).
 const PEAKS: usize = 3;
 
-/// The fields of the cases table, in order.
-pub fn case_fields() -> Vec<Field> {
+/// The parameters with a column of their own, in order: the built-in table (less the
+/// material overrides, whose columns are the material constants'), then `declared`.
+fn parameter_columns(declared: &[&'static Param]) -> Vec<&'static Param> {
+    PARAMS
+        .iter()
+        .filter(|p| !cases::MATERIAL.contains(&column_name(p).as_str()))
+        .chain(declared.iter().copied())
+        .collect()
+}
+
+/// The fields of the cases table, in order, with the columns of these declared
+/// parameters.
+pub fn case_fields(declared: &[&'static Param]) -> Vec<Field> {
     let mut f = vec![
         Field::new(cases::INDEX, DataType::Int64, false),
         Field::new(CASE_ID, DataType::Utf8, false),
@@ -31,8 +42,8 @@ pub fn case_fields() -> Vec<Field> {
         Field::new(cases::MODEL, dictionary(), false),
     ];
     f.extend(
-        PARAMS
-            .iter()
+        parameter_columns(declared)
+            .into_iter()
             .map(|p| Field::new(column_name(p), column_type(p), true)),
     );
     for name in cases::MATERIAL {
@@ -121,10 +132,12 @@ fn indicator_notes(r: &CaseResult) -> Vec<String> {
 
 /// The cases table of finished cases.
 pub fn cases_batch(
+    declared: &[&'static Param],
     rows: &[(&ResolvedCase, &CaseResult)],
     metadata: HashMap<String, String>,
 ) -> RecordBatch {
-    let mut t = Table::new(case_fields());
+    let mut t = Table::new(case_fields(declared));
+    let columns = parameter_columns(declared);
     for (case, r) in rows {
         let p = &case.params;
         let mech = p.model == ModelKind::Mechanism;
@@ -134,8 +147,8 @@ pub fn cases_batch(
             Some(Value::Text(case.label.clone())),
             Some(Value::Text(p.model.name().into())),
         ];
-        for param in PARAMS {
-            values.push(param.applies(p).then(|| (param.get)(p)));
+        for param in &columns {
+            values.push(param.applies(p).then(|| param.get(p)));
         }
         let real = |x: f64| Some(Value::Real(x));
         let m = case.material;

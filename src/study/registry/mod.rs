@@ -3,8 +3,10 @@
 //! the grid, validation, case identity and every output. The table itself is in
 //! `table.rs`.
 
+mod declared;
 mod table;
 
+pub use declared::Registry;
 pub use table::PARAMS;
 
 use super::params::{CaseParams, ModelKind};
@@ -89,11 +91,63 @@ pub struct Param {
     /// following the limb's, the inertia following the mass): written out, it would stop
     /// following its source.
     pub derived: Option<fn(&CaseParams) -> bool>,
-    pub get: fn(&CaseParams) -> Value,
-    pub set: fn(&mut CaseParams, Value),
+    pub access: Access,
+}
+
+/// Where a parameter's value is kept in [`CaseParams`].
+pub enum Access {
+    /// A field of the params, read and written by these.
+    Field {
+        get: fn(&CaseParams) -> Value,
+        set: fn(&mut CaseParams, Value),
+    },
+    /// A parameter the study's trajectory `trajectory` declares: its value is
+    /// `mechanism.trajectory_parameters[key]` (`key` = `trajectory.name`), else `default`.
+    Declared {
+        trajectory: &'static str,
+        key: &'static str,
+        default: f64,
+    },
 }
 
 impl Param {
+    /// Its value in these params.
+    pub fn get(&self, p: &CaseParams) -> Value {
+        match &self.access {
+            Access::Field { get, .. } => get(p),
+            Access::Declared { key, default, .. } => Value::Real(
+                p.mechanism
+                    .trajectory_parameters
+                    .get(*key)
+                    .copied()
+                    .unwrap_or(*default),
+            ),
+        }
+    }
+
+    /// Sets its value (already admitted) in these params.
+    pub fn set(&self, p: &mut CaseParams, value: Value) {
+        match &self.access {
+            Access::Field { set, .. } => set(p, value),
+            Access::Declared { key, .. } => {
+                let x = match value {
+                    Value::Real(x) => x,
+                    Value::Integer(i) => i as f64,
+                    _ => f64::NAN,
+                };
+                p.mechanism.trajectory_parameters.insert(key.to_string(), x);
+            }
+        }
+    }
+
+    /// The trajectory that declares it, for a declared parameter.
+    pub fn declared_by(&self) -> Option<&str> {
+        match &self.access {
+            Access::Declared { trajectory, .. } => Some(trajectory),
+            Access::Field { .. } => None,
+        }
+    }
+
     pub fn applies_to(&self, model: ModelKind) -> bool {
         self.model.is_none_or(|m| m == model)
     }
@@ -105,7 +159,11 @@ impl Param {
 
     /// Whether it means something for these params (model and damping mode).
     pub fn applies(&self, params: &CaseParams) -> bool {
-        self.applies_to(params.model) && self.applies_in(params.damping.mode)
+        self.applies_to(params.model)
+            && self.applies_in(params.damping.mode)
+            && self
+                .declared_by()
+                .is_none_or(|t| t == params.mechanism.trajectory)
     }
 
     /// Whether its value in `params` is a derived default.
@@ -227,14 +285,18 @@ mod tests {
         for model in [ModelKind::Mechanism, ModelKind::Duffing] {
             let base = CaseParams::defaults_for(model);
             for param in PARAMS.iter().filter(|p| p.applies_to(model)) {
-                let value = (param.get)(&base);
+                let mut value = param.get(&base);
+                if param.is_derived(&base) && matches!(value, Value::Real(x) if x.is_nan()) {
+                    // A material override not set reads NaN: set one.
+                    value = Value::Real(1e9);
+                }
                 let admitted = param.admits(&value).unwrap_or_else(|e| {
                     let valid = e.valid;
                     panic!("default of {} = {value} refused: {valid}", param.path)
                 });
                 let mut p = base.clone();
-                (param.set)(&mut p, admitted.clone());
-                assert_eq!((param.get)(&p), admitted, "{}", param.path);
+                param.set(&mut p, admitted.clone());
+                assert_eq!(param.get(&p), admitted, "{}", param.path);
             }
         }
     }

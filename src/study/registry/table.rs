@@ -1,7 +1,7 @@
 //! The parameter table: one entry per case parameter, in the order `plan --json` lists
 //! them. A flat table, long by nature.
 
-use super::{Check, DampingUse, Identity, Param, damping_mode_name};
+use super::{Access, Check, DampingUse, Identity, Param, damping_mode_name};
 use crate::fem::damping::DampingMode;
 use crate::solve::settings::{Initial, Solver};
 use crate::study::params::ModelKind;
@@ -50,8 +50,10 @@ macro_rules! real_param {
         Param {
             path: $path, toml_path: $toml, model: $model, check: $check, unit: $unit,
             doc: $doc, identity: $identity, damping: $damping, derived: None,
-            get: |p| Value::Real(p.$($field).+),
-            set: |p, v| p.$($field).+ = real(&v),
+            access: Access::Field {
+                get: |p| Value::Real(p.$($field).+),
+                set: |p, v| p.$($field).+ = real(&v),
+            },
         }
     };
 }
@@ -73,9 +75,41 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Resolved,
         damping: None,
         derived: None,
-        get: |p| Value::Text(p.mechanism.trajectory.clone()),
-        set: |p, v| p.mechanism.trajectory = text(&v),
+        access: Access::Field {
+            get: |p| Value::Text(p.mechanism.trajectory.clone()),
+            set: |p, v| p.mechanism.trajectory = text(&v),
+        },
     },
+    real_param!(
+        "mechanism.trajectory_time_scale",
+        "mechanism.trajectory_time_scale",
+        MECH,
+        Check::Range {
+            lo: 0.0,
+            hi: 1e3,
+            open_lo: true
+        },
+        "",
+        "time scale s of the trajectory: the motion run s times faster, x(s·t)",
+        mechanism.trajectory_time_scale;
+        Identity::Resolved,
+        None
+    ),
+    real_param!(
+        "mechanism.trajectory_amplitude",
+        "mechanism.trajectory_amplitude",
+        MECH,
+        Check::Range {
+            lo: 0.0,
+            hi: 1e3,
+            open_lo: false
+        },
+        "",
+        "amplitude factor a of the trajectory: its deviation from the start pose scaled by a",
+        mechanism.trajectory_amplitude;
+        Identity::Resolved,
+        None
+    ),
     Param {
         path: "material",
         toml_path: "mechanism.material",
@@ -86,8 +120,95 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Resolved,
         damping: None,
         derived: None,
-        get: |p| Value::Text(p.mechanism.material.clone()),
-        set: |p, v| p.mechanism.material = text(&v),
+        access: Access::Field {
+            get: |p| Value::Text(p.mechanism.material.clone()),
+            set: |p, v| p.mechanism.material = text(&v),
+        },
+    },
+    Param {
+        path: "mechanism.youngs_modulus",
+        toml_path: "mechanism.youngs_modulus",
+        model: MECH,
+        check: Check::Positive,
+        unit: "Pa",
+        doc: "Young's modulus E of the limbs (default: the material's)",
+        // It enters the case id through the material constants it gives.
+        identity: Identity::Resolved,
+        damping: None,
+        derived: Some(|p| p.mechanism.material_override.youngs_modulus.is_none()),
+        access: Access::Field {
+            get: |p| {
+                Value::Real(
+                    p.mechanism
+                        .material_override
+                        .youngs_modulus
+                        .unwrap_or(f64::NAN),
+                )
+            },
+            set: |p, v| p.mechanism.material_override.youngs_modulus = Some(real(&v)),
+        },
+    },
+    Param {
+        path: "mechanism.shear_modulus",
+        toml_path: "mechanism.shear_modulus",
+        model: MECH,
+        check: Check::Positive,
+        unit: "Pa",
+        doc: "shear modulus G of the limbs (default: the material's)",
+        // It enters the case id through the material constants it gives.
+        identity: Identity::Resolved,
+        damping: None,
+        derived: Some(|p| p.mechanism.material_override.shear_modulus.is_none()),
+        access: Access::Field {
+            get: |p| {
+                Value::Real(
+                    p.mechanism
+                        .material_override
+                        .shear_modulus
+                        .unwrap_or(f64::NAN),
+                )
+            },
+            set: |p, v| p.mechanism.material_override.shear_modulus = Some(real(&v)),
+        },
+    },
+    Param {
+        path: "mechanism.density",
+        toml_path: "mechanism.density",
+        model: MECH,
+        check: Check::Positive,
+        unit: "kg/m³",
+        doc: "density ρ of the limbs (default: the material's)",
+        // It enters the case id through the material constants it gives.
+        identity: Identity::Resolved,
+        damping: None,
+        derived: Some(|p| p.mechanism.material_override.density.is_none()),
+        access: Access::Field {
+            get: |p| Value::Real(p.mechanism.material_override.density.unwrap_or(f64::NAN)),
+            set: |p, v| p.mechanism.material_override.density = Some(real(&v)),
+        },
+    },
+    Param {
+        path: "mechanism.yield_strength",
+        toml_path: "mechanism.yield_strength",
+        model: MECH,
+        check: Check::Positive,
+        unit: "Pa",
+        doc: "yield strength σ_y of the limbs (default: the material's)",
+        // It enters the case id through the material constants it gives.
+        identity: Identity::Resolved,
+        damping: None,
+        derived: Some(|p| p.mechanism.material_override.yield_strength.is_none()),
+        access: Access::Field {
+            get: |p| {
+                Value::Real(
+                    p.mechanism
+                        .material_override
+                        .yield_strength
+                        .unwrap_or(f64::NAN),
+                )
+            },
+            set: |p, v| p.mechanism.material_override.yield_strength = Some(real(&v)),
+        },
     },
     real_param!(
         "diameter",
@@ -108,8 +229,10 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Value,
         damping: None,
         derived: Some(|p| p.mechanism.piston_diameter.is_none()),
-        get: |p| Value::Real(p.mechanism.effective_piston_diameter()),
-        set: |p, v| p.mechanism.piston_diameter = Some(real(&v)),
+        access: Access::Field {
+            get: |p| Value::Real(p.mechanism.effective_piston_diameter()),
+            set: |p, v| p.mechanism.piston_diameter = Some(real(&v)),
+        },
     },
     real_param!(
         "platform_mass",
@@ -130,8 +253,10 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Value,
         damping: None,
         derived: Some(|p| p.mechanism.platform_inertia.is_none()),
-        get: |p| Value::Reals(p.mechanism.effective_platform_inertia().to_vec()),
-        set: |p, v| p.mechanism.platform_inertia = reals(&v).try_into().ok(),
+        access: Access::Field {
+            get: |p| Value::Reals(p.mechanism.effective_platform_inertia().to_vec()),
+            set: |p, v| p.mechanism.platform_inertia = reals(&v).try_into().ok(),
+        },
     },
     real_param!(
         "mechanism.base_radius_upu",
@@ -170,8 +295,10 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Value,
         damping: None,
         derived: None,
-        get: |p| Value::Reals(p.mechanism.base_angles_deg.clone()),
-        set: |p, v| p.mechanism.base_angles_deg = reals(&v),
+        access: Access::Field {
+            get: |p| Value::Reals(p.mechanism.base_angles_deg.clone()),
+            set: |p, v| p.mechanism.base_angles_deg = reals(&v),
+        },
     },
     Param {
         path: "mechanism.platform_angles_deg",
@@ -183,8 +310,10 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Value,
         damping: None,
         derived: None,
-        get: |p| Value::Reals(p.mechanism.platform_angles_deg.clone()),
-        set: |p, v| p.mechanism.platform_angles_deg = reals(&v),
+        access: Access::Field {
+            get: |p| Value::Reals(p.mechanism.platform_angles_deg.clone()),
+            set: |p, v| p.mechanism.platform_angles_deg = reals(&v),
+        },
     },
     real_param!(
         "mechanism.cylinder_length",
@@ -214,8 +343,10 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Value,
         damping: None,
         derived: None,
-        get: |p| Value::Integer(p.mechanism.cylinder_elements),
-        set: |p, v| p.mechanism.cylinder_elements = integer(&v),
+        access: Access::Field {
+            get: |p| Value::Integer(p.mechanism.cylinder_elements),
+            set: |p, v| p.mechanism.cylinder_elements = integer(&v),
+        },
     },
     Param {
         path: "mechanism.piston_elements",
@@ -227,8 +358,10 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Value,
         damping: None,
         derived: None,
-        get: |p| Value::Integer(p.mechanism.piston_elements),
-        set: |p, v| p.mechanism.piston_elements = integer(&v),
+        access: Access::Field {
+            get: |p| Value::Integer(p.mechanism.piston_elements),
+            set: |p, v| p.mechanism.piston_elements = integer(&v),
+        },
     },
     Param {
         identity: Identity::Excluded,
@@ -397,18 +530,20 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Value,
         damping: None,
         derived: None,
-        get: |p| {
-            Value::Text(match p.simulation.initial {
-                Initial::Static => "static".into(),
-                Initial::Rest => "rest".into(),
-            })
-        },
-        set: |p, v| {
-            p.simulation.initial = if text(&v) == "rest" {
-                Initial::Rest
-            } else {
-                Initial::Static
-            }
+        access: Access::Field {
+            get: |p| {
+                Value::Text(match p.simulation.initial {
+                    Initial::Static => "static".into(),
+                    Initial::Rest => "rest".into(),
+                })
+            },
+            set: |p, v| {
+                p.simulation.initial = if text(&v) == "rest" {
+                    Initial::Rest
+                } else {
+                    Initial::Static
+                }
+            },
         },
     },
     Param {
@@ -421,8 +556,10 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Value,
         damping: None,
         derived: None,
-        get: |p| Value::Bool(p.simulation.nonlinear),
-        set: |p, v| p.simulation.nonlinear = v == Value::Bool(true),
+        access: Access::Field {
+            get: |p| Value::Bool(p.simulation.nonlinear),
+            set: |p, v| p.simulation.nonlinear = v == Value::Bool(true),
+        },
     },
     Param {
         path: "simulation.stop_on_yield",
@@ -434,8 +571,10 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Value,
         damping: None,
         derived: None,
-        get: |p| Value::Bool(p.simulation.stop_on_yield),
-        set: |p, v| p.simulation.stop_on_yield = v == Value::Bool(true),
+        access: Access::Field {
+            get: |p| Value::Bool(p.simulation.stop_on_yield),
+            set: |p, v| p.simulation.stop_on_yield = v == Value::Bool(true),
+        },
     },
     Param {
         path: "simulation.gravity",
@@ -447,8 +586,26 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Value,
         damping: None,
         derived: None,
-        get: |p| Value::Reals(p.simulation.gravity.clone()),
-        set: |p, v| p.simulation.gravity = reals(&v),
+        access: Access::Field {
+            get: |p| Value::Reals(p.simulation.gravity.clone()),
+            set: |p, v| p.simulation.gravity = reals(&v),
+        },
+    },
+    Param {
+        path: "simulation.gravity_magnitude",
+        toml_path: "simulation.gravity_magnitude",
+        model: MECH,
+        check: Check::NonNegative,
+        unit: "m/s²",
+        doc: "|g|, set over the length of simulation.gravity (its direction kept)",
+        // When set, it enters the case id as its value (`study::identity::case_id`).
+        identity: Identity::Resolved,
+        damping: None,
+        derived: Some(|p| p.simulation.gravity_magnitude.is_none()),
+        access: Access::Field {
+            get: |p| Value::Real(p.simulation.gravity_length()),
+            set: |p, v| p.simulation.gravity_magnitude = Some(real(&v)),
+        },
     },
     Param {
         path: "simulation.solver",
@@ -460,18 +617,20 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Excluded,
         damping: None,
         derived: None,
-        get: |p| {
-            Value::Text(match p.simulation.solver {
-                Solver::Sparse => "sparse".into(),
-                Solver::Dense => "dense".into(),
-            })
-        },
-        set: |p, v| {
-            p.simulation.solver = if text(&v) == "dense" {
-                Solver::Dense
-            } else {
-                Solver::Sparse
-            }
+        access: Access::Field {
+            get: |p| {
+                Value::Text(match p.simulation.solver {
+                    Solver::Sparse => "sparse".into(),
+                    Solver::Dense => "dense".into(),
+                })
+            },
+            set: |p, v| {
+                p.simulation.solver = if text(&v) == "dense" {
+                    Solver::Dense
+                } else {
+                    Solver::Sparse
+                }
+            },
         },
     },
     Param {
@@ -484,13 +643,15 @@ pub static PARAMS: &[Param] = &[
         identity: Identity::Rayleigh,
         damping: None,
         derived: None,
-        get: |p| Value::Text(damping_mode_name(p.damping.mode).into()),
-        set: |p, v| {
-            p.damping.mode = match text(&v).as_str() {
-                "coefficients" => DampingMode::Coefficients,
-                "modal" => DampingMode::Modal,
-                _ => DampingMode::Rayleigh,
-            }
+        access: Access::Field {
+            get: |p| Value::Text(damping_mode_name(p.damping.mode).into()),
+            set: |p, v| {
+                p.damping.mode = match text(&v).as_str() {
+                    "coefficients" => DampingMode::Coefficients,
+                    "modal" => DampingMode::Modal,
+                    _ => DampingMode::Rayleigh,
+                }
+            },
         },
     },
     real_param!(
