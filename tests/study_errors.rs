@@ -26,7 +26,9 @@ fn toml_syntax_errors_give_line_and_column() {
 fn misspelled_keys_are_refused_with_a_suggestion() {
     let e = error("name = \"x\"\n[mechanism]\ndiamter = 0.02\n");
     assert!(
-        e.starts_with("bad.toml:3:1: unknown field `diamter`\n  valid: trajectory, material,"),
+        e.starts_with(
+            "bad.toml:3:1: unknown field `diamter`\n  valid: trajectory, trajectory_time_scale,"
+        ),
         "{e}"
     );
     assert!(e.ends_with("did you mean `diameter`?"), "{e}");

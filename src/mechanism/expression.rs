@@ -259,7 +259,9 @@ mod tests {
     #[test]
     fn declared_parameters_are_numbers_and_derivatives_stay_in_t() {
         let e = Expression::parse_with("r*sin(2*pi*f*t)", &["f", "r"]).unwrap();
-        assert_eq!(e.parameters_used().collect::<Vec<_>>(), vec![1, 0]);
+        let mut used: Vec<usize> = e.parameters_used().collect();
+        used.sort();
+        assert_eq!(used, vec![0, 1]);
         let (f, r, t) = (1.5_f64, 0.05_f64, 0.3_f64);
         let w = 2.0 * std::f64::consts::PI * f;
         let [v, d1, d2] = e.jet_with(t, &[f, r]);

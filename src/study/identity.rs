@@ -24,7 +24,14 @@ pub fn case_id(p: &CaseParams, material: Option<&Material>, motion: Option<&str>
         if !by_value {
             continue;
         }
-        text.push_str(&format!("{}={}\n", param.path, param.get(p).canonical()));
+        let value = if param.path == "simulation.gravity" {
+            // The vector in effect: a magnitude set over it is the same physics as the
+            // vector it gives.
+            Value::Reals(p.simulation.effective_gravity().to_vec())
+        } else {
+            param.get(p)
+        };
+        text.push_str(&format!("{}={}\n", param.path, value.canonical()));
     }
     if p.model == ModelKind::Mechanism {
         if let Some((a_m, a_k)) = p.damping.coefficients() {
@@ -34,12 +41,6 @@ pub fn case_id(p: &CaseParams, material: Option<&Material>, motion: Option<&str>
                 Value::Real(a_k).canonical()
             ));
         }
-    }
-    if let Some(g) = p.simulation.gravity_magnitude {
-        text.push_str(&format!(
-            "gravity_magnitude={}\n",
-            Value::Real(g).canonical()
-        ));
     }
     if let Some(m) = material {
         let r = |x: f64| Value::Real(x).canonical();

@@ -342,7 +342,12 @@ fn trajectories(
                 TrajectoryError::NotFinite(p, _) => (parameter(p), "a finite default".to_string()),
                 TrajectoryError::TooMany(_) => (at.clone().key("parameters"), format!("at most {MAX_PARAMETERS} parameters")),
             };
-            StudyError::at(source, &key, format!("trajectory \"{name}\": {e}")).valid(valid)
+            let problem = match &e {
+                // The key names the trajectory and component already.
+                TrajectoryError::Component(..) => e.to_string(),
+                _ => format!("trajectory \"{name}\": {e}"),
+            };
+            StudyError::at(source, &key, problem).valid(valid)
         })?;
         out.insert(name.clone(), Arc::new(parsed));
     }

@@ -598,7 +598,8 @@ pub static PARAMS: &[Param] = &[
         check: Check::NonNegative,
         unit: "m/s²",
         doc: "|g|, set over the length of simulation.gravity (its direction kept)",
-        // When set, it enters the case id as its value (`study::identity::case_id`).
+        // It enters the case id through the gravity vector it gives
+        // (`study::identity::case_id`).
         identity: Identity::Resolved,
         damping: None,
         derived: Some(|p| p.simulation.gravity_magnitude.is_none()),
