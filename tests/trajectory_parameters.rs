@@ -287,7 +287,10 @@ fn bad_trajectory_parameters_are_refused_with_what_is_valid() {
     let orbit = |edit: &dyn Fn(&str) -> String| error(&edit(ORBIT));
     // An unknown name: the declared ones are listed.
     let e = orbit(&|s| s.replace("2*pi*frequency*t)\"\nz", "omega*t)\"\nz"));
-    assert!(e.contains("trajectories.orbit.y: `radius*sin(omega*t)` uses the unknown name `omega`"), "{e}");
+    assert!(
+        e.contains("trajectories.orbit.y: `radius*sin(omega*t)` uses the unknown name `omega`"),
+        "{e}"
+    );
     assert!(
         e.contains("and the declared parameters radius, frequency"),
         "{e}"
