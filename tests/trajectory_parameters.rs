@@ -191,7 +191,9 @@ fn a_drive_frequency_sweep_runs_and_the_cases_table_carries_its_parameters() {
         "name = \"drive\"\n{ORBIT}[simulation]\nduration = 0.01\n[output]\nseries = false\n[[grid]]\ntrajectory = [\"eq21\"]\n[[grid]]\ntrajectory = [\"orbit\"]\ntrajectories.orbit.frequency = [1.0, 2.0]\nmechanism.trajectory_time_scale = [1.5]\n"
     ));
     let cases = common::batches(&out.join("cases"));
-    let mut rows: Vec<(i64, Option<f64>, Option<f64>, Option<f64>)> = Vec::new();
+    /// (index, frequency, radius, time scale) of a row.
+    type Row = (i64, Option<f64>, Option<f64>, Option<f64>);
+    let mut rows: Vec<Row> = Vec::new();
     let index = |b: &arrow_array::RecordBatch| {
         b.column_by_name("index")
             .unwrap()
