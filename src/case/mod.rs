@@ -28,6 +28,9 @@ pub struct Asked<'a> {
     pub indicators: &'a Indicators,
     /// Record every this many steps (`output.every`).
     pub every: usize,
+    /// A flag that, once non-zero, cuts the case at its next step (the sweep's clean
+    /// stop; the cut case is not a result).
+    pub cancel: Option<&'static std::sync::atomic::AtomicI32>,
 }
 
 /// Runs one case into its result, reusing `workspace` (a worker's, replaced when the
@@ -57,8 +60,9 @@ pub fn run(
         let transient = integrate::transient_of(case, lyapunov_settings.transient, rate);
         let mut tangents = lyapunov::tangents_for(case, lyapunov_settings, n_dof, transient);
         let mut twin = lyapunov::twin_for(case, lyapunov_settings, n_dof, transient);
-        let mut recorder =
-            Recorder::new(asked.every).stopping_on_yield(case.params.simulation.stop_on_yield);
+        let mut recorder = Recorder::new(asked.every)
+            .stopping_on_yield(case.params.simulation.stop_on_yield)
+            .cancelled_by(asked.cancel);
         let run = integrate::integrate_with(
             case,
             setup,

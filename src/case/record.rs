@@ -93,6 +93,8 @@ pub struct Recorder {
     pub end_time_s: f64,
     /// Ask the integrator to stop at the first yield (`simulation.stop_on_yield`).
     stop_on_yield: bool,
+    /// Ask the integrator to stop once this flag is non-zero (the sweep's clean stop).
+    cancel: Option<&'static std::sync::atomic::AtomicI32>,
 }
 
 impl Recorder {
@@ -108,7 +110,19 @@ impl Recorder {
             limbs: Vec::new(),
             end_time_s: 0.0,
             stop_on_yield: false,
+            cancel: None,
         }
+    }
+
+    /// The same, ending the integration at the next step once `cancel` is non-zero.
+    pub fn cancelled_by(mut self, cancel: Option<&'static std::sync::atomic::AtomicI32>) -> Self {
+        self.cancel = cancel;
+        self
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel
+            .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed) != 0)
     }
 
     /// The same, ending the integration at the first limb yield when `stop`.
@@ -261,7 +275,7 @@ impl Observer<MechanismSystem> for Recorder {
         self.mechanism(step, t, s, system);
     }
     fn stop(&self) -> bool {
-        self.stopped_on_yield()
+        self.stopped_on_yield() || self.cancelled()
     }
 }
 
@@ -285,5 +299,8 @@ impl Observer<DuffingSystem> for Recorder {
             [s.v[0], 0.0, 0.0],
             [0.0; 3],
         );
+    }
+    fn stop(&self) -> bool {
+        self.cancelled()
     }
 }

@@ -25,6 +25,10 @@ pub enum ExitCode {
     SomeFailed = 1,
     /// Bad input or an I/O error: the error says what, where and what would be valid.
     BadInput = 2,
+    /// `run` stopped cleanly by SIGINT (128 + 2, as a shell reports it).
+    Interrupted = 130,
+    /// `run` stopped cleanly by SIGTERM (128 + 15).
+    Terminated = 143,
 }
 
 impl ExitCode {

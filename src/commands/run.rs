@@ -1,5 +1,6 @@
 //! `kedsweep run STUDY`: every case (of one shard) in parallel into Parquet, with a
-//! summary line on stderr; exit 1 when some cases did not end ok.
+//! summary line on stderr; exit 1 when some cases did not end ok, 130/143 when SIGINT or
+//! SIGTERM stopped it cleanly (finished cases written, `--resume` completes it).
 
 use std::path::PathBuf;
 
@@ -68,8 +69,23 @@ fn run_study(study: &Study, flags: RunFlags) -> Outcome {
         batch_cases: flags.batch_cases.max(1),
         batch_interval: std::time::Duration::from_secs(10),
     };
+    sweep::stop::install();
     let summary = sweep::run(study, &options)?;
     eprintln!("{}", summary_line(&summary, &out));
+    if let Some(signal) = summary.stopped {
+        eprintln!(
+            "kedsweep: stopped by {}: every finished case is written; {} not run (cut or not started). \
+             `kedsweep run {} --out {} --resume` completes the run",
+            signal.name(),
+            summary.not_run,
+            study.path.display(),
+            out.display()
+        );
+        return Ok(match signal {
+            sweep::stop::Signal::Interrupt => ExitCode::Interrupted,
+            sweep::stop::Signal::Terminate => ExitCode::Terminated,
+        });
+    }
     Ok(if summary.any_failed() {
         ExitCode::SomeFailed
     } else {

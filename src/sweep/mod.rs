@@ -4,6 +4,7 @@
 //! loses at most the batch in flight; `--resume` skips the cases already written.
 
 pub mod progress;
+pub mod stop;
 
 use std::path::PathBuf;
 use std::sync::mpsc;
@@ -48,6 +49,10 @@ pub struct Summary {
     pub skipped: usize,
     /// Of those, how many had not ended ok.
     pub skipped_not_ok: usize,
+    /// The signal that stopped the run early, if one did.
+    pub stopped: Option<stop::Signal>,
+    /// Cases cut or not started because of it (to run with `--resume`).
+    pub not_run: usize,
     pub wall_time_s: f64,
 }
 
@@ -186,6 +191,7 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
     let asked = Asked {
         indicators: &study.indicators,
         every: study.output.every,
+        cancel: Some(stop::flag()),
     };
     let mut progress = Progress::new(todo.len() as u64, options.quiet);
     let (tx, rx) = mpsc::sync_channel::<CaseResult>(2 * threads);
@@ -198,6 +204,9 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
                 todo.par_iter().for_each_init(
                     || None::<Workspace>,
                     |workspace, case| {
+                        if stop::requested().is_some() {
+                            return; // a clean stop: start no further case
+                        }
                         let result = case::run(case, asked, workspace, &shared);
                         let _ = tx.send(result);
                     },
@@ -206,6 +215,9 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
             drop(tx);
         });
         for result in rx {
+            if stop::requested().is_some() && was_cut(study, &result) {
+                continue; // cut by the stop: `--resume` runs it again
+            }
             match result.status {
                 Status::Ok => summary.ok += 1,
                 Status::Buckled => summary.buckled += 1,
@@ -226,5 +238,19 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
     progress.finish();
     written?;
     summary.wall_time_s = progress.elapsed().as_secs_f64();
+    summary.stopped = stop::requested();
+    if summary.stopped.is_some() {
+        let done = summary.ok + summary.buckled + summary.diverged + summary.failed;
+        summary.not_run = todo.len() - done;
+    }
     Ok(summary)
+}
+
+/// Whether a case that arrived after a stop request ended before its duration (cut at a
+/// step, or ended early on its own: either way it runs again on `--resume`, which gives
+/// the same values).
+fn was_cut(study: &Study, result: &CaseResult) -> bool {
+    let sim = &study.cases[result.index].params.simulation;
+    let last_step = sim.steps() as f64 * sim.dt;
+    result.record.end_time_s < last_step * (1.0 - 1e-12)
 }
