@@ -130,3 +130,23 @@ fn bad_input_exits_2_with_the_message_on_stderr() {
     let (code, _, stderr) = kedsweep(&["plan"]);
     assert_eq!(code, 2, "clap usage errors are bad input too: {stderr}");
 }
+
+#[test]
+fn a_closed_pipe_ends_the_command_quietly() {
+    // `kedsweep plan … --json | head -c 10`: the reader goes away after a few bytes.
+    use std::io::Read;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_kedsweep"))
+        .args(["plan", "studies/bifurcation-duffing.toml", "--json"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 10];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    // The pipe's read end is closed here, with most of the 181 cases unwritten.
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(stderr.is_empty(), "{stderr}");
+    assert_eq!(&first[..2], b"{\"");
+}

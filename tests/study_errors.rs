@@ -190,7 +190,13 @@ fn oversized_grids_need_max_cases_and_are_refused_before_expansion() {
          valid: at most 1000000 cases, or pass --max-cases 2004002 to allow this many"
     );
     let small = "name = \"x\"\n[[grid]]\ndiameter = { from = 0.01, to = 0.04, steps = 4 }\nplatform_mass = [30.0, 40.0, 50.0]\n";
-    let e = error_with(small, &LoadOptions { max_cases: 11 });
+    let e = error_with(
+        small,
+        &LoadOptions {
+            max_cases: 11,
+            ..LoadOptions::default()
+        },
+    );
     assert!(
         e.contains("expands to 12 cases, more than the limit of 11"),
         "{e}"
@@ -198,7 +204,10 @@ fn oversized_grids_need_max_cases_and_are_refused_before_expansion() {
     let ok = Study::from_text(
         Path::new("ok.toml"),
         small.into(),
-        &LoadOptions { max_cases: 12 },
+        &LoadOptions {
+            max_cases: 12,
+            ..LoadOptions::default()
+        },
     );
     assert_eq!(ok.unwrap().cases.len(), 12);
 }
@@ -328,4 +337,52 @@ fn parameter_sets_that_give_one_case_id_are_refused_unless_they_are_the_same() {
     let study =
         Study::from_text(Path::new("t.toml"), twice.into(), &LoadOptions::default()).unwrap();
     assert_eq!(study.cases.len(), 2);
+}
+
+#[test]
+fn misplaced_keys_and_wrong_types_say_where_and_what_is_valid() {
+    // `[grid]` for `[[grid]]`.
+    let e = error("name = \"x\"\n[grid]\ndiameter = [0.01]\n");
+    assert_eq!(
+        e,
+        "bad.toml:2:1: [grid] is one table, but grid entries are a list of tables\n  \
+         valid: [[grid]] (two brackets): each [[grid]] block is one factorial product"
+    );
+    // A known key in the wrong section gets its home, not a look-alike section.
+    let e = error("name = \"x\"\nduration = 2.0\n");
+    assert!(e.ends_with("did you mean `simulation.duration`?"), "{e}");
+    let e = error("name = \"x\"\n[lyapunov]\nenabled = false\n");
+    assert!(e.ends_with("did you mean `indicators.lyapunov`?"), "{e}");
+    // A value of the wrong type: its key path and the parameter's valid range.
+    let e = error("name = \"x\"\n[simulation]\nduration = \"long\"\n");
+    assert_eq!(
+        e,
+        "bad.toml:3:12: simulation.duration: string \"long\" is not a valid `simulation.duration`\n  \
+         valid: a number > 0 (simulated time, in s)"
+    );
+}
+
+#[test]
+fn a_case_too_long_to_validate_is_refused_before_any_step_is_evaluated() {
+    // 10¹³ steps: counted from duration and dt, never walked.
+    let e = error("name = \"x\"\n[simulation]\nduration = 1e9\n");
+    assert!(
+        e.starts_with("bad.toml:3:12: simulation.duration: duration = 1000000000 s at dt = 0.0001 s is 1.000e13 time steps, more than the limit of 100000000 per case"),
+        "{e}"
+    );
+    assert!(
+        e.contains("valid: a duration ≤ 10000 s at this dt, or --max-steps"),
+        "{e}"
+    );
+    // The total over all cases has its limit too (10,000 × the per-case one).
+    let options = LoadOptions {
+        max_steps: 20_000,
+        max_total_steps: 50_000,
+        ..LoadOptions::default()
+    };
+    let e = error_with(
+        "name = \"x\"\n[simulation]\nduration = 1.0\n[[grid]]\ndiameter = [0.01, 0.02, 0.03, 0.04, 0.05, 0.06]\n",
+        &options,
+    );
+    assert!(e.contains("grid[0].diameter[5]: the cases up to this one take 60000 time steps together, more than the limit of 50000"), "{e}");
 }

@@ -72,11 +72,22 @@ pub struct StudyFile {
     /// Allow up to this many cases (default 1,000,000).
     #[arg(long, value_name = "N")]
     max_cases: Option<u64>,
+    /// Allow up to this many time steps per case (default 100,000,000), and 10,000 times
+    /// as many for all cases together.
+    #[arg(long, value_name = "N")]
+    max_steps: Option<u64>,
 }
 
 impl StudyFile {
     pub fn load(&self) -> anyhow::Result<Study> {
-        load(&self.study, self.max_cases)
+        let defaults = LoadOptions::default();
+        let max_steps = self.max_steps.unwrap_or(defaults.max_steps);
+        let options = LoadOptions {
+            max_cases: self.max_cases.unwrap_or(defaults.max_cases),
+            max_steps,
+            max_total_steps: max_steps.saturating_mul(10_000),
+        };
+        Study::load(&self.study, &options).map_err(anyhow::Error::new)
     }
 }
 
@@ -84,6 +95,7 @@ impl StudyFile {
 pub fn load(path: &Path, max_cases: Option<u64>) -> anyhow::Result<Study> {
     let options = LoadOptions {
         max_cases: max_cases.unwrap_or(LoadOptions::default().max_cases),
+        ..LoadOptions::default()
     };
     Study::load(path, &options).map_err(anyhow::Error::new)
 }

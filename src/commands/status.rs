@@ -55,6 +55,8 @@ pub fn read(out: &Path, shards: Option<usize>) -> Result<RunStatus, StatusError>
         &out.join("study.toml"),
         &LoadOptions {
             max_cases: u64::MAX,
+            max_steps: u64::MAX,
+            max_total_steps: u64::MAX,
         },
     )
     .map_err(|e| {
@@ -110,13 +112,14 @@ pub fn to_json(s: &RunStatus) -> serde_json::Value {
 
 pub fn to_text(s: &RunStatus) -> String {
     let mut out = format!(
-        "study \"{}\": {} cases, {} ok, {} failed, {} missing ({} shards)\nshard  cases  ok  failed  missing\n",
+        "study \"{}\": {} cases, {} ok, {} failed, {} missing ({} shard{})\nshard  cases  ok  failed  missing\n",
         s.study,
         s.total(|x| x.cases),
         s.total(|x| x.ok),
         s.total(|x| x.failed),
         s.total(|x| x.missing),
-        s.shard_count
+        s.shard_count,
+        if s.shard_count == 1 { "" } else { "s" }
     );
     for x in &s.shards {
         out.push_str(&format!(

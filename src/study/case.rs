@@ -95,6 +95,8 @@ impl ResolvedCase {
 pub(super) struct Context<'a> {
     pub source: &'a SourceMap,
     pub registry: &'a Registry,
+    /// The most time steps a case may take.
+    pub max_steps: u64,
     pub base: &'a CaseParams,
     pub materials: &'a BTreeMap<String, Material>,
     pub trajectories: &'a BTreeMap<String, Arc<Trajectory>>,
@@ -155,6 +157,7 @@ pub(super) fn resolve(
         means_something(source, &a.origin, ctx.registry.param(a.param), &params)?;
     }
     check_timing(source, &params, assignments)?;
+    check_steps(source, &params, assignments, ctx.max_steps)?;
     check_gravity(source, &params, assignments)?;
     let (material, trajectory, motion) = match params.model {
         ModelKind::Duffing => (None, None, None),
@@ -263,6 +266,34 @@ fn check_timing(
             "the two Rayleigh frequencies are equal",
         )
         .valid("two different frequencies in Hz"));
+    }
+    Ok(())
+}
+
+/// The number of steps is counted before any step time is evaluated: a duration of 1e9 s
+/// is refused at once instead of validated for hours.
+fn check_steps(
+    source: &SourceMap,
+    p: &CaseParams,
+    assignments: &[Assignment],
+    max_steps: u64,
+) -> Result<(), StudyError> {
+    let sim = &p.simulation;
+    let steps = sim.duration / sim.dt;
+    if steps > max_steps as f64 {
+        return Err(StudyError::at(
+            source,
+            &origin(registry::index_of("simulation.duration"), assignments),
+            format!(
+                "duration = {} s at dt = {} s is {steps:.3e} time steps, more than the limit of {max_steps} per case",
+                sim.duration, sim.dt
+            ),
+        )
+        .valid(format!(
+            "a duration ≤ {} s at this dt, or --max-steps {} to allow it",
+            round_12(max_steps as f64 * sim.dt),
+            steps.ceil()
+        )));
     }
     Ok(())
 }

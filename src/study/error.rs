@@ -92,6 +92,14 @@ impl fmt::Display for StudyError {
 
 impl std::error::Error for StudyError {}
 
+impl StudyError {
+    /// The same error at `location`.
+    pub fn located(mut self, location: Option<Location>) -> Self {
+        self.0.location = location;
+        self
+    }
+}
+
 /// The candidate closest to `word` by normalised Damerau–Levenshtein similarity, if it is
 /// similar enough to be a plausible typo.
 pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
@@ -115,17 +123,16 @@ pub fn from_toml(source: &SourceMap, error: &toml::de::Error) -> StudyError {
             .next()
             .unwrap_or(&message)
             .to_string();
-        result = result
-            .valid(expected.join(", "))
-            .suggest(&word, expected.iter().map(String::as_str));
-        if result.suggestion.is_none() {
-            // A known parameter in the wrong section: say where it belongs.
-            let home = super::registry::PARAMS
-                .iter()
-                .find(|p| p.toml_path.rsplit('.').next() == Some(word.as_str()));
-            if let Some(param) = home {
-                result.0.suggestion = Some(param.toml_path.to_string());
-            }
+        result = result.valid(expected.join(", "));
+        // A known key in the wrong section says where it belongs (before any look-alike:
+        // `duration` at the top is `simulation.duration`, not `simulation`).
+        result.0.suggestion = match super::misplaced::home_of(&word) {
+            Some(home) => Some(home),
+            None => closest(&word, expected.iter().map(String::as_str)).map(str::to_string),
+        };
+    } else if let Some(span) = error.span() {
+        if let Some(better) = super::misplaced::typed(source, span.start, &message) {
+            return better.located(result.0.location.clone());
         }
     }
     result

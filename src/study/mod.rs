@@ -13,6 +13,7 @@ pub mod error;
 pub mod expand;
 pub mod identity;
 mod linked;
+mod misplaced;
 pub mod params;
 pub mod registry;
 pub mod schema;
@@ -40,15 +41,26 @@ use source::{KeyPath, SourceMap};
 pub struct LoadOptions {
     /// The largest number of cases accepted (`--max-cases`).
     pub max_cases: u64,
+    /// The most time steps one case may take (`--max-steps`), counted from its duration
+    /// and dt before anything is evaluated, so validation cannot hang.
+    pub max_steps: u64,
+    /// The most time steps all cases together may take (`--max-steps` too, × 10,000).
+    pub max_total_steps: u64,
 }
 
 impl Default for LoadOptions {
     fn default() -> Self {
         LoadOptions {
             max_cases: expand::DEFAULT_MAX_CASES,
+            max_steps: DEFAULT_MAX_STEPS,
+            max_total_steps: DEFAULT_MAX_STEPS * 10_000,
         }
     }
 }
+
+/// The default limit of steps per case: 10⁸, 10⁴ s at the mechanism's dt of 0.1 ms (about
+/// half an hour of one core).
+pub const DEFAULT_MAX_STEPS: u64 = 100_000_000;
 
 /// A validated study: every case resolved, checked and identified.
 #[derive(Debug, Clone)]
@@ -136,6 +148,7 @@ impl Study {
         let mut ctx = case::Context {
             source: &source,
             registry: &registry,
+            max_steps: options.max_steps,
             base: &base,
             materials: &materials,
             trajectories: &trajectories,
@@ -147,8 +160,22 @@ impl Study {
         let mut seen: HashMap<String, usize> = HashMap::new();
         let mut cases: Vec<ResolvedCase> = Vec::new();
         let mut written: Vec<&[expand::Assignment]> = Vec::new();
+        let mut total_steps: u128 = 0;
         for assignments in &assignment_lists {
             let case = case::resolve(&mut ctx, assignments)?;
+            total_steps += case.params.simulation.steps() as u128;
+            if total_steps > options.max_total_steps as u128 {
+                let at = assignments
+                    .last()
+                    .map_or_else(KeyPath::default, |a| a.origin.clone());
+                return Err(StudyError::at(&source, &at, format!(
+                    "the cases up to this one take {total_steps} time steps together, more than the limit of {}",
+                    options.max_total_steps
+                )).valid(format!(
+                    "fewer or shorter cases, or --max-steps {} (the total limit is 10,000 times it)",
+                    (total_steps / 10_000 + 1).max(options.max_steps as u128)
+                )));
+            }
             match seen.get(&case.case_id) {
                 Some(&i) => coincide::check(
                     &source,
