@@ -39,8 +39,7 @@ fn context(text: &str, offset: usize) -> (Option<String>, Option<String>, String
     let section = text[..start]
         .lines()
         .chain(line.starts_with('[').then_some(line.as_str()))
-        .filter(|l| l.trim_start().starts_with('['))
-        .last()
+        .rfind(|l| l.trim_start().starts_with('['))
         .map(|l| {
             l.trim()
                 .trim_start_matches('[')
