@@ -2,7 +2,7 @@
 //! write outside the grids (every value checked where it is written, damping keys against
 //! the damping mode in effect).
 
-use super::case;
+use super::checks;
 use super::error::StudyError;
 use super::params::{CaseParams, ModelKind};
 use super::registry;
@@ -185,7 +185,7 @@ pub(super) fn base_params(
     // Damping keys written in the file must mean something in the damping mode in effect.
     for (path, _) in raw_damping_keys(raw) {
         let param = &registry::PARAMS[registry::index_of(path)];
-        case::means_something(source, &KeyPath::parse(path), param, &params)?;
+        checks::means_something(source, &KeyPath::parse(path), param, &params)?;
     }
     Ok(params)
 }

@@ -32,6 +32,12 @@ impl std::ops::Deref for StudyError {
     }
 }
 
+impl std::ops::DerefMut for StudyError {
+    fn deref_mut(&mut self) -> &mut StudyErrorDetail {
+        &mut self.0
+    }
+}
+
 impl StudyError {
     /// An error at a key of the study file.
     pub fn at(source: &SourceMap, key: &KeyPath, problem: impl Into<String>) -> Self {
@@ -111,43 +117,6 @@ pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         .map(|(_, c)| c)
 }
 
-/// Turns a toml/serde deserialisation error into a located study error, adding "did you
-/// mean" to serde's "unknown field/variant `x`, expected one of `a`, `b`" messages.
-pub fn from_toml(source: &SourceMap, error: &toml::de::Error) -> StudyError {
-    let message = error.message().trim().to_string();
-    let mut result = StudyError::general(message.clone());
-    result.0.location = error.span().map(|span| source.at_offset(span.start));
-    if let Some((word, expected)) = unknown_word(&message) {
-        result.0.problem = message
-            .split(", expected")
-            .next()
-            .unwrap_or(&message)
-            .to_string();
-        result = result.valid(expected.join(", "));
-        // A known key in the wrong section says where it belongs (before any look-alike:
-        // `duration` at the top is `simulation.duration`, not `simulation`).
-        result.0.suggestion = match super::misplaced::home_of(&word) {
-            Some(home) => Some(home),
-            None => closest(&word, expected.iter().map(String::as_str)).map(str::to_string),
-        };
-    } else if let Some(span) = error.span() {
-        if let Some(better) = super::misplaced::typed(source, span.start, &message) {
-            return better.located(result.0.location.clone());
-        }
-    }
-    result
-}
-
-/// Parses serde's "unknown field `w`, expected one of `a`, `b`" (or "expected `a` or `b`").
-fn unknown_word(message: &str) -> Option<(String, Vec<String>)> {
-    let rest = message
-        .strip_prefix("unknown field ")
-        .or_else(|| message.strip_prefix("unknown variant "))?;
-    let mut quoted = rest.split('`').skip(1).step_by(2).map(str::to_string);
-    let word = quoted.next()?;
-    Some((word, quoted.collect()))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -158,15 +127,5 @@ mod tests {
         assert_eq!(closest("aluminum", names), Some("aluminium"));
         assert_eq!(closest("stel", names), Some("steel"));
         assert_eq!(closest("titanium", names), None);
-    }
-
-    #[test]
-    fn unknown_word_reads_serde_messages() {
-        let (w, e) =
-            unknown_word("unknown field `diamter`, expected one of `diameter`, `name`").unwrap();
-        assert_eq!(w, "diamter");
-        assert_eq!(e, vec!["diameter", "name"]);
-        let (w, e) = unknown_word("unknown variant `rst`, expected `rest` or `static`").unwrap();
-        assert_eq!((w.as_str(), e.len()), ("rst", 2));
     }
 }

@@ -3,9 +3,46 @@
 //! `[indicators.lyapunov]`), `[grid]` written for `[[grid]]`, and a value of the wrong
 //! type, named by its key path with what is valid.
 
-use super::error::StudyError;
+use super::error::{StudyError, closest};
 use super::registry::PARAMS;
 use super::source::{KeyPath, SourceMap};
+
+/// Turns a toml/serde deserialisation error into a located study error, adding "did you
+/// mean" to serde's "unknown field/variant `x`, expected one of `a`, `b`" messages.
+pub fn from_toml(source: &SourceMap, error: &toml::de::Error) -> StudyError {
+    let message = error.message().trim().to_string();
+    let mut result = StudyError::general(message.clone());
+    result.location = error.span().map(|span| source.at_offset(span.start));
+    if let Some((word, expected)) = unknown_word(&message) {
+        result.problem = message
+            .split(", expected")
+            .next()
+            .unwrap_or(&message)
+            .to_string();
+        result = result.valid(expected.join(", "));
+        // A known key in the wrong section says where it belongs (before any look-alike:
+        // `duration` at the top is `simulation.duration`, not `simulation`).
+        result.suggestion = match home_of(&word) {
+            Some(home) => Some(home),
+            None => closest(&word, expected.iter().map(String::as_str)).map(str::to_string),
+        };
+    } else if let Some(span) = error.span() {
+        if let Some(better) = typed(source, span.start, &message) {
+            return better.located(result.location.clone());
+        }
+    }
+    result
+}
+
+/// Parses serde's "unknown field `w`, expected one of `a`, `b`" (or "expected `a` or `b`").
+fn unknown_word(message: &str) -> Option<(String, Vec<String>)> {
+    let rest = message
+        .strip_prefix("unknown field ")
+        .or_else(|| message.strip_prefix("unknown variant "))?;
+    let mut quoted = rest.split('`').skip(1).step_by(2).map(str::to_string);
+    let word = quoted.next()?;
+    Some((word, quoted.collect()))
+}
 
 /// Keys of the study file's own tables that are no case parameters, by where they belong.
 const OWN_KEYS: &[(&str, &str)] = &[
@@ -114,6 +151,16 @@ pub fn typed(source: &SourceMap, offset: usize, message: &str) -> Option<StudyEr
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn unknown_word_reads_serde_messages() {
+        let (w, e) =
+            unknown_word("unknown field `diamter`, expected one of `diameter`, `name`").unwrap();
+        assert_eq!(w, "diamter");
+        assert_eq!(e, vec!["diameter", "name"]);
+        let (w, e) = unknown_word("unknown variant `rst`, expected `rest` or `static`").unwrap();
+        assert_eq!((w.as_str(), e.len()), ("rst", 2));
+    }
 
     #[test]
     fn context_finds_the_section_and_key_of_an_offset() {

@@ -8,6 +8,7 @@
 pub mod axis;
 mod base;
 pub mod case;
+mod checks;
 mod coincide;
 pub mod error;
 pub mod expand;
@@ -112,7 +113,7 @@ impl Study {
     ) -> Result<Study, StudyError> {
         let source = SourceMap::new(path, text);
         let raw: RawStudy =
-            toml::from_str(&source.text).map_err(|e| error::from_toml(&source, &e))?;
+            toml::from_str(&source.text).map_err(|e| misplaced::from_toml(&source, &e))?;
         let model = match raw.model {
             RawModel::Mechanism => ModelKind::Mechanism,
             RawModel::Duffing => ModelKind::Duffing,
@@ -224,7 +225,7 @@ impl Study {
         })?;
         let source = SourceMap::new(path, text);
         let raw: RawStudy =
-            toml::from_str(&source.text).map_err(|e| error::from_toml(&source, &e))?;
+            toml::from_str(&source.text).map_err(|e| misplaced::from_toml(&source, &e))?;
         Ok(registry::Registry::of_trajectories(&trajectories(
             &source, &raw,
         )?))
