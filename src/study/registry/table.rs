@@ -58,6 +58,28 @@ macro_rules! real_param {
     };
 }
 
+/// Declares a material constant set over the named material's, `mechanism.$name`: it
+/// enters the case id through the material constants it gives.
+macro_rules! material_override {
+    ($name:ident, $unit:expr, $doc:expr) => {
+        Param {
+            path: concat!("mechanism.", stringify!($name)),
+            toml_path: concat!("mechanism.", stringify!($name)),
+            model: MECH,
+            check: Check::Positive,
+            unit: $unit,
+            doc: concat!($doc, " (default: the material's)"),
+            identity: Identity::Resolved,
+            damping: None,
+            derived: Some(|p| p.mechanism.material_override.$name.is_none()),
+            access: Access::Field {
+                get: |p| Value::Real(p.mechanism.material_override.$name.unwrap_or(f64::NAN)),
+                set: |p, v| p.mechanism.material_override.$name = Some(real(&v)),
+            },
+        }
+    };
+}
+
 const FIXED: &[DampingMode] = &[DampingMode::Rayleigh];
 const RATIO: &[DampingMode] = &[DampingMode::Rayleigh, DampingMode::Modal];
 const COEFFICIENTS: &[DampingMode] = &[DampingMode::Coefficients];
@@ -125,91 +147,10 @@ pub static PARAMS: &[Param] = &[
             set: |p, v| p.mechanism.material = text(&v),
         },
     },
-    Param {
-        path: "mechanism.youngs_modulus",
-        toml_path: "mechanism.youngs_modulus",
-        model: MECH,
-        check: Check::Positive,
-        unit: "Pa",
-        doc: "Young's modulus E of the limbs (default: the material's)",
-        // It enters the case id through the material constants it gives.
-        identity: Identity::Resolved,
-        damping: None,
-        derived: Some(|p| p.mechanism.material_override.youngs_modulus.is_none()),
-        access: Access::Field {
-            get: |p| {
-                Value::Real(
-                    p.mechanism
-                        .material_override
-                        .youngs_modulus
-                        .unwrap_or(f64::NAN),
-                )
-            },
-            set: |p, v| p.mechanism.material_override.youngs_modulus = Some(real(&v)),
-        },
-    },
-    Param {
-        path: "mechanism.shear_modulus",
-        toml_path: "mechanism.shear_modulus",
-        model: MECH,
-        check: Check::Positive,
-        unit: "Pa",
-        doc: "shear modulus G of the limbs (default: the material's)",
-        // It enters the case id through the material constants it gives.
-        identity: Identity::Resolved,
-        damping: None,
-        derived: Some(|p| p.mechanism.material_override.shear_modulus.is_none()),
-        access: Access::Field {
-            get: |p| {
-                Value::Real(
-                    p.mechanism
-                        .material_override
-                        .shear_modulus
-                        .unwrap_or(f64::NAN),
-                )
-            },
-            set: |p, v| p.mechanism.material_override.shear_modulus = Some(real(&v)),
-        },
-    },
-    Param {
-        path: "mechanism.density",
-        toml_path: "mechanism.density",
-        model: MECH,
-        check: Check::Positive,
-        unit: "kg/m³",
-        doc: "density ρ of the limbs (default: the material's)",
-        // It enters the case id through the material constants it gives.
-        identity: Identity::Resolved,
-        damping: None,
-        derived: Some(|p| p.mechanism.material_override.density.is_none()),
-        access: Access::Field {
-            get: |p| Value::Real(p.mechanism.material_override.density.unwrap_or(f64::NAN)),
-            set: |p, v| p.mechanism.material_override.density = Some(real(&v)),
-        },
-    },
-    Param {
-        path: "mechanism.yield_strength",
-        toml_path: "mechanism.yield_strength",
-        model: MECH,
-        check: Check::Positive,
-        unit: "Pa",
-        doc: "yield strength σ_y of the limbs (default: the material's)",
-        // It enters the case id through the material constants it gives.
-        identity: Identity::Resolved,
-        damping: None,
-        derived: Some(|p| p.mechanism.material_override.yield_strength.is_none()),
-        access: Access::Field {
-            get: |p| {
-                Value::Real(
-                    p.mechanism
-                        .material_override
-                        .yield_strength
-                        .unwrap_or(f64::NAN),
-                )
-            },
-            set: |p, v| p.mechanism.material_override.yield_strength = Some(real(&v)),
-        },
-    },
+    material_override!(youngs_modulus, "Pa", "Young's modulus E of the limbs"),
+    material_override!(shear_modulus, "Pa", "shear modulus G of the limbs"),
+    material_override!(density, "kg/m³", "density ρ of the limbs"),
+    material_override!(yield_strength, "Pa", "yield strength σ_y of the limbs"),
     real_param!(
         "diameter",
         "mechanism.diameter",
