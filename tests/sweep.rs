@@ -548,3 +548,29 @@ fn zero_threads_is_bad_input_with_one_message_for_run_and_check() {
     }
     assert!(!out.exists(), "nothing is written for bad input");
 }
+
+#[test]
+fn the_summary_names_the_cases_that_did_not_end_ok_with_their_messages() {
+    // `diameter = 20` (meant as mm): a 20 m limb whose static start cannot converge.
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("mm.toml");
+    std::fs::write(
+        &study,
+        "name = \"mm\"\n[simulation]\nduration = 0.01\n[[grid]]\ndiameter = [0.02, 20.0]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let (code, _, stderr) = common::kedsweep(&[
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("1 ok, 0 diverged, 1 failed"), "{stderr}");
+    assert!(
+        stderr.contains("  case 1 (eq21-steel-d20.000-m36.64) failed: static start:"),
+        "{stderr}"
+    );
+}

@@ -72,6 +72,17 @@ fn run_study(study: &Study, flags: RunFlags) -> Outcome {
     sweep::stop::install();
     let summary = sweep::run(study, &options)?;
     eprintln!("{}", summary_line(&summary, &out));
+    for (index, label, status, message) in &summary.not_ok {
+        eprintln!("  case {index} ({label}) {status}: {message}");
+    }
+    let not_ok = summary.diverged + summary.failed;
+    if not_ok > summary.not_ok.len() {
+        eprintln!(
+            "  … and {} more; every case's status and message are in {}/cases (columns status, message)",
+            not_ok - summary.not_ok.len(),
+            out.display()
+        );
+    }
     if let Some(signal) = summary.stopped {
         eprintln!(
             "kedsweep: stopped by {}: every finished case is written; {} not run (cut or not started). \

@@ -53,6 +53,9 @@ pub struct Summary {
     pub stopped: Option<stop::Signal>,
     /// Cases cut or not started because of it (to run with `--resume`).
     pub not_run: usize,
+    /// The first cases of this run that diverged or failed: (index, label, status,
+    /// message), in the order they ended.
+    pub not_ok: Vec<(usize, String, &'static str, String)>,
     pub wall_time_s: f64,
 }
 
@@ -79,6 +82,9 @@ pub enum RunError {
 fn part_name(shard: Shard, run: &str, seq: usize) -> String {
     format!("{}{run}-{seq:06}.parquet", shard.part_prefix())
 }
+
+/// How many diverged or failed cases the summary names.
+pub const NOT_OK_LISTED: usize = 5;
 
 /// Writes one batch: series and limbs first, the cases part last (the batch's commit).
 fn flush(
@@ -224,7 +230,15 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
                 Status::Diverged => summary.diverged += 1,
                 Status::Failed => summary.failed += 1,
             }
-            progress.case(matches!(result.status, Status::Diverged | Status::Failed));
+            let bad = matches!(result.status, Status::Diverged | Status::Failed);
+            if bad && summary.not_ok.len() < NOT_OK_LISTED {
+                let label = study.cases[result.index].label.clone();
+                let first_line = result.message.lines().next().unwrap_or("").to_string();
+                summary
+                    .not_ok
+                    .push((result.index, label, result.status.name(), first_line));
+            }
+            progress.case(bad);
             batch.push(result);
             if batch.len() >= options.batch_cases || last_flush.elapsed() >= options.batch_interval
             {
