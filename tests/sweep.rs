@@ -574,3 +574,50 @@ fn the_summary_names_the_cases_that_did_not_end_ok_with_their_messages() {
         "{stderr}"
     );
 }
+
+#[test]
+fn the_manifest_status_and_every_part_file_carry_the_runs_provenance() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let (code, _, stderr) = kedsweep(&[
+        "run",
+        "studies/quick.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--threads",
+        "1",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let (code, stdout, stderr) = kedsweep(&["status", out.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let status: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let by = &status["created_by"];
+    assert_eq!(by["threads"], 1);
+    assert_eq!(by["shard"], "0/1");
+    assert!(by["rustc"].as_str().unwrap().starts_with("rustc "), "{by}");
+    assert!(!by["host"].as_str().unwrap().is_empty());
+    assert!(
+        by["command_line"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|a| a == "--threads")
+    );
+    assert!(by["git_dirty"].is_boolean(), "{by}");
+    for part in std::fs::read_dir(out.join("cases")).unwrap() {
+        use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+        let reader =
+            ParquetRecordBatchReaderBuilder::try_new(File::open(part.unwrap().path()).unwrap())
+                .unwrap();
+        let kv = reader
+            .metadata()
+            .file_metadata()
+            .key_value_metadata()
+            .unwrap();
+        let get = |k: &str| kv.iter().find(|e| e.key == k).and_then(|e| e.value.clone());
+        assert_eq!(get("kedsweep_threads").as_deref(), Some("1"));
+        assert_eq!(get("kedsweep_shard").as_deref(), Some("0/1"));
+        assert_eq!(get("kedsweep_host").as_deref(), by["host"].as_str());
+    }
+}

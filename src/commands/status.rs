@@ -20,6 +20,8 @@ pub struct RunStatus {
     pub study: String,
     pub shard_count: usize,
     pub shards: Vec<ShardStatus>,
+    /// The provenance of the run that created the directory.
+    pub created_by: Option<crate::output::provenance::Provenance>,
 }
 
 impl RunStatus {
@@ -88,6 +90,7 @@ pub fn read(out: &Path, shards: Option<usize>) -> Result<RunStatus, StatusError>
         study: study.name,
         shard_count: n,
         shards: list,
+        created_by: dir.manifest.created_by.clone(),
     })
 }
 
@@ -107,6 +110,7 @@ pub fn to_json(s: &RunStatus) -> serde_json::Value {
         "complete": s.total(|x| x.missing) == 0,
         "resubmit": s.resubmit(),
         "shards": shards,
+        "created_by": s.created_by,
     })
 }
 

@@ -36,6 +36,10 @@ pub struct Manifest {
     /// The shard count of the run that created the directory (status reports by it).
     pub shard_count: usize,
     pub created_unix_s: u64,
+    /// The run that created the directory: git revision and dirty flag, rustc, host,
+    /// command line, threads, shard, start (absent in directories of older versions).
+    #[serde(default)]
+    pub created_by: Option<super::provenance::Provenance>,
 }
 
 /// A prepared output directory.
@@ -132,6 +136,7 @@ impl OutDir {
         shard: Shard,
         resume: bool,
         overwrite: bool,
+        provenance: &super::provenance::Provenance,
     ) -> Result<OutDir, LayoutError> {
         let hash = study_hash(study);
         let manifest = OutDir::manifest_path(root);
@@ -155,7 +160,7 @@ impl OutDir {
             });
         }
         if !manifest.exists() {
-            create(root, study, &hash, shard.count)?;
+            create(root, study, &hash, shard.count, provenance)?;
         }
         let out = OutDir::open(root)?;
         if out.manifest.study_hash != hash {
@@ -229,7 +234,13 @@ fn only_kedsweep_entries(root: &Path) -> bool {
         .unwrap_or(false)
 }
 
-fn create(root: &Path, study: &Study, hash: &str, shard_count: usize) -> Result<(), LayoutError> {
+fn create(
+    root: &Path,
+    study: &Study,
+    hash: &str,
+    shard_count: usize,
+    provenance: &super::provenance::Provenance,
+) -> Result<(), LayoutError> {
     std::fs::create_dir_all(root).map_err(io(root))?;
     for dir in table::ALL
         .iter()
@@ -246,10 +257,8 @@ fn create(root: &Path, study: &Study, hash: &str, shard_count: usize) -> Result<
         schema_version: super::tables::SCHEMA_VERSION.to_string(),
         case_count: study.cases.len(),
         shard_count,
-        created_unix_s: std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map(|d| d.as_secs())
-            .unwrap_or(0),
+        created_unix_s: provenance.started_unix_s,
+        created_by: Some(provenance.clone()),
     };
     let staging = root.join(".staging");
     let write = |name: &str, text: &str| -> Result<(), LayoutError> {

@@ -4,6 +4,7 @@
 pub mod columns;
 pub mod layout;
 pub mod parquet;
+pub mod provenance;
 pub mod read;
 pub mod resolved;
 pub mod run;

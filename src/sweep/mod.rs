@@ -15,6 +15,7 @@ use rayon::prelude::*;
 use crate::case::result::{CaseResult, Status};
 use crate::case::{self, Asked, Shared};
 use crate::output::layout::{LayoutError, OutDir};
+use crate::output::provenance::Provenance;
 use crate::output::schema::table;
 pub use crate::output::shard::Shard;
 use crate::output::{parquet, tables};
@@ -90,12 +91,13 @@ pub const NOT_OK_LISTED: usize = 5;
 fn flush(
     out: &OutDir,
     study: &Study,
-    hash: &str,
+    provenance: &Provenance,
     shard: Shard,
     run: &str,
     seq: usize,
     batch: &mut Vec<CaseResult>,
 ) -> Result<(), RunError> {
+    let hash = &out.manifest.study_hash;
     if batch.is_empty() {
         return Ok(());
     }
@@ -118,27 +120,39 @@ fn flush(
     if study.output.series {
         write(
             table::SERIES,
-            tables::series_batch(&rows, tables::metadata(table::SERIES, hash, &study.name)),
+            tables::series_batch(
+                &rows,
+                tables::metadata(table::SERIES, hash, &study.name, provenance),
+            ),
         )?;
     }
     write(
         table::LIMBS,
-        tables::limbs_batch(&rows, tables::metadata(table::LIMBS, hash, &study.name)),
+        tables::limbs_batch(
+            &rows,
+            tables::metadata(table::LIMBS, hash, &study.name, provenance),
+        ),
     )?;
     write(
         table::SECTIONS,
-        tables::sections_batch(&rows, tables::metadata(table::SECTIONS, hash, &study.name)),
+        tables::sections_batch(
+            &rows,
+            tables::metadata(table::SECTIONS, hash, &study.name, provenance),
+        ),
     )?;
     write(
         table::LYAPUNOV,
-        tables::lyapunov_batch(&rows, tables::metadata(table::LYAPUNOV, hash, &study.name)),
+        tables::lyapunov_batch(
+            &rows,
+            tables::metadata(table::LYAPUNOV, hash, &study.name, provenance),
+        ),
     )?;
     write(
         table::CASES,
         tables::cases_batch(
             &study.declared_columns(),
             &rows,
-            tables::metadata(table::CASES, hash, &study.name),
+            tables::metadata(table::CASES, hash, &study.name, provenance),
         ),
     )?;
     batch.clear();
@@ -147,14 +161,20 @@ fn flush(
 
 /// Runs the study (or its shard) into `options.out`.
 pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
+    let threads = options.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let provenance = Provenance::of_this_process(threads, options.shard);
     let out = OutDir::prepare(
         &options.out,
         study,
         options.shard,
         options.resume,
         options.overwrite,
+        &provenance,
     )?;
-    let hash = out.manifest.study_hash.clone();
     let mine: Vec<&ResolvedCase> = study
         .cases
         .iter()
@@ -173,11 +193,6 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
         })
         .copied()
         .collect();
-    let threads = options.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -242,12 +257,28 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
             batch.push(result);
             if batch.len() >= options.batch_cases || last_flush.elapsed() >= options.batch_interval
             {
-                flush(&out, study, &hash, options.shard, &run_id, seq, &mut batch)?;
+                flush(
+                    &out,
+                    study,
+                    &provenance,
+                    options.shard,
+                    &run_id,
+                    seq,
+                    &mut batch,
+                )?;
                 seq += 1;
                 last_flush = Instant::now();
             }
         }
-        flush(&out, study, &hash, options.shard, &run_id, seq, &mut batch)
+        flush(
+            &out,
+            study,
+            &provenance,
+            options.shard,
+            &run_id,
+            seq,
+            &mut batch,
+        )
     });
     progress.finish();
     written?;

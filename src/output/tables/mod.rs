@@ -30,8 +30,13 @@ use crate::study::value::Value;
 pub const SCHEMA_VERSION: &str = "6";
 
 /// Provenance written into every file (Arrow schema and Parquet key-value metadata).
-pub fn metadata(table: &str, study_hash: &str, study_name: &str) -> HashMap<String, String> {
-    HashMap::from([
+pub fn metadata(
+    table: &str,
+    study_hash: &str,
+    study_name: &str,
+    provenance: &crate::output::provenance::Provenance,
+) -> HashMap<String, String> {
+    let mut map = HashMap::from([
         (
             "kedsweep_version".to_string(),
             env!("CARGO_PKG_VERSION").to_string(),
@@ -43,7 +48,9 @@ pub fn metadata(table: &str, study_hash: &str, study_name: &str) -> HashMap<Stri
         ("kedsweep_table".to_string(), table.to_string()),
         ("study_hash".to_string(), study_hash.to_string()),
         ("study_name".to_string(), study_name.to_string()),
-    ])
+    ]);
+    map.extend(provenance.metadata());
+    map
 }
 
 /// A column being filled.
