@@ -219,6 +219,9 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
     let mut batch = Vec::new();
     let mut seq = 0;
     let mut last_flush = Instant::now();
+    let write = |seq: usize, batch: &mut Vec<CaseResult>| {
+        flush(&out, study, &provenance, options.shard, &run_id, seq, batch)
+    };
     let written = std::thread::scope(|scope| -> Result<(), RunError> {
         scope.spawn(|| {
             pool.install(|| {
@@ -257,28 +260,12 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
             batch.push(result);
             if batch.len() >= options.batch_cases || last_flush.elapsed() >= options.batch_interval
             {
-                flush(
-                    &out,
-                    study,
-                    &provenance,
-                    options.shard,
-                    &run_id,
-                    seq,
-                    &mut batch,
-                )?;
+                write(seq, &mut batch)?;
                 seq += 1;
                 last_flush = Instant::now();
             }
         }
-        flush(
-            &out,
-            study,
-            &provenance,
-            options.shard,
-            &run_id,
-            seq,
-            &mut batch,
-        )
+        write(seq, &mut batch)
     });
     progress.finish();
     written?;

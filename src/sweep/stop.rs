@@ -55,12 +55,4 @@ impl Signal {
             Signal::Terminate => "SIGTERM",
         }
     }
-
-    /// The shell's exit code for a process ended by this signal: 128 + its number.
-    pub fn exit_code(self) -> i32 {
-        128 + match self {
-            Signal::Interrupt => libc::SIGINT,
-            Signal::Terminate => libc::SIGTERM,
-        }
-    }
 }

@@ -12,18 +12,12 @@ use std::sync::{Arc, Mutex};
 
 use super::{Access, Check, Identity, PARAMS, Param};
 use crate::mechanism::trajectory::Trajectory;
-use crate::study::params::{CaseParams, ModelKind};
+use crate::study::params::ModelKind;
 
 /// The parameters of one study: the built-in table, then what its trajectories declare.
 #[derive(Debug, Clone, Default)]
 pub struct Registry {
     declared: Vec<&'static Param>,
-}
-
-impl std::fmt::Debug for Param {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Param({})", self.path)
-    }
 }
 
 impl Registry {
@@ -67,17 +61,6 @@ impl Registry {
     /// Every name a grid may use, for "did you mean".
     pub fn all_names(&self) -> impl Iterator<Item = &'static str> + '_ {
         self.iter().flat_map(|(_, p)| [p.path, p.toml_path])
-    }
-
-    /// The entries that mean something for these params (model, damping mode, and for a
-    /// declared parameter the case's trajectory).
-    pub fn applicable<'a>(
-        &'a self,
-        params: &'a CaseParams,
-    ) -> impl Iterator<Item = &'static Param> + 'a {
-        self.iter()
-            .map(|(_, p)| p)
-            .filter(move |p| p.applies(params))
     }
 }
 
@@ -154,7 +137,7 @@ mod tests {
             registry.find("mechanism.trajectories.orbit.f").unwrap().0,
             i
         );
-        let mut p = CaseParams::defaults_for(ModelKind::Mechanism);
+        let mut p = crate::study::params::CaseParams::defaults_for(ModelKind::Mechanism);
         assert!(!f.applies(&p), "a case of eq21 has no orbit frequency");
         p.mechanism.trajectory = "orbit".into();
         assert!(f.applies(&p));

@@ -94,6 +94,12 @@ pub struct Param {
     pub access: Access,
 }
 
+impl std::fmt::Debug for Param {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Param({})", self.path)
+    }
+}
+
 /// Where a parameter's value is kept in [`CaseParams`].
 pub enum Access {
     /// A field of the params, read and written by these.
