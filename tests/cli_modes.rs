@@ -100,13 +100,29 @@ fn modes_selects_cases_by_index_or_id_and_preloads_on_request() {
 fn modes_refuses_bad_cases_and_times_with_exit_2() {
     let (code, stdout, stderr) = kedsweep(&["modes", "studies/paper.toml", "--case", "18"]);
     assert_eq!((code, stdout.as_str()), (2, ""));
-    assert_eq!(
-        stderr.trim(),
-        "error: --case 18: the study has 18 cases (indices 0 to 17)"
+    assert!(
+        stderr.starts_with(
+            "error: --case 18: study \"paper\" has no case with that index, case id or label"
+        ) && stderr.contains("valid: an index 0–17, a case id or a label"),
+        "{stderr}"
     );
     let (code, _, stderr) = kedsweep(&["modes", "studies/paper.toml", "--case", "nope"]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("no case has this id"), "{stderr}");
+    assert!(
+        stderr.contains("no case with that index, case id or label"),
+        "{stderr}"
+    );
+    // A label names a case as well as its index does.
+    let (_, by_label, _) = kedsweep(&[
+        "modes",
+        "studies/paper.toml",
+        "--case",
+        "eq22-steel-d0.040-m36.64",
+        "--json",
+    ]);
+    let (_, by_index, _) = kedsweep(&["modes", "studies/paper.toml", "--case", "9", "--json"]);
+    assert!(!by_index.is_empty());
+    assert_eq!(by_label, by_index);
     let (code, _, stderr) = kedsweep(&["modes", "studies/paper.toml", "--time", "40"]);
     assert_eq!(code, 2);
     assert!(

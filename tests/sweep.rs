@@ -336,11 +336,8 @@ fn a_killed_run_resumes_to_exactly_the_rows_of_an_uninterrupted_run() {
         "each case once, same values"
     );
     assert!(
-        std::fs::read_dir(out.join(".staging"))
-            .unwrap()
-            .next()
-            .is_none(),
-        "staging is clean"
+        !out.join(".staging").exists(),
+        "no staging directory is left in a finished output"
     );
 }
 
@@ -422,7 +419,10 @@ fn bad_input_exits_2_and_changes_nothing_on_disk() {
     );
     let (code, _, stderr) = kedsweep(&["run", other.to_str().unwrap(), "--out", o, "--resume"]);
     assert_eq!(code, 2);
-    assert!(stderr.contains("holds a different study"), "{stderr}");
+    assert!(
+        stderr.contains("cannot be extended with this study: its name is \"quick\" and this study's is \"other\""),
+        "{stderr}"
+    );
     assert_eq!(snapshot(&out), before, "nothing on disk changed");
     // A run written with another table layout is not resumed into (its parts and ours
     // could not be read as one table).
@@ -512,7 +512,15 @@ fn status_reports_each_shard_and_the_list_to_resubmit() {
     let (code, _, stderr) = kedsweep(&["status", tmp.path().to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(
-        stderr.contains("not a kedsweep output directory"),
+        stderr.contains("is not the output directory of a `kedsweep run`"),
+        "{stderr}"
+    );
+    let missing = tmp.path().join("no-such-run");
+    let (code, _, stderr) = kedsweep(&["status", missing.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("does not exist; pass the --out directory of a `kedsweep run`")
+            && !stderr.contains("choose another --out"),
         "{stderr}"
     );
 }

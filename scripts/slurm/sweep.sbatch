@@ -13,6 +13,15 @@
 #   sbatch --array=1,3 scripts/slurm/sweep.sbatch STUDY.toml OUT 4
 #
 # runs just those (every task uses --resume, so finished cases are never redone).
+# Arguments after N go to `kedsweep run`: `status` prints the line that also retries the
+# failed or timed-out cases, e.g.
+#
+#   sbatch --array=0,2 scripts/slurm/sweep.sbatch OUT/study.toml OUT 4 --retry failed,timeout
+#
+# Time limits: at --time Slurm sends SIGTERM and, KillWait (30 s) later, SIGKILL. kedsweep
+# stops cleanly on SIGTERM within a second or two (finished cases written, running ones
+# cut and left for --resume), so resubmitting the shards `status` lists completes the
+# run. A per-case limit keeps one slow case from holding a task: `--case-timeout 600`.
 #
 # Array size: Slurm caps an array's indices at MaxArraySize − 1 (`scontrol show config |
 # grep MaxArraySize`, often 1001). A sweep needs no more shards than that: each shard
@@ -29,8 +38,9 @@ set -euo pipefail
 study=${1:?usage: sbatch --array=0-(N-1) sweep.sbatch STUDY.toml OUT [N]}
 out=${2:?usage: sbatch --array=0-(N-1) sweep.sbatch STUDY.toml OUT [N]}
 shards=${3:-${SLURM_ARRAY_TASK_COUNT:?not an array task: submit with --array}}
+shift $(( $# < 3 ? $# : 3 ))
 kedsweep=${KEDSWEEP:-kedsweep}
 echo "kedsweep shard ${SLURM_ARRAY_TASK_ID}/${shards} of ${study} on $(hostname) → ${out}"
 exec "$kedsweep" run "$study" --out "$out" \
   --shard "${SLURM_ARRAY_TASK_ID}/${shards}" --resume --quiet \
-  --threads "${SLURM_CPUS_PER_TASK:-1}"
+  --threads "${SLURM_CPUS_PER_TASK:-1}" "$@"

@@ -31,6 +31,16 @@ pub struct Asked<'a> {
     /// A flag that, once non-zero, cuts the case at its next step (the sweep's clean
     /// stop; the cut case is not a result).
     pub cancel: Option<&'static std::sync::atomic::AtomicI32>,
+    /// A wall-clock limit per case, s, over the cases' own `simulation.max_wall_time`
+    /// (`run --case-timeout`).
+    pub time_limit_s: Option<f64>,
+}
+
+impl Asked<'_> {
+    /// The wall-clock limit of `case`, s.
+    pub fn time_limit_of(&self, case: &ResolvedCase) -> Option<f64> {
+        self.time_limit_s.or(case.params.simulation.max_wall_time)
+    }
 }
 
 /// Runs one case into its result, reusing `workspace` (a worker's, replaced when the
@@ -62,7 +72,12 @@ pub fn run(
         let mut twin = lyapunov::twin_for(case, lyapunov_settings, n_dof, transient);
         let mut recorder = Recorder::new(asked.every)
             .stopping_on_yield(case.params.simulation.stop_on_yield)
-            .cancelled_by(asked.cancel);
+            .cancelled_by(asked.cancel)
+            .limited_to(
+                asked
+                    .time_limit_of(case)
+                    .map(|s| started + std::time::Duration::from_secs_f64(s.min(1e9))),
+            );
         let run = integrate::integrate_with(
             case,
             setup,
@@ -133,13 +148,23 @@ fn finish(
         lyapunov,
         transient_s,
     } = integrated;
-    let (status, mut message) = CaseResult::status_of(&run);
+    let (mut status, mut message) = CaseResult::status_of(&run);
     if let (Status::Ok, true, Some((limb, t))) =
         (status, record.stopped_on_yield(), record.first_yield())
     {
         message = format!(
             "stopped at the first yield (simulation.stop_on_yield): limb {limb} at {t:.4} s"
         );
+    }
+    if record.timed_out() && status != Status::Failed {
+        let sim = &case.params.simulation;
+        message = format!(
+            "stopped at its wall-clock limit of {} s (simulation.max_wall_time or run --case-timeout) at t = {:.4} s of {} s; `kedsweep run … --resume --retry timeout` with a larger limit runs it again",
+            asked.time_limit_of(case).unwrap_or(f64::INFINITY),
+            record.end_time_s,
+            sim.duration
+        );
+        status = Status::Timeout;
     }
     let series = record.series();
     let model = case.params.model;

@@ -95,6 +95,10 @@ pub struct Recorder {
     stop_on_yield: bool,
     /// Ask the integrator to stop once this flag is non-zero (the sweep's clean stop).
     cancel: Option<&'static std::sync::atomic::AtomicI32>,
+    /// Ask the integrator to stop at this instant (`simulation.max_wall_time`).
+    deadline: Option<std::time::Instant>,
+    /// Whether it stopped there.
+    timed_out: std::cell::Cell<bool>,
 }
 
 impl Recorder {
@@ -111,6 +115,8 @@ impl Recorder {
             end_time_s: 0.0,
             stop_on_yield: false,
             cancel: None,
+            deadline: None,
+            timed_out: std::cell::Cell::new(false),
         }
     }
 
@@ -123,6 +129,28 @@ impl Recorder {
     fn cancelled(&self) -> bool {
         self.cancel
             .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed) != 0)
+            || self.past_deadline()
+    }
+
+    /// The same, ending the integration at the first step after `deadline`.
+    pub fn limited_to(mut self, deadline: Option<std::time::Instant>) -> Self {
+        self.deadline = deadline;
+        self
+    }
+
+    fn past_deadline(&self) -> bool {
+        let past = self
+            .deadline
+            .is_some_and(|d| std::time::Instant::now() >= d);
+        if past {
+            self.timed_out.set(true);
+        }
+        past
+    }
+
+    /// Whether the integration ended at the wall-clock limit.
+    pub fn timed_out(&self) -> bool {
+        self.timed_out.get()
     }
 
     /// The same, ending the integration at the first limb yield when `stop`.

@@ -9,7 +9,7 @@ use crate::solve::newmark::Outcome;
 /// The natural frequencies at t = 0 a case reports (`f1_hz` … `f6_hz`).
 pub const REPORTED_MODES: usize = 6;
 
-/// `ok | buckled | diverged | failed`. `buckled` is a physical finding, not an error:
+/// `ok | buckled | diverged | failed | timeout`. `buckled` is a physical finding, not an error:
 /// the static start found the tangent stiffness indefinite under the t = 0 load.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
@@ -17,6 +17,9 @@ pub enum Status {
     Buckled,
     Diverged,
     Failed,
+    /// Over its wall-clock limit (`simulation.max_wall_time`, `run --case-timeout`): cut
+    /// at the simulated time it reached; `run --retry timeout` runs it again.
+    Timeout,
 }
 
 impl Status {
@@ -26,6 +29,7 @@ impl Status {
             Status::Buckled => "buckled",
             Status::Diverged => "diverged",
             Status::Failed => "failed",
+            Status::Timeout => "timeout",
         }
     }
 }

@@ -17,8 +17,9 @@ pub struct Args {
     /// Where the PNGs go (default OUT/figures).
     #[arg(long, value_name = "DIR")]
     figures: Option<PathBuf>,
-    /// Draw a phase-diagram sheet of this case (index or case id) instead; repeatable.
-    #[arg(long = "case", value_name = "INDEX|CASE_ID")]
+    /// Draw a phase-diagram sheet of this case (index, case id or label) instead;
+    /// repeatable.
+    #[arg(long = "case", value_name = "INDEX|CASE_ID|LABEL")]
     cases: Vec<String>,
     /// A run of studies/paper-static.toml (quasi-static start) for the report.
     #[arg(long = "static", value_name = "OUT")]

@@ -80,14 +80,18 @@ pub struct StudyFile {
 
 impl StudyFile {
     pub fn load(&self) -> anyhow::Result<Study> {
+        Study::load(&self.study, &self.options()).map_err(anyhow::Error::new)
+    }
+
+    /// The limits `--max-cases` and `--max-steps` set.
+    pub fn options(&self) -> LoadOptions {
         let defaults = LoadOptions::default();
         let max_steps = self.max_steps.unwrap_or(defaults.max_steps);
-        let options = LoadOptions {
+        LoadOptions {
             max_cases: self.max_cases.unwrap_or(defaults.max_cases),
             max_steps,
             max_total_steps: max_steps.saturating_mul(10_000),
-        };
-        Study::load(&self.study, &options).map_err(anyhow::Error::new)
+        }
     }
 }
 

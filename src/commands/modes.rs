@@ -17,7 +17,7 @@ pub struct ModesReport {
     pub modes: Vec<Mode>,
 }
 
-/// Picks a case by index or by case id.
+/// Picks a case by index, case id or label.
 pub fn select<'a>(study: &'a Study, which: Option<&str>) -> anyhow::Result<&'a ResolvedCase> {
     let Some(which) = which else {
         return study
@@ -25,21 +25,8 @@ pub fn select<'a>(study: &'a Study, which: Option<&str>) -> anyhow::Result<&'a R
             .first()
             .ok_or_else(|| anyhow::anyhow!("the study has no cases"));
     };
-    if let Some(case) = study.cases.iter().find(|c| c.case_id == which) {
-        return Ok(case);
-    }
-    match which.parse::<usize>() {
-        Ok(i) if i < study.cases.len() => Ok(&study.cases[i]),
-        Ok(i) => Err(anyhow::anyhow!(
-            "--case {i}: the study has {} cases (indices 0 to {})",
-            study.cases.len(),
-            study.cases.len() - 1
-        )),
-        Err(_) => Err(anyhow::anyhow!(
-            "--case {which}: no case has this id; give an index 0 to {} or a case_id from `kedsweep plan`",
-            study.cases.len() - 1
-        )),
-    }
+    let position = crate::study::one_case::find(study, which)?;
+    Ok(&study.cases[position])
 }
 
 /// Modes of `case` at time `t`, with K_L or, `preloaded`, K_T at the static deflection.
@@ -148,8 +135,9 @@ pub fn to_text(report: &ModesReport) -> String {
 pub struct Args {
     #[command(flatten)]
     file: super::StudyFile,
-    /// The case: its index in the study or its case id (default: the first case).
-    #[arg(long, value_name = "INDEX|CASE_ID")]
+    /// The case: its index in the study, its case id or its label (default: the first
+    /// case).
+    #[arg(long, value_name = "INDEX|CASE_ID|LABEL")]
     case: Option<String>,
     /// The time of the pose, s.
     #[arg(long, value_name = "T", default_value_t = 0.0)]

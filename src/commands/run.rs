@@ -14,6 +14,14 @@ use crate::sweep::{self, RunOptions, Summary};
 pub struct Args {
     #[command(flatten)]
     file: super::StudyFile,
+    /// Run this case alone (its index, case id or label) into its own directory (default
+    /// results/<study name>-case-<index>), in the same layout.
+    #[arg(long, value_name = "INDEX|CASE_ID|LABEL", conflicts_with = "shard")]
+    case: Option<String>,
+    /// With --case: set a parameter of the case (`simulation.duration=5`) or an output or
+    /// indicator setting (`output.every=1`); repeatable.
+    #[arg(long = "set", value_name = "PATH=VALUE", requires = "case")]
+    sets: Vec<String>,
     #[command(flatten)]
     flags: RunFlags,
 }
@@ -43,11 +51,61 @@ pub struct RunFlags {
     /// per table: a crash loses at most one batch.
     #[arg(long, value_name = "N", default_value_t = 16)]
     batch_cases: usize,
+    /// A wall-clock limit per case, s (over the study's `simulation.max_wall_time`): a
+    /// case over it ends as a `timeout` row with the simulated time it reached.
+    #[arg(long, value_name = "SECONDS", value_parser = positive_seconds)]
+    case_timeout: Option<f64>,
+    /// Run again the cases of OUT that ended with these statuses (comma-separated:
+    /// failed, diverged, timeout, buckled), replacing their rows; implies --resume.
+    #[arg(long, value_name = "STATUSES", value_delimiter = ',', value_parser = retry_status, conflicts_with = "overwrite")]
+    retry: Vec<String>,
 }
 
-pub fn run(args: Args) -> Outcome {
+/// The statuses `--retry` takes.
+pub const RETRY_STATUSES: [&str; 4] = ["failed", "diverged", "timeout", "buckled"];
+
+fn retry_status(text: &str) -> Result<String, String> {
+    let word = text.trim();
+    if RETRY_STATUSES.contains(&word) {
+        Ok(word.to_string())
+    } else if word == "ok" {
+        Err("`ok` cases are not retried (their rows are final); run into another --out, or --overwrite".into())
+    } else {
+        Err(format!(
+            "`{word}` is not a status to retry; valid: {}",
+            RETRY_STATUSES.join(", ")
+        ))
+    }
+}
+
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(s) if s > 0.0 && s.is_finite() => Ok(s),
+        _ => Err(format!(
+            "`{text}` is not a number of seconds > 0 (e.g. 3600 for an hour)"
+        )),
+    }
+}
+
+pub fn run(mut args: Args) -> Outcome {
     let study = args.file.load()?;
-    run_study(&study, args.flags)
+    let Some(key) = &args.case else {
+        return run_study(&study, args.flags);
+    };
+    let position = crate::study::one_case::find(&study, key)?;
+    let resolved = crate::output::resolved::to_toml(&study);
+    let alone = crate::study::one_case::one_case(
+        &study,
+        &resolved,
+        position,
+        &args.sets,
+        &args.file.options(),
+    )?;
+    let index = study.cases[position].index;
+    args.flags.out.get_or_insert_with(|| {
+        PathBuf::from("results").join(format!("{}-case-{index}", study.name))
+    });
+    run_study(&alone, args.flags)
 }
 
 fn run_study(study: &Study, flags: RunFlags) -> Outcome {
@@ -63,11 +121,13 @@ fn run_study(study: &Study, flags: RunFlags) -> Outcome {
         out: out.clone(),
         threads,
         shard,
-        resume: flags.resume,
+        resume: flags.resume || !flags.retry.is_empty(),
         overwrite: flags.overwrite,
         quiet: flags.quiet,
         batch_cases: flags.batch_cases.max(1),
         batch_interval: std::time::Duration::from_secs(10),
+        case_timeout: flags.case_timeout,
+        retry: flags.retry,
     };
     sweep::stop::install();
     let summary = sweep::run(study, &options)?;
@@ -75,7 +135,7 @@ fn run_study(study: &Study, flags: RunFlags) -> Outcome {
     for (index, label, status, message) in &summary.not_ok {
         eprintln!("  case {index} ({label}) {status}: {message}");
     }
-    let not_ok = summary.diverged + summary.failed;
+    let not_ok = summary.diverged + summary.failed + summary.timeout;
     if not_ok > summary.not_ok.len() {
         eprintln!(
             "  … and {} more; every case's status and message are in {}/cases (columns status, message)",
@@ -107,7 +167,7 @@ fn run_study(study: &Study, flags: RunFlags) -> Outcome {
 /// `kedsweep: 16 ok, 2 buckled at their static start, 0 diverged, 0 failed in 8.1 s → OUT`.
 fn summary_line(summary: &Summary, out: &std::path::Path) -> String {
     format!(
-        "kedsweep: {} ok, {}{} diverged, {} failed{} in {:.1} s → {}",
+        "kedsweep: {} ok, {}{} diverged, {} failed{}{} in {:.1} s → {}",
         summary.ok,
         if summary.buckled > 0 {
             format!("{} buckled at their static start, ", summary.buckled)
@@ -116,10 +176,15 @@ fn summary_line(summary: &Summary, out: &std::path::Path) -> String {
         },
         summary.diverged,
         summary.failed,
-        if summary.skipped > 0 {
-            format!(" ({} already done)", summary.skipped)
+        if summary.timeout > 0 {
+            format!(", {} over the time limit", summary.timeout)
         } else {
             String::new()
+        },
+        match (summary.skipped, summary.retried) {
+            (0, 0) => String::new(),
+            (done, 0) => format!(" ({done} already done)"),
+            (done, retried) => format!(" ({done} already done, {retried} retried)"),
         },
         summary.wall_time_s,
         out.display()

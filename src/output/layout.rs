@@ -7,10 +7,17 @@
 //! OUT/series/part-*.parquet   the platform's elastic state, long format
 //! OUT/limbs/part-*.parquet    per case and limb: force extremes
 //! OUT/.staging/               files being written (renamed into place when complete)
+//!
+//! OUT/runs/RUN.json           every run: provenance, end time, case counts
+//! OUT/studies/HASH.toml       every study that contributed (`output::extend`)
+//! OUT/retired/TABLE/          rows of cases a later study no longer has
+//! OUT/.lock                   the writers' lock (`output::lock`)
 //! ```
 //!
-//! A new OUT must not exist (or `--overwrite`); `--resume` creates or continues one whose
-//! study hash matches. Every refusal happens before anything on disk changes.
+//! A new OUT must not exist (or `--overwrite`); `--resume` creates or continues one: with
+//! the same study it runs the cases not yet written, with a study that differs only by
+//! its cases it extends the run (`output::extend`). Every refusal happens before anything
+//! on disk changes.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -40,6 +47,34 @@ pub struct Manifest {
     /// command line, threads, shard, start (absent in directories of older versions).
     #[serde(default)]
     pub created_by: Option<super::provenance::Provenance>,
+    /// Every study that contributed cases, first to last (`output::extend`).
+    #[serde(default)]
+    pub studies: Vec<super::extend::Contribution>,
+}
+
+impl Manifest {
+    /// Writes `OUT/manifest.json` atomically.
+    pub fn write(&self, root: &Path) -> Result<(), LayoutError> {
+        let text = serde_json::to_string_pretty(self).unwrap_or_default();
+        write_atomically(root, &OutDir::manifest_path(root), &text)
+    }
+}
+
+/// Writes `path` (in `root`) through a file of this process in `root/.staging`, fsynced,
+/// then renamed into place: a reader sees the old file or the new one.
+pub fn write_atomically(root: &Path, path: &Path, text: &str) -> Result<(), LayoutError> {
+    let staging = root.join(".staging");
+    std::fs::create_dir_all(&staging).map_err(io(&staging))?;
+    let name = path
+        .file_name()
+        .map_or("file".into(), |n| n.to_string_lossy());
+    // A name of this process: sibling shards may be writing too.
+    let staged = staging.join(format!("{name}.{}.tmp", std::process::id()));
+    std::fs::write(&staged, text).map_err(io(&staged))?;
+    std::fs::File::open(&staged)
+        .and_then(|f| f.sync_all())
+        .map_err(io(&staged))?;
+    std::fs::rename(&staged, path).map_err(io(path))
 }
 
 /// A prepared output directory.
@@ -79,6 +114,15 @@ pub enum LayoutError {
         found: String,
         expected: String,
     },
+    #[error(
+        "{path} cannot be extended with this study: its {setting} is {found} and this study's is {expected}; rows computed under the one cannot join rows of the other (a run's cases may differ, not what shapes their rows). Run the study into another --out, or set {setting} back"
+    )]
+    Incompatible {
+        path: PathBuf,
+        setting: String,
+        found: String,
+        expected: String,
+    },
     #[error(transparent)]
     Read(#[from] ReadError),
 }
@@ -101,6 +145,30 @@ impl OutDir {
 
     pub fn manifest_path(root: &Path) -> PathBuf {
         root.join("manifest.json")
+    }
+
+    /// Writes `OUT/runs/NAME.json`, one run's record (at its start, then at its end).
+    pub fn record_run(
+        &self,
+        name: &str,
+        record: &super::provenance::RunRecord,
+    ) -> Result<(), LayoutError> {
+        let dir = self.root.join("runs");
+        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+        let text = serde_json::to_string_pretty(record).unwrap_or_default();
+        write_atomically(&self.root, &dir.join(format!("{name}.json")), &text)
+    }
+
+    /// Every run's record, by start time (unreadable records skipped).
+    pub fn runs(root: &Path) -> Vec<super::provenance::RunRecord> {
+        let mut runs: Vec<super::provenance::RunRecord> = std::fs::read_dir(root.join("runs"))
+            .into_iter()
+            .flatten()
+            .filter_map(|e| std::fs::read_to_string(e.ok()?.path()).ok())
+            .filter_map(|text| serde_json::from_str(&text).ok())
+            .collect();
+        runs.sort_by_key(|r| r.provenance.started_unix_s);
+        runs
     }
 
     /// `OUT/study.toml`, the resolved study.
@@ -162,20 +230,26 @@ impl OutDir {
         if !manifest.exists() {
             create(root, study, &hash, shard.count, provenance)?;
         }
-        let out = OutDir::open(root)?;
-        if out.manifest.study_hash != hash {
-            return Err(LayoutError::Mismatch {
-                path: root.to_path_buf(),
-                found: out.manifest.study_hash,
-                expected: hash,
-            });
-        }
+        let mut out = OutDir::open(root)?;
         if out.manifest.schema_version != super::tables::SCHEMA_VERSION {
             return Err(LayoutError::Schema {
                 path: root.to_path_buf(),
                 found: out.manifest.schema_version,
                 expected: super::tables::SCHEMA_VERSION.into(),
             });
+        }
+        if out.manifest.study_hash != hash {
+            if !resume {
+                return Err(LayoutError::Mismatch {
+                    path: root.to_path_buf(),
+                    found: out.manifest.study_hash,
+                    expected: hash,
+                });
+            }
+            // Its own leftovers first: a crashed batch's orphans are not rows to renumber.
+            out.clean_orphans(shard)?;
+            super::extend::extend(root, study, &shard.part_prefix(), provenance)?;
+            out = OutDir::open(root)?;
         }
         out.clean_orphans(shard)?;
         Ok(out)
@@ -228,7 +302,16 @@ fn only_kedsweep_entries(root: &Path) -> bool {
         .map(|d| {
             d.filter_map(|e| e.ok()).all(|e| {
                 let name = e.file_name().to_string_lossy().to_string();
-                table::ALL.contains(&name.as_str()) || name == ".staging" || name == "study.toml"
+                table::ALL.contains(&name.as_str())
+                    || [
+                        ".staging",
+                        ".lock",
+                        "study.toml",
+                        "studies",
+                        "retired",
+                        "runs",
+                    ]
+                    .contains(&name.as_str())
             })
         })
         .unwrap_or(false)
@@ -259,22 +342,15 @@ fn create(
         shard_count,
         created_unix_s: provenance.started_unix_s,
         created_by: Some(provenance.clone()),
+        studies: vec![super::extend::Contribution::of(
+            study,
+            study.cases.len(),
+            0,
+            provenance,
+        )],
     };
-    let staging = root.join(".staging");
-    let write = |name: &str, text: &str| -> Result<(), LayoutError> {
-        // A name of this process: sibling shards may be creating the directory too.
-        let staged = staging.join(format!("{name}.{}.tmp", std::process::id()));
-        std::fs::write(&staged, text).map_err(io(&staged))?;
-        std::fs::File::open(&staged)
-            .and_then(|f| f.sync_all())
-            .map_err(io(&staged))?;
-        std::fs::rename(&staged, root.join(name)).map_err(io(root))
-    };
-    write("study.toml", &resolved::to_toml(study))?;
-    write(
-        "manifest.json",
-        &serde_json::to_string_pretty(&manifest).unwrap_or_default(),
-    )
+    write_atomically(root, &OutDir::study_path(root), &resolved::to_toml(study))?;
+    manifest.write(root)
 }
 
 /// The study hash: the study's name, every case (index and id) and the settings that

@@ -71,7 +71,11 @@ pub fn write_part(
         .set_key_value_metadata(Some(metadata))
         .build();
     {
-        let file = File::create(&staged)?;
+        // A finished sibling shard may have removed the empty staging directory.
+        let file = File::create(&staged).or_else(|_| {
+            std::fs::create_dir_all(staging)?;
+            File::create(&staged)
+        })?;
         let mut writer = ArrowWriter::try_new(file.try_clone()?, batch.schema(), Some(props))
             .map_err(std::io::Error::other)?;
         match groups {

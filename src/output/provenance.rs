@@ -2,7 +2,8 @@
 //! the rustc that built it, the host, the command line, the worker threads, the shard and
 //! when it started. The manifest keeps the creating run's; every Parquet part file carries
 //! its own run's as key-value metadata (`kedsweep_*` keys), so a dataset merged from
-//! shards, resumes and hosts still says what produced each row.
+//! shards, resumes and hosts still says what produced each row; `OUT/runs/RUN.json`
+//! keeps every run's with its end time and case counts.
 
 use serde::{Deserialize, Serialize};
 
@@ -22,6 +23,19 @@ pub struct Provenance {
     /// `I/N`.
     pub shard: String,
     pub started_unix_s: u64,
+}
+
+/// `OUT/runs/RUN.json`: one run's provenance, when it ended (none while it runs, or if
+/// it was killed) and what it did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    #[serde(flatten)]
+    pub provenance: Provenance,
+    pub ended_unix_s: Option<u64>,
+    /// Case counts by outcome (`ok`, `failed`, …, `retried`, `already_done`, `not_run`).
+    pub cases: std::collections::BTreeMap<String, usize>,
+    /// The signal that stopped it, if one did.
+    pub stopped_by: Option<String>,
 }
 
 impl Provenance {
@@ -62,6 +76,7 @@ impl Provenance {
                 self.started_unix_s.to_string(),
             ),
         ]
+        // A part's end time is its file's: each part is written when its batch is done.
     }
 }
 

@@ -8,22 +8,6 @@ use toml::{Table, Value as Toml};
 use crate::study::Study;
 use crate::study::registry::applicable;
 use crate::study::settings::SectionSpec;
-use crate::study::value::Value;
-
-fn to_toml_value(path: &str, v: Value) -> Toml {
-    match v {
-        Value::Real(x) => Toml::Float(x),
-        Value::Integer(i) => Toml::Integer(i),
-        Value::Text(s) => Toml::String(s),
-        Value::Bool(b) => Toml::Boolean(b),
-        Value::Reals(r) if path == "mechanism.platform_inertia" => Toml::Array(
-            r.chunks(3)
-                .map(|row| Toml::Array(row.iter().map(|x| Toml::Float(*x)).collect()))
-                .collect(),
-        ),
-        Value::Reals(r) => Toml::Array(r.into_iter().map(Toml::Float).collect()),
-    }
-}
 
 fn section<'a>(root: &'a mut Table, name: &str) -> &'a mut Table {
     root.entry(name.to_string())
@@ -79,7 +63,7 @@ pub fn to_toml(study: &Study) -> String {
             continue;
         }
         let (sec, key) = param.toml_path.split_once('.').expect("section.key");
-        section(&mut root, sec).insert(key.into(), to_toml_value(param.toml_path, param.get(base)));
+        section(&mut root, sec).insert(key.into(), param.get(base).to_toml(param.toml_path));
     }
     if !base.mechanism.trajectory_parameters.is_empty() {
         // Declared parameters set in [mechanism]: trajectories.NAME.PARAMETER = x.

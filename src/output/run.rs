@@ -86,14 +86,15 @@ impl Run {
     /// those cases' rows).
     pub fn open_cases(root: &Path, keys: &[String]) -> Result<Run, RunReadError> {
         let dir = root.join(table::CASES);
-        let ids = read_table_columns(&dir, Some(&[CASE_ID, cases::INDEX]))?;
+        let ids = read_table_columns(&dir, Some(&[CASE_ID, cases::INDEX, cases::LABEL]))?;
         let (id, index) = (ids.texts(CASE_ID), ids.numbers(cases::INDEX));
+        let label = ids.texts(cases::LABEL);
         let mut wanted = BTreeSet::new();
-        if let (Some(id), Some(index)) = (id, index) {
+        if let (Some(id), Some(index), Some(label)) = (id, index, label) {
             for key in keys {
                 let as_index = key.parse::<u64>().ok().map(|i| i as f64);
                 for row in 0..ids.rows {
-                    if id[row] == *key || as_index == Some(index[row]) {
+                    if id[row] == *key || label[row] == *key || as_index == Some(index[row]) {
                         wanted.insert(id[row].clone());
                     }
                 }
@@ -160,9 +161,12 @@ impl Run {
         self.cases.texts(column).map_or("", |v| &v[row])
     }
 
-    /// The case rows matching an index or case id as `--case` gives it.
+    /// The case rows matching an index, case id or label as `--case` gives it.
     pub fn find_case(&self, key: &str) -> Option<usize> {
         if let Some(row) = self.case_ids().iter().position(|id| id == key) {
+            return Some(row);
+        }
+        if let Some(row) = self.labels().iter().position(|l| l == key) {
             return Some(row);
         }
         let index: f64 = key.parse::<u64>().ok()? as f64;

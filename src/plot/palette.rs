@@ -17,7 +17,7 @@ pub fn regime_colour(regime: &str) -> RGBColor {
         "decaying" => RGBColor(204, 121, 167),
         "unstable" => RGBColor(230, 159, 0),
         "outside validity" => RGBColor(120, 120, 120),
-        "failed" | "diverged" => RGBColor(0, 0, 0),
+        "failed" | "diverged" | "timeout" => RGBColor(0, 0, 0),
         "buckled" => RGBColor(70, 70, 70),
         "missing" => RGBColor(255, 255, 255),
         _ => RGBColor(200, 200, 200), // undecided
@@ -54,7 +54,8 @@ pub fn legend_rank(regime: &str) -> (usize, String) {
         "buckled" => 9,
         "diverged" => 10,
         "failed" => 11,
-        _ => 12,
+        "timeout" => 12,
+        _ => 13,
     };
     // "period 2" before "period 10".
     let number = regime

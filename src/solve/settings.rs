@@ -43,6 +43,9 @@ pub struct SimulationParams {
     /// End a mechanism case at its first limb yield (false): its motion beyond cannot
     /// happen in an elastic limb.
     pub stop_on_yield: bool,
+    /// A wall-clock limit per case, s (`None`: none): a case over it ends as `timeout`
+    /// with the simulated time it reached. Not physics: outside the case id.
+    pub max_wall_time: Option<f64>,
 }
 
 impl SimulationParams {
@@ -60,6 +63,7 @@ impl SimulationParams {
             gravity_magnitude: None,
             solver: Solver::Sparse,
             stop_on_yield: false,
+            max_wall_time: None,
         }
     }
 

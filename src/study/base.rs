@@ -120,7 +120,8 @@ pub(super) fn base_params(
             gravity,
             gravity_magnitude,
             solver,
-            stop_on_yield
+            stop_on_yield,
+            max_wall_time
         ]
     );
     written!(

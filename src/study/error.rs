@@ -75,6 +75,12 @@ impl StudyError {
         self.0.suggestion = closest(word, candidates).map(str::to_string);
         self
     }
+
+    /// The same with `suggestion` as the did-you-mean (a key's home, found by its name).
+    pub fn suggesting(mut self, suggestion: impl Into<String>) -> Self {
+        self.0.suggestion = Some(suggestion.into());
+        self
+    }
 }
 
 impl fmt::Display for StudyError {

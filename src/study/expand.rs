@@ -39,9 +39,18 @@ fn lookup(
         )
         .valid("one value per study in its own section; parameters that can be swept are listed in the README (\"Parameters\")"));
     }
-    Err(StudyError::at(source, at, format!("unknown parameter `{name}`"))
-        .valid("trajectory, material, diameter, platform_mass, or a dotted path such as simulation.dt, damping.ratio, duffing.forcing_amplitude, trajectories.NAME.PARAMETER (see the README's parameter list)")
-        .suggest(name, registry.all_names()))
+    let error = StudyError::at(source, at, format!("unknown parameter `{name}`"))
+        .valid("trajectory, material, diameter, platform_mass, or a dotted path such as simulation.dt, damping.ratio, duffing.forcing_amplitude, trajectories.NAME.PARAMETER (see the README's parameter list)");
+    // A bare name of a parameter with a section (`duration` → `simulation.duration`).
+    let dotted = format!(".{name}");
+    match registry
+        .all_names()
+        .into_iter()
+        .find(|n| n.ends_with(&dotted))
+    {
+        Some(home) => Err(error.suggesting(home)),
+        None => Err(error.suggest(name, registry.all_names())),
+    }
 }
 
 /// Why a setting that is no case parameter cannot be an axis, if `name` is one.

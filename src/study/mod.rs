@@ -16,6 +16,7 @@ pub mod identity;
 mod linked;
 mod misplaced;
 mod named;
+pub mod one_case;
 pub mod params;
 pub mod registry;
 pub mod schema;
@@ -48,6 +49,17 @@ pub struct LoadOptions {
     pub max_steps: u64,
     /// The most time steps all cases together may take (`--max-steps` too, × 10,000).
     pub max_total_steps: u64,
+}
+
+impl LoadOptions {
+    /// No limits: a study already accepted once (an output directory's resolved study).
+    pub fn unlimited() -> Self {
+        LoadOptions {
+            max_cases: u64::MAX,
+            max_steps: u64::MAX,
+            max_total_steps: u64::MAX,
+        }
+    }
 }
 
 impl Default for LoadOptions {
@@ -230,6 +242,15 @@ impl Study {
         Ok(registry::Registry::of_trajectories(&trajectories(
             &source, &raw,
         )?))
+    }
+
+    /// The case with this index (a one-case study's case keeps its index in the study it
+    /// came from, so the position is not always the index).
+    pub fn case_at(&self, index: usize) -> &ResolvedCase {
+        match self.cases.binary_search_by_key(&index, |c| c.index) {
+            Ok(position) => &self.cases[position],
+            Err(_) => panic!("no case with index {index} in study {}", self.name),
+        }
     }
 
     /// The declared parameters the cases table writes: those of every trajectory some

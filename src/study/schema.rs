@@ -98,6 +98,7 @@ pub struct RawSimulation {
     pub gravity_magnitude: Option<f64>,
     pub solver: Option<String>,
     pub stop_on_yield: Option<bool>,
+    pub max_wall_time: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -14,6 +14,23 @@ pub enum Value {
 }
 
 impl Value {
+    /// As a TOML value of the parameter at `path` (the platform inertia as rows of 3).
+    pub fn to_toml(self, path: &str) -> toml::Value {
+        use toml::Value as Toml;
+        match self {
+            Value::Real(x) => Toml::Float(x),
+            Value::Integer(i) => Toml::Integer(i),
+            Value::Text(s) => Toml::String(s),
+            Value::Bool(b) => Toml::Boolean(b),
+            Value::Reals(r) if path == "mechanism.platform_inertia" => Toml::Array(
+                r.chunks(3)
+                    .map(|row| Toml::Array(row.iter().map(|x| Toml::Float(*x)).collect()))
+                    .collect(),
+            ),
+            Value::Reals(r) => Toml::Array(r.into_iter().map(Toml::Float).collect()),
+        }
+    }
+
     /// Short type name for messages.
     pub fn type_name(&self) -> &'static str {
         match self {

@@ -6,6 +6,7 @@
 pub mod progress;
 pub mod stop;
 
+use std::collections::HashSet;
 use std::path::PathBuf;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -15,10 +16,10 @@ use rayon::prelude::*;
 use crate::case::result::{CaseResult, Status};
 use crate::case::{self, Asked, Shared};
 use crate::output::layout::{LayoutError, OutDir};
-use crate::output::provenance::Provenance;
+use crate::output::provenance::{Provenance, RunRecord};
 use crate::output::schema::table;
 pub use crate::output::shard::Shard;
-use crate::output::{parquet, tables};
+use crate::output::{lock, parquet, replace, tables};
 use crate::solve::newmark::Workspace;
 use crate::study::{ResolvedCase, Study};
 use progress::Progress;
@@ -36,6 +37,10 @@ pub struct RunOptions {
     pub batch_cases: usize,
     /// … or this long after the last flush.
     pub batch_interval: Duration,
+    /// A wall-clock limit per case, s, over the study's `simulation.max_wall_time`.
+    pub case_timeout: Option<f64>,
+    /// Statuses whose cases run again, their rows replaced (`--retry failed,diverged`).
+    pub retry: Vec<String>,
 }
 
 /// What a run did.
@@ -46,10 +51,14 @@ pub struct Summary {
     pub buckled: usize,
     pub diverged: usize,
     pub failed: usize,
+    /// Cases stopped at their wall-clock limit.
+    pub timeout: usize,
     /// Cases of this shard found already written.
     pub skipped: usize,
     /// Of those, how many had not ended ok.
     pub skipped_not_ok: usize,
+    /// Cases run again by `--retry` (their old rows replaced).
+    pub retried: usize,
     /// The signal that stopped the run early, if one did.
     pub stopped: Option<stop::Signal>,
     /// Cases cut or not started because of it (to run with `--resume`).
@@ -62,7 +71,7 @@ pub struct Summary {
 
 impl Summary {
     pub fn any_failed(&self) -> bool {
-        self.diverged + self.failed + self.skipped_not_ok > 0
+        self.diverged + self.failed + self.timeout + self.skipped_not_ok > 0
     }
 }
 
@@ -88,73 +97,81 @@ fn part_name(shard: Shard, run: &str, seq: usize) -> String {
 pub const NOT_OK_LISTED: usize = 5;
 
 /// Writes one batch: series and limbs first, the cases part last (the batch's commit).
+/// Cases being retried (`retried`) replace their old rows table by table
+/// (`output::replace`, under the directory's exclusive lock); new cases add parts under
+/// the shared lock, beside other shards.
 fn flush(
     out: &OutDir,
     study: &Study,
     provenance: &Provenance,
-    shard: Shard,
-    run: &str,
-    seq: usize,
+    part: (Shard, &str, usize),
+    retried: &HashSet<String>,
     batch: &mut Vec<CaseResult>,
 ) -> Result<(), RunError> {
+    let (shard, run, seq) = part;
     let hash = &out.manifest.study_hash;
     if batch.is_empty() {
         return Ok(());
     }
     batch.sort_by_key(|r| r.index);
     let rows: Vec<(&ResolvedCase, &CaseResult)> =
-        batch.iter().map(|r| (&study.cases[r.index], r)).collect();
+        batch.iter().map(|r| (study.case_at(r.index), r)).collect();
     let name = part_name(shard, run, seq);
-    let staging = out.staging();
-    let write = |name_of_table: &str, b: arrow_array::RecordBatch| {
-        let dir = out.table(name_of_table);
-        let groups = match name_of_table {
-            table::SERIES => parquet::Groups::ByCase,
-            _ => parquet::Groups::Rows,
-        };
-        parquet::write_part(&b, &staging, &dir, &name, groups).map_err(|source| RunError::Write {
-            path: dir.join(&name),
-            source,
-        })
-    };
+    let meta = |t: &str| tables::metadata(t, hash, &study.name, provenance);
+    let mut parts = Vec::new();
     if study.output.series {
-        write(
+        parts.push((
             table::SERIES,
-            tables::series_batch(
-                &rows,
-                tables::metadata(table::SERIES, hash, &study.name, provenance),
-            ),
-        )?;
+            tables::series_batch(&rows, meta(table::SERIES)),
+        ));
     }
-    write(
-        table::LIMBS,
-        tables::limbs_batch(
-            &rows,
-            tables::metadata(table::LIMBS, hash, &study.name, provenance),
-        ),
-    )?;
-    write(
+    parts.push((table::LIMBS, tables::limbs_batch(&rows, meta(table::LIMBS))));
+    parts.push((
         table::SECTIONS,
-        tables::sections_batch(
-            &rows,
-            tables::metadata(table::SECTIONS, hash, &study.name, provenance),
-        ),
-    )?;
-    write(
+        tables::sections_batch(&rows, meta(table::SECTIONS)),
+    ));
+    parts.push((
         table::LYAPUNOV,
-        tables::lyapunov_batch(
-            &rows,
-            tables::metadata(table::LYAPUNOV, hash, &study.name, provenance),
-        ),
-    )?;
-    write(
+        tables::lyapunov_batch(&rows, meta(table::LYAPUNOV)),
+    ));
+    parts.push((
         table::CASES,
-        tables::cases_batch(
-            &study.declared_columns(),
-            &rows,
-            tables::metadata(table::CASES, hash, &study.name, provenance),
-        ),
-    )?;
+        tables::cases_batch(&study.declared_columns(), &rows, meta(table::CASES)),
+    ));
+    let replacing: HashSet<String> = rows
+        .iter()
+        .map(|(c, _)| c.case_id.clone())
+        .filter(|id| retried.contains(id))
+        .collect();
+    let failed = |path: std::path::PathBuf| move |source| RunError::Write { path, source };
+    if replacing.is_empty() {
+        let _lock = lock::shared(&out.root).map_err(failed(lock::path(&out.root)))?;
+        for (t, b) in parts {
+            let groups = match t {
+                table::SERIES => parquet::Groups::ByCase,
+                _ => parquet::Groups::Rows,
+            };
+            parquet::write_part(&b, &out.staging(), &out.table(t), &name, groups)
+                .map_err(failed(out.table(t).join(&name)))?;
+        }
+    } else {
+        let _lock = lock::exclusive(&out.root).map_err(failed(lock::path(&out.root)))?;
+        // Every table, also one this batch adds nothing to (series off): no old rows stay.
+        for t in table::ALL {
+            let add = parts
+                .iter()
+                .filter(|(p, _)| *p == t)
+                .map(|(_, b)| (name.clone(), b.clone()))
+                .collect();
+            let change = replace::Change {
+                drop: replacing.clone(),
+                add,
+                ..Default::default()
+            };
+            replace::apply(&out.root, t, &shard.part_prefix(), change)
+                .map_err(failed(out.table(t)))?;
+        }
+    }
     batch.clear();
     Ok(())
 }
@@ -181,9 +198,20 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
         .filter(|c| options.shard.contains(c.index))
         .collect();
     let mut summary = Summary::default();
+    let retried: HashSet<String> = mine
+        .iter()
+        .filter(|c| {
+            out.done
+                .get(&c.case_id)
+                .is_some_and(|s| options.retry.contains(s))
+        })
+        .map(|c| c.case_id.clone())
+        .collect();
+    summary.retried = retried.len();
     let todo: Vec<&ResolvedCase> = mine
         .iter()
         .filter(|c| match out.done.get(&c.case_id) {
+            Some(_) if retried.contains(&c.case_id) => true,
             Some(status) => {
                 summary.skipped += 1;
                 summary.skipped_not_ok += !matches!(status.as_str(), "ok" | "buckled") as usize;
@@ -208,11 +236,22 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
             .unwrap_or(0),
         std::process::id() & 0xfffff
     );
+    let record_name = format!("{}{run_id}", options.shard.part_prefix());
+    out.record_run(
+        &record_name,
+        &RunRecord {
+            provenance: provenance.clone(),
+            ended_unix_s: None,
+            cases: Default::default(),
+            stopped_by: None,
+        },
+    )?;
     let shared = Shared::default();
     let asked = Asked {
         indicators: &study.indicators,
         every: study.output.every,
         cancel: Some(stop::flag()),
+        time_limit_s: options.case_timeout,
     };
     let mut progress = Progress::new(todo.len() as u64, options.quiet);
     let (tx, rx) = mpsc::sync_channel::<CaseResult>(2 * threads);
@@ -220,7 +259,8 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
     let mut seq = 0;
     let mut last_flush = Instant::now();
     let write = |seq: usize, batch: &mut Vec<CaseResult>| {
-        flush(&out, study, &provenance, options.shard, &run_id, seq, batch)
+        let part = (options.shard, run_id.as_str(), seq);
+        flush(&out, study, &provenance, part, &retried, batch)
     };
     let written = std::thread::scope(|scope| -> Result<(), RunError> {
         scope.spawn(|| {
@@ -247,10 +287,14 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
                 Status::Buckled => summary.buckled += 1,
                 Status::Diverged => summary.diverged += 1,
                 Status::Failed => summary.failed += 1,
+                Status::Timeout => summary.timeout += 1,
             }
-            let bad = matches!(result.status, Status::Diverged | Status::Failed);
+            let bad = matches!(
+                result.status,
+                Status::Diverged | Status::Failed | Status::Timeout
+            );
             if bad && summary.not_ok.len() < NOT_OK_LISTED {
-                let label = study.cases[result.index].label.clone();
+                let label = study.case_at(result.index).label.clone();
                 let first_line = result.message.lines().next().unwrap_or("").to_string();
                 summary
                     .not_ok
@@ -272,17 +316,44 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
     summary.wall_time_s = progress.elapsed().as_secs_f64();
     summary.stopped = stop::requested();
     if summary.stopped.is_some() {
-        let done = summary.ok + summary.buckled + summary.diverged + summary.failed;
+        let done =
+            summary.ok + summary.buckled + summary.diverged + summary.failed + summary.timeout;
         summary.not_run = todo.len() - done;
     }
+    out.record_run(&record_name, &summary.record(&provenance))?;
+    // Staged files are gone once their batch landed: an empty .staging is not left
+    // behind (a sibling shard that still writes recreates it).
+    let _ = std::fs::remove_dir(out.staging());
     Ok(summary)
+}
+
+impl Summary {
+    /// This run's record for `OUT/runs/`.
+    fn record(&self, provenance: &Provenance) -> RunRecord {
+        let cases = [
+            ("ok", self.ok),
+            ("buckled", self.buckled),
+            ("diverged", self.diverged),
+            ("failed", self.failed),
+            ("timeout", self.timeout),
+            ("retried", self.retried),
+            ("already_done", self.skipped),
+            ("not_run", self.not_run),
+        ];
+        RunRecord {
+            provenance: provenance.clone(),
+            ended_unix_s: Some(crate::output::provenance::now_unix_s()),
+            cases: cases.iter().map(|(k, n)| (k.to_string(), *n)).collect(),
+            stopped_by: self.stopped.map(|s| s.name().to_string()),
+        }
+    }
 }
 
 /// Whether a case that arrived after a stop request ended before its duration (cut at a
 /// step, or ended early on its own: either way it runs again on `--resume`, which gives
 /// the same values).
 fn was_cut(study: &Study, result: &CaseResult) -> bool {
-    let sim = &study.cases[result.index].params.simulation;
+    let sim = &study.case_at(result.index).params.simulation;
     let last_step = sim.steps() as f64 * sim.dt;
     result.record.end_time_s < last_step * (1.0 - 1e-12)
 }

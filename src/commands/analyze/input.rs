@@ -45,6 +45,44 @@ fn case_ids(path: &Path) -> anyhow::Result<BTreeSet<String>> {
     Ok(ids)
 }
 
+/// The case id `key` names in the table at `path`: a case id, a label, or (with the
+/// run's `cases` table beside it, as for `OUT/series`) an index.
+fn case_id_of(path: &Path, key: &str) -> anyhow::Result<String> {
+    let mut found = None;
+    let label = crate::output::schema::cases::LABEL;
+    scan(path, Some(&[CASE_ID, label]), None, |part, _| {
+        if let (Some(Column::Text(ids)), Some(Column::Text(labels))) =
+            (part.columns.get(CASE_ID), part.columns.get(label))
+        {
+            let row = (0..ids.len()).find(|&i| ids[i] == key || labels[i] == key);
+            found = found.take().or(row.map(|i| ids[i].clone()));
+        }
+        Ok(())
+    })?;
+    if let Some(id) = found {
+        return Ok(id);
+    }
+    let cases = path
+        .parent()
+        .map(|p| p.join(crate::output::schema::table::CASES))
+        .filter(|c| c.is_dir() && path.is_dir());
+    if let (Ok(index), Some(cases)) = (key.parse::<u64>(), cases) {
+        let table = crate::output::read::read_table_columns(
+            &cases,
+            Some(&[CASE_ID, crate::output::schema::cases::INDEX]),
+        )?;
+        if let (Some(ids), Some(indices)) = (
+            table.texts(CASE_ID),
+            table.numbers(crate::output::schema::cases::INDEX),
+        ) {
+            if let Some(i) = indices.iter().position(|&i| i == index as f64) {
+                return Ok(ids[i].clone());
+            }
+        }
+    }
+    Ok(key.to_string()) // reported below as not in the table
+}
+
 /// The numeric columns of a Parquet file or table directory — of `case` when it holds a
 /// `case_id` column (required when it holds several) — and the case read.
 pub(super) fn read_parquet(
@@ -64,7 +102,7 @@ pub(super) fn read_parquet(
     let chosen = if !order.iter().any(|n| n == CASE_ID) {
         None
     } else if let Some(c) = case {
-        Some(c.to_string())
+        Some(case_id_of(path, c)?)
     } else {
         let ids = case_ids(path)?;
         match ids.len() {

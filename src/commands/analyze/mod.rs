@@ -223,8 +223,9 @@ pub struct Args {
     /// The time column (default: t_s, t, time or time_s).
     #[arg(long, value_name = "NAME")]
     time_column: Option<String>,
-    /// The case to analyse when the file holds several (a case_id column).
-    #[arg(long, value_name = "CASE_ID")]
+    /// The case to analyse when the file holds several (a case_id column): its case id,
+    /// its label, or its index (for a run's `OUT/series`, whose `OUT/cases` is beside it).
+    #[arg(long, value_name = "CASE_ID|LABEL|INDEX")]
     case: Option<String>,
     /// One JSON object per column, one per line (JSON Lines).
     #[arg(long)]

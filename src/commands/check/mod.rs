@@ -90,6 +90,8 @@ pub fn check(study: &Study, options: &CheckOptions) -> Result<CheckReport, Check
         quiet: options.quiet,
         batch_cases: 64,
         batch_interval: Duration::from_secs(10),
+        case_timeout: None,
+        retry: Vec::new(),
     };
     crate::sweep::run(study, &run_options)?;
     let run = Run::open(&out)?;

@@ -27,7 +27,7 @@ use super::schema::{self, CASE_ID};
 use crate::study::value::Value;
 
 /// Version of the table layouts; bumped when a column changes.
-pub const SCHEMA_VERSION: &str = "6";
+pub const SCHEMA_VERSION: &str = "7";
 
 /// Provenance written into every file (Arrow schema and Parquet key-value metadata).
 pub fn metadata(

@@ -292,8 +292,8 @@ mod tests {
             let base = CaseParams::defaults_for(model);
             for param in PARAMS.iter().filter(|p| p.applies_to(model)) {
                 let mut value = param.get(&base);
-                if param.is_derived(&base) && matches!(value, Value::Real(x) if x.is_nan()) {
-                    // A material override not set reads NaN: set one.
+                if param.is_derived(&base) && matches!(value, Value::Real(x) if !x.is_finite()) {
+                    // A material override not set reads NaN, no wall-clock limit ∞: set one.
                     value = Value::Real(1e9);
                 }
                 let admitted = param.admits(&value).unwrap_or_else(|e| {

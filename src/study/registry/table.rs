@@ -550,6 +550,23 @@ pub static PARAMS: &[Param] = &[
         },
     },
     Param {
+        path: "simulation.max_wall_time",
+        toml_path: "simulation.max_wall_time",
+        model: None,
+        check: Check::Positive,
+        unit: "s",
+        doc: "wall-clock limit per case (none by default); a case over it ends as `timeout`",
+        // Whether a case finishes, not what it computes: outside the case id, like the
+        // solver (`run --retry timeout` with a larger limit replaces the row).
+        identity: Identity::Excluded,
+        damping: None,
+        derived: Some(|p| p.simulation.max_wall_time.is_none()),
+        access: Access::Field {
+            get: |p| Value::Real(p.simulation.max_wall_time.unwrap_or(f64::INFINITY)),
+            set: |p, v| p.simulation.max_wall_time = Some(real(&v)),
+        },
+    },
+    Param {
         path: "simulation.solver",
         toml_path: "simulation.solver",
         model: None,
