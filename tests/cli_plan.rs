@@ -99,7 +99,13 @@ fn plan_prints_a_table_with_the_count_and_the_varied_parameters() {
             "platform_mass"
         ]
     );
-    assert_eq!(lines.count(), 18);
+    let rest: Vec<&str> = lines.collect();
+    assert_eq!(rest.len(), 19, "18 cases and the cost");
+    assert!(
+        rest[18].starts_with("cost: 18 cases, 180000 time steps (18 s simulated): ≈ "),
+        "{}",
+        rest[18]
+    );
 }
 
 #[test]

@@ -158,7 +158,8 @@ fn a_trajectory_that_leaves_the_stroke_is_a_study_error() {
         err.to_string(),
         "far.toml:7:23: grid[0].trajectory[1]: trajectory \"far\" leaves the limb stroke: limb 1 is \
          1.64003335408 m long at t = 0.6681 s\n  valid: a trajectory whose limb lengths stay within \
-         max(l_p, l_c) = 0.88 m ≤ l ≤ l_c + l_p = 1.64 m at every step time"
+         max(l_p, l_c) = 0.88 m ≤ l ≤ l_c + l_p = 1.64 m at every step time, or \
+         simulation.duration ≤ 0.668 s (the longest that stays inside)"
     );
     // The same trajectory over a shorter duration stays inside.
     let short = text.replace("[[grid]]", "[simulation]\nduration = 0.6\n[[grid]]");

@@ -358,6 +358,21 @@ fn one_case_alone_gives_its_rows_of_the_full_run() {
         cases[0]
     );
     assert!(cases[0].contains(&"index=2".to_string()));
+    // Never into the full run's directory: that would make it a run of one case.
+    let (code, stderr) = run(&[
+        s,
+        "--case",
+        "2",
+        "--out",
+        full.to_str().unwrap(),
+        "--resume",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("holds a run of 4 cases; choose another --out"),
+        "{stderr}"
+    );
+    assert_eq!(ids(&full.join("cases")).len(), 4);
     // Bad keys say what would be valid.
     let (code, stderr) = run(&[
         s,
@@ -371,4 +386,102 @@ fn one_case_alone_gives_its_rows_of_the_full_run() {
     let (code, stderr) = run(&[s, "--case", "1", "--set", "simulation.duration=-1"]);
     assert_eq!(code, 2);
     assert!(stderr.contains("simulation.duration"), "{stderr}");
+}
+
+#[test]
+fn plan_prices_the_study_and_doubts_unit_slips() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    // diameter = 20 (meant as mm): valid, but warned with the unit expected.
+    let slip = write(
+        "slip.toml",
+        "name = \"slip\"\n[[grid]]\ndiameter = [0.02, 20.0]\n",
+    );
+    let (code, _, stderr) = kedsweep(&["plan", &slip]);
+    assert_eq!(code, 0);
+    assert!(
+        stderr.contains("diameter = 20 m is more than a tenth of the shortest limb")
+            && stderr.contains("accept = [\"diameter\"]"),
+        "{stderr}"
+    );
+    let meant = write(
+        "meant.toml",
+        "name = \"slip\"\naccept = [\"diameter\"]\n[[grid]]\ndiameter = [0.02, 20.0]\n",
+    );
+    let (code, _, stderr) = kedsweep(&["plan", &meant]);
+    assert_eq!(code, 0);
+    assert!(!stderr.contains("shortest limb"), "{stderr}");
+    let wrong = write("wrong.toml", "name = \"slip\"\naccept = [\"diametre\"]\n");
+    let (code, _, stderr) = kedsweep(&["plan", &wrong]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("accept[0]") && stderr.contains("platform_mass"),
+        "{stderr}"
+    );
+
+    // The cost: steps and simulated time exact, the estimate in proportion to them.
+    let cost = |path: &str| {
+        let (code, json, stderr) = kedsweep(&["plan", path, "--json"]);
+        assert_eq!(code, 0, "{stderr}");
+        serde_json::from_str::<serde_json::Value>(&json).unwrap()["cost"].clone()
+    };
+    let one = cost("studies/paper.toml");
+    assert_eq!(one["cases"], 18);
+    assert_eq!(
+        one["steps"].as_f64(),
+        Some(180_000.0),
+        "18 cases × 1 s / 1e-4 s"
+    );
+    assert_eq!(one["simulated_s"].as_f64(), Some(18.0));
+    let paper = std::fs::read_to_string("studies/paper.toml").unwrap();
+    let line = "\nduration = 1.0 ";
+    assert_eq!(
+        paper.matches(line).count(),
+        1,
+        "the paper study's duration line"
+    );
+    // 1.5 s: eq23 leaves the stroke at 1.73 s.
+    let twice = write("twice.toml", &paper.replace(line, "\nduration = 1.5 "));
+    let two = cost(&twice);
+    let ratio = two["core_hours"].as_f64().unwrap() / one["core_hours"].as_f64().unwrap();
+    assert!(
+        (ratio - 1.5).abs() < 1e-3,
+        "1.5 times the steps, 1.5 times the cost: {ratio}"
+    );
+    assert!(two["output_bytes"].as_f64() > one["output_bytes"].as_f64());
+
+    // A trajectory that leaves the stroke only late: the message gives the longest
+    // duration that fits, and that duration does fit.
+    let long = write(
+        "long.toml",
+        "name = \"long\"\n[simulation]\nduration = 40.0\n",
+    );
+    let (code, _, stderr) = kedsweep(&["plan", &long]);
+    assert_eq!(code, 2);
+    let fits = stderr
+        .split("simulation.duration ≤ ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .unwrap_or_else(|| panic!("no longest duration in: {stderr}"))
+        .to_string();
+    let ok = write(
+        "ok.toml",
+        &format!("name = \"long\"\n[simulation]\nduration = {fits}\n"),
+    );
+    let (code, _, stderr) = kedsweep(&["plan", &ok]);
+    assert_eq!(code, 0, "the duration the message names fits: {stderr}");
+    let step_more = fits.parse::<f64>().unwrap() + 2e-4;
+    let over = write(
+        "over.toml",
+        &format!("name = \"long\"\n[simulation]\nduration = {step_more}\n"),
+    );
+    assert_eq!(
+        kedsweep(&["plan", &over]).0,
+        2,
+        "and two steps more does not"
+    );
 }

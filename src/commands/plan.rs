@@ -9,7 +9,19 @@ use crate::study::Study;
 
 /// `{ "study", "model", "count", "varied", "cases": [{ "index", "case_id", "label",
 /// "parameters": { path: value } }], "warnings": [{ "index", "message", … }] }`.
-pub fn to_json(study: &Study, warnings: &[ShortWindow]) -> serde_json::Value {
+pub fn to_json(
+    study: &Study,
+    warnings: &[ShortWindow],
+    plausibility: &[crate::study::plausible::Warning],
+) -> serde_json::Value {
+    let c = crate::sweep::cost::estimate(study);
+    let cost = serde_json::json!({
+        "cases": c.cases,
+        "steps": c.steps as f64,
+        "simulated_s": c.simulated_s,
+        "core_hours": c.core_hours,
+        "output_bytes": c.output_bytes,
+    });
     let cases: Vec<serde_json::Value> = study
         .cases
         .iter()
@@ -42,7 +54,14 @@ pub fn to_json(study: &Study, warnings: &[ShortWindow]) -> serde_json::Value {
             "needed_window_s": w.needed_s,
             "suggested_duration_s": w.duration_s,
             "message": w.message(),
-        })).collect::<Vec<_>>(),
+        })).chain(plausibility.iter().map(|w| serde_json::json!({
+            "index": w.index,
+            "kind": "plausibility",
+            "key": w.key,
+            "cases": w.cases,
+            "message": w.text(),
+        }))).collect::<Vec<_>>(),
+        "cost": cost,
     })
 }
 
@@ -172,10 +191,16 @@ pub struct Args {
 pub fn run(args: Args) -> super::Outcome {
     let study = args.file.load()?;
     let warnings = short_windows(&study);
+    let plausibility = study.plausibility_warnings();
     if args.json {
-        println!("{}", to_json(&study, &warnings));
+        println!("{}", to_json(&study, &warnings, &plausibility));
     } else {
         print!("{}", to_text(&study));
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        println!("cost: {}", crate::sweep::cost::estimate(&study).text(cores));
+    }
+    for w in &plausibility {
+        eprintln!("warning: {}", w.text());
     }
     const SHOWN: usize = 5;
     for w in warnings.iter().take(SHOWN) {

@@ -102,13 +102,28 @@ pub fn run(mut args: Args) -> Outcome {
         &args.file.options(),
     )?;
     let index = study.cases[position].index;
-    args.flags.out.get_or_insert_with(|| {
+    let out = args.flags.out.get_or_insert_with(|| {
         PathBuf::from("results").join(format!("{}-case-{index}", study.name))
     });
+    // A one-case run resumed into another run's directory would extend that run to one
+    // case (its other cases retired): refused.
+    if let Ok(existing) = crate::output::layout::OutDir::open(out) {
+        let hash = crate::output::layout::study_hash(&alone);
+        if existing.manifest.study_hash != hash && existing.manifest.case_count != 1 {
+            anyhow::bail!(
+                "--case writes a run of one case, and {} holds a run of {} cases; choose another --out (default results/<study>-case-<index>)",
+                out.display(),
+                existing.manifest.case_count
+            );
+        }
+    }
     run_study(&alone, args.flags)
 }
 
 fn run_study(study: &Study, flags: RunFlags) -> Outcome {
+    for w in study.plausibility_warnings() {
+        eprintln!("warning: {}", w.text());
+    }
     let shard = match flags.shard.as_deref() {
         Some(text) => Shard::parse(text)?,
         None => Shard::ALL,

@@ -56,6 +56,10 @@ pub fn to_toml(study: &Study) -> String {
         Toml::String(study.description.clone()),
     );
     root.insert("model".into(), Toml::String(study.model.name().into()));
+    if !study.accept.is_empty() {
+        let keys = study.accept.iter().map(|k| Toml::String(k.clone()));
+        root.insert("accept".into(), Toml::Array(keys.collect()));
+    }
     let base = &study.base;
     for param in applicable(base) {
         // Derived defaults stay derived: written, they would stop following their source.

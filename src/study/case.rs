@@ -253,7 +253,13 @@ fn resolve_mechanism(
                 "trajectory \"{}\"{with} leaves the limb stroke: limb {} is {} m long at t = {} s",
                 m.trajectory, v.limb, round_12(v.length), round_12(v.time)
             )).valid(format!(
-                "a trajectory whose limb lengths stay within max(l_p, l_c) = {lo} m ≤ l ≤ l_c + l_p = {hi} m at every step time"
+                "a trajectory whose limb lengths stay within max(l_p, l_c) = {lo} m ≤ l ≤ l_c + l_p = {hi} m at every step time{}",
+                if v.time > 0.0 {
+                    // The step before the first outside is the last one inside.
+                    format!(", or simulation.duration ≤ {} s (the longest that stays inside)", round_12(v.time - sim.dt))
+                } else {
+                    String::new()
+                }
             )));
         }
         ctx.strokes.insert(stroke_key);

@@ -18,6 +18,7 @@ mod misplaced;
 mod named;
 pub mod one_case;
 pub mod params;
+pub mod plausible;
 pub mod registry;
 pub mod schema;
 pub mod settings;
@@ -98,6 +99,8 @@ pub struct Study {
     pub cases: Vec<ResolvedCase>,
     /// Registry indices of the parameters whose value differs between cases.
     pub varied: Vec<usize>,
+    /// The plausibility warnings it silences (`accept = [...]`).
+    pub accept: Vec<String>,
 }
 
 impl Study {
@@ -132,6 +135,16 @@ impl Study {
             RawModel::Duffing => ModelKind::Duffing,
         };
         check_sections(&source, &raw, model)?;
+        for (i, key) in raw.accept.iter().enumerate() {
+            if !plausible::keys().any(|k| k == key) {
+                return Err(StudyError::at(
+                    &source,
+                    &KeyPath::parse(&format!("accept[{i}]")),
+                    format!("`{key}` is not a plausibility warning's key"),
+                )
+                .valid(plausible::keys().collect::<Vec<_>>().join(", ")));
+            }
+        }
         let materials = materials(&source, &raw)?;
         let trajectories = trajectories(&source, &raw)?;
         let registry = registry::Registry::of_trajectories(&trajectories);
@@ -224,6 +237,7 @@ impl Study {
             output,
             cases,
             varied,
+            accept: raw.accept,
         })
     }
 }
@@ -242,6 +256,11 @@ impl Study {
         Ok(registry::Registry::of_trajectories(&trajectories(
             &source, &raw,
         )?))
+    }
+
+    /// The values that look like unit slips, less those the study accepts.
+    pub fn plausibility_warnings(&self) -> Vec<plausible::Warning> {
+        plausible::warnings(self, &self.accept)
     }
 
     /// The case with this index (a one-case study's case keeps its index in the study it

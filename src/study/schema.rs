@@ -30,6 +30,9 @@ pub struct RawStudy {
     #[serde(default)]
     pub case: Vec<toml::Table>,
     pub sample: Option<RawSample>,
+    /// Plausibility warnings the study silences (`study::plausible`), by key.
+    #[serde(default)]
+    pub accept: Vec<String>,
 }
 
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq, Deserialize)]

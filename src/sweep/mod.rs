@@ -3,6 +3,7 @@
 //! which flushes them in batches as complete part files. A failing case is a row; a crash
 //! loses at most the batch in flight; `--resume` skips the cases already written.
 
+pub mod cost;
 pub mod progress;
 pub mod stop;
 

@@ -235,12 +235,12 @@ pub fn compare(golden: &GoldenSet, now: &GoldenSet) -> Comparison {
     out
 }
 
-/// The table of what moved, and a summary line.
-pub fn to_text(c: &Comparison) -> String {
+/// The table of what drifted (`all`: of everything that moved), and a summary line.
+pub fn to_text(c: &Comparison, all: bool) -> String {
     let mut out = String::new();
-    if !c.changes.is_empty() {
-        let rows: Vec<[String; 7]> = c
-            .changes
+    let shown: Vec<&Change> = c.changes.iter().filter(|ch| all || ch.drifted).collect();
+    if !shown.is_empty() {
+        let rows: Vec<[String; 7]> = shown
             .iter()
             .map(|ch| {
                 [
@@ -303,6 +303,13 @@ pub fn to_text(c: &Comparison) -> String {
         c.changes.iter().filter(|ch| !ch.drifted).count(),
         c.drifted()
     );
+    let within = c.changes.len() - shown.len();
+    if !all && within > 0 {
+        let _ = writeln!(
+            out,
+            "({within} moved within tolerance are not listed: --all lists every quantity that moved)"
+        );
+    }
     out
 }
 

@@ -24,6 +24,8 @@ pub struct CheckOptions {
     pub out: Option<PathBuf>,
     pub threads: Option<usize>,
     pub quiet: bool,
+    /// List every quantity that moved (default: only those that drifted).
+    pub all: bool,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -109,7 +111,7 @@ pub fn check(study: &Study, options: &CheckOptions) -> Result<CheckReport, Check
     }
     let comparison = golden.as_ref().map(|g| compare(g, &now));
     if let Some(c) = &comparison {
-        text.push_str(&to_text(c));
+        text.push_str(&to_text(c, options.all));
     }
     if options.update {
         now.write(&options.golden)?;
@@ -158,6 +160,9 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// List every quantity that moved, within tolerance too (default: what drifted).
+    #[arg(long)]
+    all: bool,
 }
 
 pub fn run(args: Args) -> super::Outcome {
@@ -168,6 +173,7 @@ pub fn run(args: Args) -> super::Outcome {
         out: args.out,
         threads: super::threads_of(args.threads)?,
         quiet: args.quiet,
+        all: args.all,
     };
     let report = check(&study, &options)?;
     print!("{}", report.text);

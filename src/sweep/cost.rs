@@ -1,0 +1,119 @@
+//! What a study will cost before it runs (`plan`): cases, time steps, simulated seconds,
+//! an estimate of core-hours and of the output's size. The estimate is a model calibrated
+//! on the project machine (AMD EPYC VM, docs/PERFORMANCE.md; hosts of this kind differ by
+//! 2×): a nonlinear step of the default mesh (3 + 3 elements a limb) costs ≈ 25 µs with
+//! everything a case does around it, a linear one ≈ 14 µs, both in proportion to the
+//! elements per limb; the tangent λ₁ multiplies that by 1.6 (its vectors ride along);
+//! each recorded sample costs ≈ 28 µs of indicators (Rosenstein, spectra, 0–1 test) and
+//! ≈ 116 bytes of series; each case ≈ 60 kB of the other tables. The Duffing oscillator's
+//! step is ≈ 1 µs.
+
+use crate::study::{ModelKind, Study};
+
+/// The estimate for a whole study.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Cost {
+    pub cases: usize,
+    pub steps: u128,
+    pub simulated_s: f64,
+    pub core_hours: f64,
+    pub output_bytes: f64,
+}
+
+const NONLINEAR_STEP_S: f64 = 25e-6;
+const LINEAR_STEP_S: f64 = 14e-6;
+const DUFFING_STEP_S: f64 = 1e-6;
+const TANGENT_FACTOR: f64 = 1.6;
+const SAMPLE_S: f64 = 28e-6;
+const SERIES_ROW_BYTES: f64 = 116.0;
+const CASE_BYTES: f64 = 60e3;
+
+/// The estimate of `study`.
+pub fn estimate(study: &Study) -> Cost {
+    let tangent = if study.indicators.lyapunov.enabled {
+        TANGENT_FACTOR
+    } else {
+        1.0
+    };
+    let every = study.output.every.max(1) as f64;
+    let mut cost = Cost {
+        cases: study.cases.len(),
+        ..Cost::default()
+    };
+    let mut core_s = 0.0;
+    for case in &study.cases {
+        let sim = &case.params.simulation;
+        let steps = sim.steps() as f64;
+        let step_s = match case.params.model {
+            ModelKind::Duffing => DUFFING_STEP_S,
+            ModelKind::Mechanism => {
+                let m = &case.params.mechanism;
+                let elements = (m.cylinder_elements + m.piston_elements) as f64 / 6.0;
+                elements
+                    * if sim.nonlinear {
+                        NONLINEAR_STEP_S
+                    } else {
+                        LINEAR_STEP_S
+                    }
+            }
+        };
+        let samples = steps / every + 1.0;
+        core_s += steps * step_s * tangent + samples * SAMPLE_S;
+        cost.steps += sim.steps() as u128;
+        cost.simulated_s += sim.duration;
+        cost.output_bytes += CASE_BYTES
+            + if study.output.series {
+                samples * SERIES_ROW_BYTES
+            } else {
+                0.0
+            };
+    }
+    cost.core_hours = core_s / 3600.0;
+    cost
+}
+
+impl Cost {
+    /// `18 cases, 180,000 steps (18 s simulated): ≈ 0.002 core-hours (≈ 4 s on 2 cores), ≈ 3.1 MB of output`.
+    pub fn text(&self, cores: usize) -> String {
+        let wall_s = self.core_hours * 3600.0 / cores.max(1) as f64;
+        format!(
+            "{} case{}, {} time steps ({} s simulated): ≈ {:.3} core-hours (≈ {} on {cores} core{}), ≈ {} of output — an estimate from this project's machine (docs/PERFORMANCE.md)",
+            self.cases,
+            if self.cases == 1 { "" } else { "s" },
+            self.steps,
+            short(self.simulated_s),
+            self.core_hours,
+            duration(wall_s),
+            if cores == 1 { "" } else { "s" },
+            bytes(self.output_bytes)
+        )
+    }
+}
+
+fn short(x: f64) -> String {
+    if x >= 1e4 {
+        format!("{x:.3e}")
+    } else {
+        format!("{}", (x * 1e3).round() / 1e3)
+    }
+}
+
+/// Seconds as `42 s`, `7 min`, `3.2 h`, `4.1 days`.
+fn duration(s: f64) -> String {
+    match s {
+        s if s < 120.0 => format!("{s:.0} s"),
+        s if s < 7200.0 => format!("{:.0} min", s / 60.0),
+        s if s < 172_800.0 => format!("{:.1} h", s / 3600.0),
+        s => format!("{:.1} days", s / 86_400.0),
+    }
+}
+
+/// Bytes as `850 kB`, `3.1 MB`, `12 GB`.
+fn bytes(b: f64) -> String {
+    match b {
+        b if b < 1e6 => format!("{:.0} kB", b / 1e3),
+        b if b < 1e9 => format!("{:.1} MB", b / 1e6),
+        b if b < 1e12 => format!("{:.1} GB", b / 1e9),
+        b => format!("{:.1} TB", b / 1e12),
+    }
+}
