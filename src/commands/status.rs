@@ -27,7 +27,7 @@ pub struct RunStatus {
     /// The cases that did not end ok or buckled, in index order.
     pub not_ok: Vec<NotOk>,
     /// Every study that contributed, first to last.
-    pub studies: Vec<crate::output::extend::Contribution>,
+    pub studies: Vec<crate::output::provenance::Contribution>,
     pub out: std::path::PathBuf,
 }
 

@@ -23,43 +23,12 @@ use std::collections::{HashMap, HashSet};
 use std::path::Path;
 use std::sync::Arc;
 
-use serde::{Deserialize, Serialize};
-
 use super::layout::{LayoutError, OutDir, study_hash};
-use super::provenance::{Provenance, now_unix_s};
+use super::provenance::{Contribution, Provenance};
 use super::schema::table;
 use super::{lock, replace, resolved, tables};
 use crate::study::registry::{Identity, Registry};
 use crate::study::{LoadOptions, Study};
-
-/// One study that contributed cases to a run (`manifest.json`, `studies`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Contribution {
-    pub study_hash: String,
-    /// The study file it was read from.
-    pub source: String,
-    pub case_count: usize,
-    /// Cases it added to the run (all of them for the first study).
-    pub added: usize,
-    /// Cases of the run it did not have, moved to `OUT/retired/`.
-    pub retired: usize,
-    pub unix_s: u64,
-    pub command_line: Vec<String>,
-}
-
-impl Contribution {
-    pub fn of(study: &Study, added: usize, retired: usize, provenance: &Provenance) -> Self {
-        Contribution {
-            study_hash: study_hash(study),
-            source: study.path.display().to_string(),
-            case_count: study.cases.len(),
-            added,
-            retired,
-            unix_s: now_unix_s(),
-            command_line: provenance.command_line.clone(),
-        }
-    }
-}
 
 /// `OUT/studies/HASH.toml`: every study that contributed, resolved.
 pub fn studies_dir(root: &Path) -> std::path::PathBuf {
@@ -156,13 +125,16 @@ pub fn compatible(root: &Path, old: &Study, new: &Study) -> Result<(), LayoutErr
 }
 
 /// Brings the run at `root` to `study` (see the module doc); a no-op when a sibling shard
-/// did it first. `prefix` names this process's staged files.
+/// did it first. `shard` names this process's staged files and leftovers.
 pub fn extend(
     root: &Path,
     study: &Study,
-    prefix: &str,
+    shard: super::shard::Shard,
     provenance: &Provenance,
 ) -> Result<(), LayoutError> {
+    let prefix = &shard.part_prefix();
+    // Its own leftovers first: a crashed batch's orphans are not rows to renumber.
+    OutDir::open(root)?.clean_orphans(shard)?;
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| LayoutError::Io { path, source }
@@ -234,7 +206,7 @@ pub fn extend(
     super::layout::write_atomically(root, &old_path, &text)?;
     let mut manifest = out.manifest;
     if manifest.studies.is_empty() {
-        let mut first = Contribution::of(&old, old.cases.len(), 0, provenance);
+        let mut first = Contribution::of(study_hash(&old), &old, old.cases.len(), 0, provenance);
         first.source = "(the study that created the directory)".into();
         first.unix_s = manifest.created_unix_s;
         first.command_line = manifest
@@ -243,9 +215,13 @@ pub fn extend(
             .map_or_else(Vec::new, |p| p.command_line.clone());
         manifest.studies.push(first);
     }
-    manifest
-        .studies
-        .push(Contribution::of(study, added, retire.len(), provenance));
+    manifest.studies.push(Contribution::of(
+        hash.clone(),
+        study,
+        added,
+        retire.len(),
+        provenance,
+    ));
     manifest.study_hash = hash;
     manifest.case_count = study.cases.len();
     manifest.write(root)

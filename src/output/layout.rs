@@ -16,7 +16,7 @@
 //!
 //! A new OUT must not exist (or `--overwrite`); `--resume` creates or continues one: with
 //! the same study it runs the cases not yet written, with a study that differs only by
-//! its cases it extends the run (`output::extend`). Every refusal happens before anything
+//! its cases the caller extends the run (`output::extend`) and prepares it again. Every refusal happens before anything
 //! on disk changes.
 
 use std::collections::HashMap;
@@ -49,7 +49,7 @@ pub struct Manifest {
     pub created_by: Option<super::provenance::Provenance>,
     /// Every study that contributed cases, first to last (`output::extend`).
     #[serde(default)]
-    pub studies: Vec<super::extend::Contribution>,
+    pub studies: Vec<super::provenance::Contribution>,
 }
 
 impl Manifest {
@@ -230,7 +230,7 @@ impl OutDir {
         if !manifest.exists() {
             create(root, study, &hash, shard.count, provenance)?;
         }
-        let mut out = OutDir::open(root)?;
+        let out = OutDir::open(root)?;
         if out.manifest.schema_version != super::tables::SCHEMA_VERSION {
             return Err(LayoutError::Schema {
                 path: root.to_path_buf(),
@@ -239,17 +239,13 @@ impl OutDir {
             });
         }
         if out.manifest.study_hash != hash {
-            if !resume {
-                return Err(LayoutError::Mismatch {
-                    path: root.to_path_buf(),
-                    found: out.manifest.study_hash,
-                    expected: hash,
-                });
-            }
-            // Its own leftovers first: a crashed batch's orphans are not rows to renumber.
-            out.clean_orphans(shard)?;
-            super::extend::extend(root, study, &shard.part_prefix(), provenance)?;
-            out = OutDir::open(root)?;
+            // With --resume the caller may extend the run (`output::extend`) and prepare
+            // again.
+            return Err(LayoutError::Mismatch {
+                path: root.to_path_buf(),
+                found: out.manifest.study_hash,
+                expected: hash,
+            });
         }
         out.clean_orphans(shard)?;
         Ok(out)
@@ -258,7 +254,7 @@ impl OutDir {
     /// Removes this shard's staged files and its series/limbs parts of batches whose
     /// cases part never landed (the cases part is each batch's commit mark). Other
     /// shards' files are theirs: they may be running.
-    fn clean_orphans(&self, shard: Shard) -> Result<(), LayoutError> {
+    pub fn clean_orphans(&self, shard: Shard) -> Result<(), LayoutError> {
         let own = shard.part_prefix();
         let mine = |p: &Path| {
             p.file_name()
@@ -342,7 +338,8 @@ fn create(
         shard_count,
         created_unix_s: provenance.started_unix_s,
         created_by: Some(provenance.clone()),
-        studies: vec![super::extend::Contribution::of(
+        studies: vec![super::provenance::Contribution::of(
+            hash.to_string(),
             study,
             study.cases.len(),
             0,

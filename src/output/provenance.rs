@@ -25,6 +25,42 @@ pub struct Provenance {
     pub started_unix_s: u64,
 }
 
+/// One study that contributed cases to a run (`manifest.json`, `studies`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Contribution {
+    pub study_hash: String,
+    /// The study file it was read from.
+    pub source: String,
+    pub case_count: usize,
+    /// Cases it added to the run (all of them for the first study).
+    pub added: usize,
+    /// Cases of the run it did not have, moved to `OUT/retired/`.
+    pub retired: usize,
+    pub unix_s: u64,
+    pub command_line: Vec<String>,
+}
+
+impl Contribution {
+    /// `study`, whose study hash is `study_hash`.
+    pub fn of(
+        study_hash: String,
+        study: &crate::study::Study,
+        added: usize,
+        retired: usize,
+        provenance: &Provenance,
+    ) -> Self {
+        Contribution {
+            study_hash,
+            source: study.path.display().to_string(),
+            case_count: study.cases.len(),
+            added,
+            retired,
+            unix_s: now_unix_s(),
+            command_line: provenance.command_line.clone(),
+        }
+    }
+}
+
 /// `OUT/runs/RUN.json`: one run's provenance, when it ended (none while it runs, or if
 /// it was killed) and what it did.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -20,7 +20,7 @@ use crate::output::layout::{LayoutError, OutDir};
 use crate::output::provenance::{Provenance, RunRecord};
 use crate::output::schema::table;
 pub use crate::output::shard::Shard;
-use crate::output::{lock, parquet, replace, tables};
+use crate::output::{extend, lock, parquet, replace, tables};
 use crate::solve::newmark::Workspace;
 use crate::study::{ResolvedCase, Study};
 use progress::Progress;
@@ -185,14 +185,24 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
             .unwrap_or(1)
     });
     let provenance = Provenance::of_this_process(threads, options.shard);
-    let out = OutDir::prepare(
-        &options.out,
-        study,
-        options.shard,
-        options.resume,
-        options.overwrite,
-        &provenance,
-    )?;
+    let prepare = || {
+        OutDir::prepare(
+            &options.out,
+            study,
+            options.shard,
+            options.resume,
+            options.overwrite,
+            &provenance,
+        )
+    };
+    let out = match prepare() {
+        // Another study's run: with --resume, extended to this one if they are compatible.
+        Err(LayoutError::Mismatch { .. }) if options.resume => {
+            extend::extend(&options.out, study, options.shard, &provenance)?;
+            prepare()?
+        }
+        other => other?,
+    };
     let mine: Vec<&ResolvedCase> = study
         .cases
         .iter()
