@@ -28,6 +28,15 @@ def check(name, ok, detail=""):
         print(f"FAIL {name} {detail}")
 
 
+by = manifest.get("created_by") or {}
+check("manifest: the creating run's provenance",
+      all(k in by for k in ["git_revision", "git_dirty", "rustc", "host", "command_line", "threads",
+                            "shard", "started_unix_s"]), str(by))
+runs = [json.load(open(p)) for p in glob.glob(f"{out}/runs/*.json")]
+check("runs/: every run's start and end time",
+      len(runs) >= 1 and all(r["ended_unix_s"] is not None and r["ended_unix_s"] >= r["started_unix_s"]
+                             for r in runs), str(runs))
+
 expected_rows = {"cases": n_cases, "series": n_cases * series_per_case, "limbs": 5 * n_cases}
 for table, rows in expected_rows.items():
     parts = sorted(glob.glob(f"{out}/{table}/*.parquet"))
@@ -40,6 +49,11 @@ for table, rows in expected_rows.items():
     meta = pq.read_metadata(parts[0]).metadata or {}
     check(f"{table}: file key-value metadata", meta.get(b"study_hash", b"").decode() == manifest["study_hash"]
           and meta.get(b"kedsweep_version", b"").decode() == manifest["kedsweep_version"])
+    provenance = ["kedsweep_git_revision", "kedsweep_git_dirty", "kedsweep_rustc", "kedsweep_host",
+                  "kedsweep_command_line", "kedsweep_threads", "kedsweep_shard",
+                  "kedsweep_run_started_unix_s", "kedsweep_written_unix_s"]
+    check(f"{table}: provenance in pyarrow's view of the metadata",
+          all(k.encode() in meta for k in provenance), str(sorted(meta)))
     schema_meta = arrow.schema.metadata or {}
     check(f"{table}: Arrow schema metadata", schema_meta.get(b"study_hash", b"").decode() == manifest["study_hash"])
     polars_meta = pl.read_parquet_metadata(parts[0])

@@ -257,16 +257,31 @@ fn retry_replaces_the_rows_of_failed_and_timed_out_cases() {
         "the timed-out row has the simulated time it reached: {end}"
     );
 
-    // status lists them and prints the retry command.
+    // status lists them with their messages and prints the command that retries them.
     let (_, text, _) = kedsweep(&["status", o]);
     assert!(
-        text.contains("timeout") && text.contains("--retry"),
+        text.contains("not ok (2):")
+            && text.contains("failed: static start: Newton did not converge")
+            && text.contains("timeout: stopped at its wall-clock limit of 0.3 s"),
         "{text}"
     );
+    let (_, json, _) = kedsweep(&["status", o, "--json"]);
+    let status: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(status["not_ok"].as_array().unwrap().len(), 2);
+    assert_eq!(
+        status["resubmit_retry"], "0",
+        "one shard, with cases to retry"
+    );
+    let retry = status["retry"].as_str().unwrap().to_string();
+    assert_eq!(
+        retry,
+        format!("kedsweep run {o}/study.toml --out {o} --retry failed,timeout")
+    );
 
-    // Retry both without the limit: the timeout completes, the failure fails again, and
-    // every table has each case once.
-    let (code, stderr) = run(&[s, "--out", o, "--retry", "failed,timeout"]);
+    // That command, as printed (without the limit): the timeout completes, the failure
+    // fails again, and every table has each case once.
+    let words: Vec<&str> = retry.split(' ').skip(2).collect();
+    let (code, stderr) = run(&words);
     assert_eq!(code, 1, "{stderr}");
     assert!(stderr.contains("2 retried"), "{stderr}");
     let second = statuses(&out);

@@ -627,5 +627,16 @@ fn the_manifest_status_and_every_part_file_carry_the_runs_provenance() {
         assert_eq!(get("kedsweep_threads").as_deref(), Some("1"));
         assert_eq!(get("kedsweep_shard").as_deref(), Some("0/1"));
         assert_eq!(get("kedsweep_host").as_deref(), by["host"].as_str());
+        let written: u64 = get("kedsweep_written_unix_s").unwrap().parse().unwrap();
+        assert!(written >= by["started_unix_s"].as_u64().unwrap());
     }
+    // The run's record: its start, its end (after every part was written), its counts.
+    let runs = status["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 1, "{status}");
+    let run = &runs[0];
+    assert_eq!(run["started_unix_s"], by["started_unix_s"]);
+    assert!(run["ended_unix_s"].as_u64().unwrap() >= run["started_unix_s"].as_u64().unwrap());
+    assert_eq!(run["cases"]["ok"], 2);
+    assert!(run["stopped_by"].is_null());
+    assert_eq!(status["studies"].as_array().unwrap().len(), 1);
 }

@@ -112,7 +112,6 @@ impl Provenance {
                 self.started_unix_s.to_string(),
             ),
         ]
-        // A part's end time is its file's: each part is written when its batch is done.
     }
 }
 

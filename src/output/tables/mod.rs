@@ -50,6 +50,11 @@ pub fn metadata(
         ("study_name".to_string(), study_name.to_string()),
     ]);
     map.extend(provenance.metadata());
+    // When this part's batch was written (its run's end is in OUT/runs/).
+    map.insert(
+        "kedsweep_written_unix_s".into(),
+        crate::output::provenance::now_unix_s().to_string(),
+    );
     map
 }
 
