@@ -1,6 +1,6 @@
 //! The largest Lyapunov exponent from a scalar series (Rosenstein, Collins & De Luca
 //! 1993): delay embedding, each point's nearest neighbour outside a Theiler window of one
-//! mean period, the mean log-divergence of the pairs against time, and the slope of its
+//! mean period (`neighbours`: a sorted-projection search, exact), the mean log-divergence of the pairs against time, and the slope of its
 //! linear part. The fit region is chosen from the curve itself: from where it has risen
 //! 10 % to where it has risen 70 % of the way from its start to its saturation, and is
 //! reported (a finite-time slope of a curve that has not saturated is not an exponent).
@@ -37,7 +37,8 @@ pub fn rosenstein(x: ArrayView1<f64>, dt: f64, dimension: usize) -> Option<Rosen
     }
     let delay = autocorrelation_delay(x, period);
     let points = n - (dimension - 1) * delay;
-    // At most 6000 reference points (O(points²) neighbour search), evenly spread.
+    // At most 6000 reference points, evenly spread (the cap of the O(points²) scan this
+    // replaced, kept so that every estimate is what it was).
     let stride = points.div_ceil(6000);
     let coord = |i: usize, k: usize| x[i + k * delay];
     let distance2 = |a: usize, b: usize| {
@@ -48,25 +49,17 @@ pub fn rosenstein(x: ArrayView1<f64>, dt: f64, dimension: usize) -> Option<Rosen
     let horizon = (4 * period).min(points / 4);
     let mut sums = vec![0.0; horizon];
     let mut counts = vec![0usize; horizon];
-    for a in (0..points).step_by(stride) {
-        let mut best = (usize::MAX, f64::INFINITY);
-        for b in (0..points).step_by(stride) {
-            if a.abs_diff(b) <= period {
-                continue;
-            }
-            let d = distance2(a, b);
-            if d > 0.0 && d < best.1 {
-                best = (b, d);
-            }
-        }
-        if best.0 == usize::MAX {
+    let references: Vec<usize> = (0..points).step_by(stride).collect();
+    let neighbours = super::neighbours::nearest(&references, |i| coord(i, 0), distance2, period);
+    for (&a, neighbour) in references.iter().zip(neighbours) {
+        let Some(b) = neighbour else {
             continue;
-        }
+        };
         for (i, (sum, count)) in sums.iter_mut().zip(&mut counts).enumerate() {
-            if a + i >= points || best.0 + i >= points {
+            if a + i >= points || b + i >= points {
                 break;
             }
-            let d = distance2(a + i, best.0 + i);
+            let d = distance2(a + i, b + i);
             if d > 0.0 {
                 *sum += 0.5 * d.ln();
                 *count += 1;
