@@ -51,15 +51,27 @@ pub fn rosenstein(x: ArrayView1<f64>, dt: f64, dimension: usize) -> Option<Rosen
     let mut counts = vec![0usize; horizon];
     let references: Vec<usize> = (0..points).step_by(stride).collect();
     let neighbours = super::neighbours::nearest(&references, |i| coord(i, 0), distance2, period);
+    // The pair's squared differences sample by sample, once: the distance at separation i
+    // is the sum of `dimension` of them `delay` apart — the same terms in the same order
+    // as `distance2(a + i, b + i)`, so the same bits, without recomputing each term
+    // `dimension` times.
+    let samples = x.to_vec();
+    let mut squares = Vec::new();
     for (&a, neighbour) in references.iter().zip(neighbours) {
         let Some(b) = neighbour else {
             continue;
         };
-        for (i, (sum, count)) in sums.iter_mut().zip(&mut counts).enumerate() {
-            if a + i >= points || b + i >= points {
-                break;
-            }
-            let d = distance2(a + i, b + i);
+        let len = horizon.min(points - a).min(points - b);
+        let span = len + (dimension - 1) * delay;
+        squares.clear();
+        squares.extend(
+            samples[a..a + span]
+                .iter()
+                .zip(&samples[b..b + span])
+                .map(|(p, q)| (p - q).powi(2)),
+        );
+        for (i, (sum, count)) in sums[..len].iter_mut().zip(&mut counts[..len]).enumerate() {
+            let d = (0..dimension).map(|k| squares[i + k * delay]).sum::<f64>();
             if d > 0.0 {
                 *sum += 0.5 * d.ln();
                 *count += 1;
