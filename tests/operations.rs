@@ -401,6 +401,13 @@ fn one_case_alone_gives_its_rows_of_the_full_run() {
     let (code, stderr) = run(&[s, "--case", "1", "--set", "simulation.duration=-1"]);
     assert_eq!(code, 2);
     assert!(stderr.contains("simulation.duration"), "{stderr}");
+    let (code, stderr) = run(&[s, "--case", "1", "--set", "duration=0.03"]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("--set duration=0.03: unknown parameter `duration`")
+            && stderr.contains("did you mean `simulation.duration`?"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -94,6 +94,16 @@ pub fn one_case(
             set_nested(&mut root, &path, value);
             continue;
         }
+        if study.registry.find(&path).is_none() {
+            let dotted = format!(".{path}");
+            let names: Vec<&str> = study.registry.all_names().collect();
+            let error = StudyError::general(format!("--set {text}: unknown parameter `{path}`"))
+                .valid("a case parameter's path as in a study file (simulation.duration, diameter, damping.ratio), or output.* / indicators.*");
+            return Err(match names.iter().find(|n| n.ends_with(&dotted)) {
+                Some(home) => error.suggesting(*home),
+                None => error.suggest(&path, names.iter().copied()),
+            });
+        }
         let name = path.rsplit('.').next().unwrap_or(&path).to_string();
         let shown = match &value {
             Toml::String(s) => s.clone(),
@@ -112,7 +122,7 @@ pub fn one_case(
         toml::to_string_pretty(&root).unwrap_or_default()
     );
     let path = PathBuf::from(format!(
-        "{} --case {}",
+        "{} (case {} with --set)",
         study.path.display(),
         original.index
     ));

@@ -247,7 +247,10 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
             .unwrap_or(0),
         std::process::id() & 0xfffff
     );
-    let record_name = format!("{}{run_id}", options.shard.part_prefix());
+    let record_name = format!(
+        "{}{run_id}",
+        options.shard.part_prefix().replacen("part-", "run-", 1)
+    );
     out.record_run(
         &record_name,
         &RunRecord {
