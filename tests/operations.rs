@@ -192,6 +192,17 @@ fn a_grown_study_extends_the_run_and_equals_a_fresh_run_of_it() {
     assert_eq!(ids(&out.join("cases")).len(), 5);
     assert_eq!(ids(&out.join("retired/cases")).len(), 1);
     assert_eq!(ids(&out.join("retired/series")).len(), 1);
+    // Another case of the same part retired: both stay in OUT/retired.
+    let fewer = study(
+        dir.path(),
+        "fewer.toml",
+        "diameter = [0.020, 0.0225, 0.025, 0.0275]",
+        "",
+    );
+    assert_eq!(run(&[fewer.to_str().unwrap(), "--out", o, "--resume"]).0, 0);
+    assert_eq!(ids(&out.join("cases")).len(), 4);
+    assert_eq!(ids(&out.join("retired/cases")).len(), 2);
+    assert_eq!(ids(&out.join("retired/limbs")).len(), 2);
     let (code, _, text) = kedsweep(&["status", o]);
     assert_eq!(code, 0, "{text}");
 
@@ -218,7 +229,7 @@ fn a_grown_study_extends_the_run_and_equals_a_fresh_run_of_it() {
         std::fs::read(out.join("manifest.json")).unwrap(),
         manifest_before
     );
-    assert_eq!(ids(&out.join("cases")).len(), 5);
+    assert_eq!(ids(&out.join("cases")).len(), 4);
 }
 
 #[test]

@@ -197,7 +197,7 @@ pub fn apply(root: &Path, table_name: &str, prefix: &str, change: Change) -> std
         if let Some(keep) = change.keep_dropped_in.filter(|_| dropped.contains(&true)) {
             std::fs::create_dir_all(keep)?;
             let rows = rows_where(&all, dropped.clone())?;
-            write_part(&rows, &staging, keep, &name, groups)?;
+            write_part(&rows, &staging, keep, &free_name(keep, &name), groups)?;
         }
         let kept = rows_where(&all, dropped.iter().map(|d| !d).collect())?;
         if kept.num_rows() > 0 {
@@ -210,6 +210,16 @@ pub fn apply(root: &Path, table_name: &str, prefix: &str, change: Change) -> std
     exchange(&swap, &dir)?;
     std::fs::remove_dir_all(&swap)?;
     File::open(root)?.sync_all()
+}
+
+/// `name` in `dir`, or `STEM-2.parquet`, `STEM-3.parquet`, … if taken (a part retired
+/// from twice keeps both sets of rows).
+fn free_name(dir: &Path, name: &str) -> String {
+    let stem = name.strip_suffix(".parquet").unwrap_or(name);
+    std::iter::once(name.to_string())
+        .chain((2..).map(|k| format!("{stem}-{k}.parquet")))
+        .find(|n| !dir.join(n).exists())
+        .expect("an unused name")
 }
 
 /// Swaps two directories atomically (Linux `renameat2(RENAME_EXCHANGE)`); where the file
