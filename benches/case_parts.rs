@@ -163,33 +163,14 @@ fn encode_rows(bencher: Bencher) {
     let meta = |t: &str| tables::metadata(t, "hash", "parts", &provenance);
     bencher.bench_local(|| {
         let batches = [
-            (
-                "series",
-                tables::series_batch(&rows, meta("series")),
-                parquet::Groups::ByCase,
-            ),
-            (
-                "limbs",
-                tables::limbs_batch(&rows, meta("limbs")),
-                parquet::Groups::Rows,
-            ),
-            (
-                "sections",
-                tables::sections_batch(&rows, meta("sections")),
-                parquet::Groups::Rows,
-            ),
-            (
-                "lyapunov",
-                tables::lyapunov_batch(&rows, meta("lyapunov")),
-                parquet::Groups::Rows,
-            ),
-            (
-                "cases",
-                tables::cases_batch(&[], &rows, meta("cases")),
-                parquet::Groups::Rows,
-            ),
+            ("series", tables::series_batch(&rows, meta("series"))),
+            ("limbs", tables::limbs_batch(&rows, meta("limbs"))),
+            ("sections", tables::sections_batch(&rows, meta("sections"))),
+            ("lyapunov", tables::lyapunov_batch(&rows, meta("lyapunov"))),
+            ("cases", tables::cases_batch(&[], &rows, meta("cases"))),
         ];
-        for (name, batch, groups) in batches {
+        for (name, batch) in batches {
+            let groups = parquet::Groups::of_table(name);
             parquet::write_part(
                 &batch,
                 dir.path(),

@@ -22,7 +22,18 @@ pub enum Status {
     Timeout,
 }
 
+/// Whether a status read back from a run counts as done right (`ok`, or `buckled`: a
+/// finding); any other is a case to look at (and to retry).
+pub fn ended_fine(status: &str) -> bool {
+    matches!(status, "ok" | "buckled")
+}
+
 impl Status {
+    /// Ok or buckled (see [`ended_fine`]).
+    pub fn is_fine(self) -> bool {
+        ended_fine(self.name())
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Status::Ok => "ok",

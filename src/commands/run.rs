@@ -150,7 +150,7 @@ fn run_study(study: &Study, flags: RunFlags) -> Outcome {
     for (index, label, status, message) in &summary.not_ok {
         eprintln!("  case {index} ({label}) {status}: {message}");
     }
-    let not_ok = summary.diverged + summary.failed + summary.timeout;
+    let not_ok = summary.not_ok_count();
     if not_ok > summary.not_ok.len() {
         eprintln!(
             "  … and {} more; every case's status and message are in {}/cases (columns status, message)",

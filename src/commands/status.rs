@@ -134,7 +134,7 @@ pub fn read(out: &Path, shards: Option<usize>) -> Result<RunStatus, StatusError>
         let s = &mut list[case.index % n];
         s.cases += 1;
         match dir.done.get(&case.case_id).map(String::as_str) {
-            Some("ok") | Some("buckled") => s.ok += 1,
+            Some(status) if crate::case::result::ended_fine(status) => s.ok += 1,
             Some(status) => {
                 s.failed += 1;
                 not_ok.push(NotOk {
@@ -165,7 +165,11 @@ fn not_ok_messages(
     dir: &OutDir,
 ) -> Result<std::collections::HashMap<String, String>, StatusError> {
     use crate::output::schema::{CASE_ID, cases, table};
-    if dir.done.values().all(|s| s == "ok" || s == "buckled") {
+    if dir
+        .done
+        .values()
+        .all(|s| crate::case::result::ended_fine(s))
+    {
         return Ok(Default::default());
     }
     let t = crate::output::read::read_table_columns(

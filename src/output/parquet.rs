@@ -28,6 +28,17 @@ pub enum Groups {
     ByCase,
 }
 
+impl Groups {
+    /// The layout of a table's parts: the series by case, the others by rows.
+    pub fn of_table(table: &str) -> Groups {
+        if table == super::schema::table::SERIES {
+            Groups::ByCase
+        } else {
+            Groups::Rows
+        }
+    }
+}
+
 /// The contiguous runs of equal `case_id` in a batch: (first row, rows).
 fn case_runs(batch: &RecordBatch) -> Vec<(usize, usize)> {
     let ids = batch

@@ -24,14 +24,15 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use super::parquet::{Groups, parts, write_part};
 use super::read::{numeric, text};
-use super::schema::{CASE_ID, cases, table};
+use super::schema::{CASE_ID, cases};
 
 /// What changes in one table.
 #[derive(Default)]
 pub struct Change<'a> {
     /// Rows of these cases leave the table.
     pub drop: HashSet<String>,
-    /// … into this directory (same part names), or are deleted when `None`.
+    /// … into this directory (the part's name, `-2`, `-3` … when a part is retired from
+    /// again), or are deleted when `None`.
     pub keep_dropped_in: Option<&'a Path>,
     /// New labels by case id (a case missing here keeps its label).
     pub relabel: Option<&'a HashMap<String, String>>,
@@ -42,16 +43,6 @@ pub struct Change<'a> {
     pub schema: Option<SchemaRef>,
     /// New parts: (file name, rows).
     pub add: Vec<(String, RecordBatch)>,
-}
-
-impl Change<'_> {
-    fn groups(table_name: &str) -> Groups {
-        if table_name == table::SERIES {
-            Groups::ByCase
-        } else {
-            Groups::Rows
-        }
-    }
 }
 
 fn io(e: impl std::fmt::Display) -> std::io::Error {
@@ -178,7 +169,7 @@ pub fn apply(root: &Path, table_name: &str, prefix: &str, change: Change) -> std
         std::fs::remove_dir_all(&swap)?; // left by a crash: rebuilt from the table
     }
     std::fs::create_dir_all(&swap)?;
-    let groups = Change::groups(table_name);
+    let groups = Groups::of_table(table_name);
     for part in parts(&dir)? {
         let name = part
             .file_name()

@@ -64,7 +64,7 @@ pub struct Summary {
     pub stopped: Option<stop::Signal>,
     /// Cases cut or not started because of it (to run with `--resume`).
     pub not_run: usize,
-    /// The first cases of this run that diverged or failed: (index, label, status,
+    /// The first cases of this run that diverged, failed or timed out: (index, label, status,
     /// message), in the order they ended.
     pub not_ok: Vec<(usize, String, &'static str, String)>,
     pub wall_time_s: f64,
@@ -72,7 +72,17 @@ pub struct Summary {
 
 impl Summary {
     pub fn any_failed(&self) -> bool {
-        self.diverged + self.failed + self.timeout + self.skipped_not_ok > 0
+        self.not_ok_count() + self.skipped_not_ok > 0
+    }
+
+    /// Cases of this run that diverged, failed or timed out.
+    pub fn not_ok_count(&self) -> usize {
+        self.diverged + self.failed + self.timeout
+    }
+
+    /// Cases of this run that ended, however.
+    fn ended(&self) -> usize {
+        self.ok + self.buckled + self.not_ok_count()
     }
 }
 
@@ -148,10 +158,7 @@ fn flush(
     if replacing.is_empty() {
         let _lock = lock::shared(&out.root).map_err(failed(lock::path(&out.root)))?;
         for (t, b) in parts {
-            let groups = match t {
-                table::SERIES => parquet::Groups::ByCase,
-                _ => parquet::Groups::Rows,
-            };
+            let groups = parquet::Groups::of_table(t);
             parquet::write_part(&b, &out.staging(), &out.table(t), &name, groups)
                 .map_err(failed(out.table(t).join(&name)))?;
         }
@@ -225,7 +232,7 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
             Some(_) if retried.contains(&c.case_id) => true,
             Some(status) => {
                 summary.skipped += 1;
-                summary.skipped_not_ok += !matches!(status.as_str(), "ok" | "buckled") as usize;
+                summary.skipped_not_ok += !crate::case::result::ended_fine(status) as usize;
                 false
             }
             None => true,
@@ -303,10 +310,7 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
                 Status::Failed => summary.failed += 1,
                 Status::Timeout => summary.timeout += 1,
             }
-            let bad = matches!(
-                result.status,
-                Status::Diverged | Status::Failed | Status::Timeout
-            );
+            let bad = !result.status.is_fine();
             if bad && summary.not_ok.len() < NOT_OK_LISTED {
                 let label = study.case_at(result.index).label.clone();
                 let first_line = result.message.lines().next().unwrap_or("").to_string();
@@ -330,9 +334,7 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
     summary.wall_time_s = progress.elapsed().as_secs_f64();
     summary.stopped = stop::requested();
     if summary.stopped.is_some() {
-        let done =
-            summary.ok + summary.buckled + summary.diverged + summary.failed + summary.timeout;
-        summary.not_run = todo.len() - done;
+        summary.not_run = todo.len() - summary.ended();
     }
     out.record_run(&record_name, &summary.record(&provenance))?;
     // Staged files are gone once their batch landed: an empty .staging is not left
