@@ -123,6 +123,20 @@ fn analyze_reads_a_kedsweep_series_one_case_at_a_time() {
         let (_, from_file, _) =
             kedsweep(&["analyze", part.to_str().unwrap(), "--case", id, "--json"]);
         assert_eq!(from_dir, from_file);
+        // A label names the case in the file (its own label column) and in the run's
+        // directory, and an index in the directory (the cases table beside it).
+        let label = case["label"].as_str().unwrap();
+        let index = case["index"].to_string();
+        for (at, key) in [
+            (&part, label),
+            (&series_dir, label),
+            (&series_dir, index.as_str()),
+        ] {
+            let (code, by_key, stderr) =
+                kedsweep(&["analyze", at.to_str().unwrap(), "--case", key, "--json"]);
+            assert_eq!(code, 0, "{stderr}");
+            assert_eq!(by_key, from_file, "--case {key} on {}", at.display());
+        }
     }
     let (code, _, stderr) = kedsweep(&["analyze", series_dir.to_str().unwrap()]);
     assert_eq!(code, 2);

@@ -45,42 +45,30 @@ fn case_ids(path: &Path) -> anyhow::Result<BTreeSet<String>> {
     Ok(ids)
 }
 
-/// The case id `key` names in the table at `path`: a case id, a label, or (with the
-/// run's `cases` table beside it, as for `OUT/series`) an index.
+/// The case id `key` names in the table at `path`: a case id, a label, or an index. A
+/// run's table directory (`OUT/series`) is looked up in the run's `cases` table beside it
+/// (one row per case, so a large series is not read for it); a lone file, in its own
+/// `case_id` and `label` columns.
 fn case_id_of(path: &Path, key: &str) -> anyhow::Result<String> {
-    let mut found = None;
-    let label = crate::output::schema::cases::LABEL;
-    scan(path, Some(&[CASE_ID, label]), None, |part, _| {
-        if let (Some(Column::Text(ids)), Some(Column::Text(labels))) =
-            (part.columns.get(CASE_ID), part.columns.get(label))
-        {
-            let row = (0..ids.len()).find(|&i| ids[i] == key || labels[i] == key);
-            found = found.take().or(row.map(|i| ids[i].clone()));
-        }
-        Ok(())
-    })?;
-    if let Some(id) = found {
-        return Ok(id);
-    }
-    let cases = path
+    use crate::output::schema::{cases, table};
+    let beside = path
         .parent()
-        .map(|p| p.join(crate::output::schema::table::CASES))
+        .map(|p| p.join(table::CASES))
         .filter(|c| c.is_dir() && path.is_dir());
-    if let (Ok(index), Some(cases)) = (key.parse::<u64>(), cases) {
-        let table = crate::output::read::read_table_columns(
-            &cases,
-            Some(&[CASE_ID, crate::output::schema::cases::INDEX]),
-        )?;
-        if let (Some(ids), Some(indices)) = (
-            table.texts(CASE_ID),
-            table.numbers(crate::output::schema::cases::INDEX),
-        ) {
-            if let Some(i) = indices.iter().position(|&i| i == index as f64) {
-                return Ok(ids[i].clone());
-            }
-        }
-    }
-    Ok(key.to_string()) // reported below as not in the table
+    let (dir, columns) = match &beside {
+        Some(c) => (c.as_path(), &[CASE_ID, cases::LABEL, cases::INDEX][..]),
+        None => (path, &[CASE_ID, cases::LABEL][..]),
+    };
+    let t = crate::output::read::read_table_columns(dir, Some(columns))?;
+    let (ids, labels) = (t.texts(CASE_ID).unwrap_or(&[]), t.texts(cases::LABEL));
+    let index = key.parse::<u64>().ok().map(|i| i as f64);
+    let row = (0..ids.len()).find(|&r| {
+        ids[r] == key
+            || labels.is_some_and(|l| l[r] == key)
+            || t.numbers(cases::INDEX).is_some_and(|i| Some(i[r]) == index)
+    });
+    // Not found: the key as given, reported below as not in the table.
+    Ok(row.map_or_else(|| key.to_string(), |r| ids[r].clone()))
 }
 
 /// The numeric columns of a Parquet file or table directory — of `case` when it holds a
