@@ -11,6 +11,7 @@ use std::sync::Arc;
 
 use super::read::{ReadError, Table, read_table_columns, read_table_where};
 use super::schema::{self, CASE_ID, cases, sections, series, table};
+use crate::study::one_case::CaseKey;
 
 /// The platform coordinates of a run: displacement and velocity columns, axis name.
 pub const AXES: [(&str, &str, &str); 3] = [
@@ -91,10 +92,9 @@ impl Run {
         let label = ids.texts(cases::LABEL);
         let mut wanted = BTreeSet::new();
         if let (Some(id), Some(index), Some(label)) = (id, index, label) {
-            for key in keys {
-                let as_index = key.parse::<u64>().ok().map(|i| i as f64);
+            for key in keys.iter().map(|k| CaseKey::new(k)) {
                 for row in 0..ids.rows {
-                    if id[row] == *key || label[row] == *key || as_index == Some(index[row]) {
+                    if key.names(&id[row], &label[row], index[row]) {
                         wanted.insert(id[row].clone());
                     }
                 }
@@ -163,17 +163,14 @@ impl Run {
 
     /// The case rows matching an index, case id or label as `--case` gives it.
     pub fn find_case(&self, key: &str) -> Option<usize> {
-        if let Some(row) = self.case_ids().iter().position(|id| id == key) {
-            return Some(row);
-        }
-        if let Some(row) = self.labels().iter().position(|l| l == key) {
-            return Some(row);
-        }
-        let index: f64 = key.parse::<u64>().ok()? as f64;
-        self.cases
-            .numbers(cases::INDEX)?
-            .iter()
-            .position(|&i| i == index)
+        let key = CaseKey::new(key);
+        (0..self.cases.rows).find(|&r| {
+            key.names(
+                self.text(CASE_ID, r),
+                self.text(cases::LABEL, r),
+                self.number(cases::INDEX, r),
+            )
+        })
     }
 
     /// The row of the case with these physical parameters (the paper's figures).

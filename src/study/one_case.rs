@@ -11,14 +11,37 @@ use toml::{Table, Value as Toml};
 
 use super::{LoadOptions, Study, StudyError};
 
+/// What `--case KEY` names, in every command that takes it: a case by its index, its case
+/// id or its label.
+#[derive(Debug, Clone, Copy)]
+pub struct CaseKey<'a> {
+    text: &'a str,
+    index: Option<u64>,
+}
+
+impl<'a> CaseKey<'a> {
+    pub fn new(text: &'a str) -> Self {
+        CaseKey {
+            text,
+            index: text.parse().ok(),
+        }
+    }
+
+    /// Whether it names the case with this id, label and index (an index read back from
+    /// a table is a float: NaN names nothing).
+    pub fn names(&self, case_id: &str, label: &str, index: f64) -> bool {
+        case_id == self.text || label == self.text || self.index.is_some_and(|i| i as f64 == index)
+    }
+}
+
 /// The position in `study.cases` of the case `key` names: an index, a case id or a
 /// label.
 pub fn find(study: &Study, key: &str) -> Result<usize, StudyError> {
-    let by_index = key.parse::<usize>().ok();
+    let named = CaseKey::new(key);
     study
         .cases
         .iter()
-        .position(|c| Some(c.index) == by_index || c.case_id == key || c.label == key)
+        .position(|c| named.names(&c.case_id, &c.label, c.index as f64))
         .ok_or_else(|| {
             let last = study.cases.len().saturating_sub(1);
             StudyError::general(format!(

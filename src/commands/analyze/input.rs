@@ -61,11 +61,14 @@ fn case_id_of(path: &Path, key: &str) -> anyhow::Result<String> {
     };
     let t = crate::output::read::read_table_columns(dir, Some(columns))?;
     let (ids, labels) = (t.texts(CASE_ID).unwrap_or(&[]), t.texts(cases::LABEL));
-    let index = key.parse::<u64>().ok().map(|i| i as f64);
+    let named = crate::study::one_case::CaseKey::new(key);
     let row = (0..ids.len()).find(|&r| {
-        ids[r] == key
-            || labels.is_some_and(|l| l[r] == key)
-            || t.numbers(cases::INDEX).is_some_and(|i| Some(i[r]) == index)
+        let label = labels.map_or("", |l| l[r].as_str());
+        named.names(
+            &ids[r],
+            label,
+            t.numbers(cases::INDEX).map_or(f64::NAN, |i| i[r]),
+        )
     });
     // Not found: the key as given, reported below as not in the table.
     Ok(row.map_or_else(|| key.to_string(), |r| ids[r].clone()))
