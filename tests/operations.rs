@@ -179,11 +179,13 @@ fn a_grown_study_extends_the_run_and_equals_a_fresh_run_of_it() {
     assert_eq!(std::fs::read_dir(out.join("studies")).unwrap().count(), 2);
 
     // A case removed: its rows move to OUT/retired, nothing is deleted.
+    // … under a wall-clock limit the earlier studies did not set: a limit decides only
+    // whether a case finishes, so it may differ.
     let shrunk = study(
         dir.path(),
         "shrunk.toml",
         "diameter = [0.020, 0.0225, 0.025, 0.0275, 0.030]",
-        "",
+        "max_wall_time = 600.0",
     );
     assert_eq!(
         run(&[shrunk.to_str().unwrap(), "--out", o, "--resume"]).0,

@@ -102,7 +102,7 @@ pub fn compatible(root: &Path, old: &Study, new: &Study) -> Result<(), LayoutErr
     let excluded: Vec<_> = registry
         .iter()
         .map(|(_, p)| p)
-        .filter(|p| p.identity == Identity::Excluded && p.path != "simulation.max_wall_time")
+        .filter(|p| p.identity == Identity::Excluded)
         .collect();
     let old_cases: HashMap<&str, &crate::study::ResolvedCase> =
         old.cases.iter().map(|c| (c.case_id.as_str(), c)).collect();

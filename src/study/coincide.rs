@@ -49,7 +49,7 @@ pub fn check(
     };
     let path = registry.param(param).path;
     let why = match registry.param(param).identity {
-        Identity::Excluded => {
+        Identity::Excluded | Identity::Limit => {
             "which does not enter the case id (it does not change the simulated physics)"
         }
         _ => "which give the same physics (the case id is the physics, not its spelling)",

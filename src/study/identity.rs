@@ -19,7 +19,7 @@ pub fn case_id(p: &CaseParams, material: Option<&Material>, motion: Option<&str>
         let by_value = match param.identity {
             Identity::Value => true,
             Identity::Rayleigh => p.damping.mode == DampingMode::Modal,
-            Identity::Resolved | Identity::Excluded => false,
+            Identity::Resolved | Identity::Excluded | Identity::Limit => false,
         };
         if !by_value {
             continue;

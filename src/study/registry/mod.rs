@@ -52,8 +52,12 @@ pub enum Identity {
     /// Folded into the Rayleigh coefficients (a_M, a_K) it gives, unless damping is modal
     /// (then by its value): the same damping written two ways is one case.
     Rayleigh,
-    /// Not at all: it does not change the simulated motion (solver, validity limits).
+    /// Not at all: it does not change the simulated motion (solver, validity limits),
+    /// though it may change a row (round-off, the `valid` flag).
     Excluded,
+    /// Not at all, and no row either: it only decides whether a case finishes
+    /// (`simulation.max_wall_time`), so runs under different limits may share a directory.
+    Limit,
 }
 
 /// Where a damping parameter means something.

@@ -556,9 +556,10 @@ pub static PARAMS: &[Param] = &[
         check: Check::Positive,
         unit: "s",
         doc: "wall-clock limit per case (none by default); a case over it ends as `timeout`",
-        // Whether a case finishes, not what it computes: outside the case id, like the
-        // solver (`run --retry timeout` with a larger limit replaces the row).
-        identity: Identity::Excluded,
+        // Whether a case finishes, not what it computes: outside the case id and free to
+        // differ when a run is extended (`run --retry timeout` with a larger limit
+        // replaces the row).
+        identity: Identity::Limit,
         damping: None,
         derived: Some(|p| p.simulation.max_wall_time.is_none()),
         access: Access::Field {
