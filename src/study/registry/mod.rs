@@ -55,8 +55,9 @@ pub enum Identity {
     /// Not at all: it does not change the simulated motion (solver, validity limits),
     /// though it may change a row (round-off, the `valid` flag).
     Excluded,
-    /// Not at all, and no row either: it only decides whether a case finishes
-    /// (`simulation.max_wall_time`), so runs under different limits may share a directory.
+    /// Not at all, and no computed value either: it only decides whether a case finishes
+    /// (`simulation.max_wall_time`; its own column records the limit a row ran under), so
+    /// runs under different limits may share a directory.
     Limit,
 }
 
