@@ -304,20 +304,16 @@ fn retry_replaces_the_rows_of_failed_and_timed_out_cases() {
         2,
         "{second:?}"
     );
-    for t in TABLES {
-        let counted = ids(&out.join(t));
-        let rows_per_case = |id: &str| counted.get(id).copied().unwrap_or(0);
-        if t == "cases" {
-            assert!(counted.values().all(|&n| n == 1), "{t}: {counted:?}");
-        }
-        // No case has rows of two runs: a second copy would double its count.
-        if t == "limbs" {
-            assert!(
-                second.keys().all(|id| [0, 5].contains(&rows_per_case(id))),
-                "{t}: {counted:?}"
-            );
-        }
-    }
+    // One row per case in the cases table, and no case with limb rows of two runs (a
+    // second copy would double its 5).
+    let cases = ids(&out.join("cases"));
+    assert!(cases.values().all(|&n| n == 1), "{cases:?}");
+    let limbs = ids(&out.join("limbs"));
+    let limb_rows = |id: &str| limbs.get(id).copied().unwrap_or(0);
+    assert!(
+        second.keys().all(|id| [0, 5].contains(&limb_rows(id))),
+        "{limbs:?}"
+    );
     let fresh = dir.path().join("fresh");
     run(&[s, "--out", fresh.to_str().unwrap()]);
     for t in TABLES {
