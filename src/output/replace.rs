@@ -31,8 +31,8 @@ use super::schema::{CASE_ID, cases};
 pub struct Change<'a> {
     /// Rows of these cases leave the table.
     pub drop: HashSet<String>,
-    /// … into this directory (the part's name, `-2`, `-3` … when a part is retired from
-    /// again), or are deleted when `None`.
+    /// … into this directory (`retired_name`: the part's name and a hash of the retired
+    /// case ids), or are deleted when `None`.
     pub keep_dropped_in: Option<&'a Path>,
     /// New labels by case id (a case missing here keeps its label).
     pub relabel: Option<&'a HashMap<String, String>>,
@@ -186,9 +186,20 @@ pub fn apply(root: &Path, table_name: &str, prefix: &str, change: Change) -> std
         let all = read_part(&part)?;
         let dropped: Vec<bool> = keys.0.iter().map(|id| change.drop.contains(id)).collect();
         if let Some(keep) = change.keep_dropped_in.filter(|_| dropped.contains(&true)) {
-            std::fs::create_dir_all(keep)?;
-            let rows = rows_where(&all, dropped.clone())?;
-            write_part(&rows, &staging, keep, &free_name(keep, &name), groups)?;
+            let ids = keys
+                .0
+                .iter()
+                .zip(&dropped)
+                .filter(|(_, d)| **d)
+                .map(|(id, _)| id);
+            let kept_as = keep.join(retired_name(&name, ids));
+            // Already there: a crash after it was written and before the swap.
+            if !kept_as.exists() {
+                std::fs::create_dir_all(keep)?;
+                let rows = rows_where(&all, dropped.clone())?;
+                let file = kept_as.file_name().expect("a name").to_string_lossy();
+                write_part(&rows, &staging, keep, &file, groups)?;
+            }
         }
         let kept = rows_where(&all, dropped.iter().map(|d| !d).collect())?;
         if kept.num_rows() > 0 {
@@ -203,14 +214,17 @@ pub fn apply(root: &Path, table_name: &str, prefix: &str, change: Change) -> std
     File::open(root)?.sync_all()
 }
 
-/// `name` in `dir`, or `STEM-2.parquet`, `STEM-3.parquet`, … if taken (a part retired
-/// from twice keeps both sets of rows).
-fn free_name(dir: &Path, name: &str) -> String {
+/// The name of the rows of the cases `ids` retired from the part `name`:
+/// `STEM-HASH.parquet`, the hash of their case ids. A part retired from twice keeps both
+/// sets, and retiring the same rows again (after a crash) finds them already there.
+fn retired_name<'a>(name: &str, ids: impl Iterator<Item = &'a String>) -> String {
     let stem = name.strip_suffix(".parquet").unwrap_or(name);
-    std::iter::once(name.to_string())
-        .chain((2..).map(|k| format!("{stem}-{k}.parquet")))
-        .find(|n| !dir.join(n).exists())
-        .expect("an unused name")
+    let mut ids: Vec<&String> = ids.collect();
+    ids.sort();
+    ids.dedup();
+    let text: Vec<&str> = ids.iter().map(|s| s.as_str()).collect();
+    let hash = blake3::hash(text.join("\n").as_bytes()).to_hex();
+    format!("{stem}-{}.parquet", &hash[..12])
 }
 
 /// Swaps two directories atomically (Linux `renameat2(RENAME_EXCHANGE)`); where the file
