@@ -3,8 +3,8 @@
 //! study's settings (tangent λ₁ on, series every 2 steps = 5 kHz) as a whole, its
 //! integration alone (with and without the tangent vectors), and each piece of the work
 //! after it on the case's own recorded series: the series indicators of x, y, z (with and
-//! without Rosenstein's λ₁), Rosenstein's nearest-neighbour search (sorted-projection
-//! against the brute-force scan it replaced), the modes at t = 0, and the encoding of the
+//! without Rosenstein's λ₁), Rosenstein's λ₁ of y and its nearest-neighbour search (a
+//! k-d tree against the brute-force scan it replaced), the modes at t = 0, and the encoding of the
 //! case's rows. One core. `cargo bench --bench case_parts`.
 
 use std::sync::OnceLock;
@@ -108,23 +108,43 @@ fn series_indicators_xyz(bencher: Bencher, variant: &str) {
     });
 }
 
-/// y's delay embedding as Rosenstein builds it (dimension 5, delay 10 samples, Theiler
-/// window 100): every point's nearest neighbour.
-#[divan::bench(args = ["sorted projection", "brute force"], sample_count = 5, sample_size = 1)]
+/// y after the indicators' first tenth, as Rosenstein embeds it: (samples, dt, delay,
+/// Theiler window = one mean period).
+fn y_embedding() -> (Vec<f64>, f64, usize, usize) {
+    let series = series();
+    let n = series.nrows();
+    let dt = (series[[n - 1, 0]] - series[[0, 0]]) / (n - 1) as f64;
+    let y = series.column(2).slice(ndarray::s![n / 10..]).to_owned();
+    let r = kedsweep::chaos::rosenstein::rosenstein(y.view(), dt, 5).expect("y has λ₁");
+    let f = kedsweep::chaos::spectrum::mean_frequency(y.view(), dt).expect("y oscillates");
+    let period = ((1.0 / f) / dt).round() as usize;
+    (y.to_vec(), dt, r.delay, period)
+}
+
+/// Rosenstein's λ₁ of y as the case computes it.
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn rosenstein_y(bencher: Bencher) {
+    let (y, dt, _, _) = y_embedding();
+    let y = ndarray::Array1::from(y);
+    bencher.bench_local(|| kedsweep::chaos::rosenstein::rosenstein(y.view(), dt, 5));
+}
+
+/// Every point's nearest neighbour in y's embedding (dimension 5, the estimate's delay and
+/// Theiler window): the k-d tree against the brute-force scan it replaced.
+#[divan::bench(args = ["k-d tree", "brute force"], sample_count = 5, sample_size = 1)]
 fn nearest_neighbours_y(bencher: Bencher, variant: &str) {
-    let y: Vec<f64> = series().column(2).iter().skip(500).copied().collect();
-    let (dimension, delay, theiler) = (5, 10, 100);
+    let (y, _, delay, theiler) = y_embedding();
+    let dimension = 5;
     let n = y.len() - (dimension - 1) * delay;
     let points: Vec<usize> = (0..n).collect();
+    let coordinate = |t: usize, k: usize| y[t + k * delay];
     let distance2 = |a: usize, b: usize| {
         (0..dimension)
-            .map(|k| (y[a + k * delay] - y[b + k * delay]).powi(2))
+            .map(|k| (coordinate(a, k) - coordinate(b, k)).powi(2))
             .sum::<f64>()
     };
     bencher.bench_local(|| match variant {
-        "sorted projection" => {
-            kedsweep::chaos::neighbours::nearest(&points, |i| y[i], distance2, theiler)
-        }
+        "k-d tree" => kedsweep::chaos::neighbours::nearest(&points, dimension, coordinate, theiler),
         _ => points
             .iter()
             .map(|&a| {

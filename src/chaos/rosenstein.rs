@@ -1,6 +1,6 @@
 //! The largest Lyapunov exponent from a scalar series (Rosenstein, Collins & De Luca
 //! 1993): delay embedding, each point's nearest neighbour outside a Theiler window of one
-//! mean period (`neighbours`: a sorted-projection search, exact), the mean log-divergence of the pairs against time, and the slope of its
+//! mean period (`neighbours`: a k-d tree, exact), the mean log-divergence of the pairs against time, and the slope of its
 //! linear part. The fit region is chosen from the curve itself: from where it has risen
 //! 10 % to where it has risen 70 % of the way from its start to its saturation, and is
 //! reported (a finite-time slope of a curve that has not saturated is not an exponent).
@@ -41,19 +41,14 @@ pub fn rosenstein(x: ArrayView1<f64>, dt: f64, dimension: usize) -> Option<Rosen
     // replaced, kept so that every estimate is what it was).
     let stride = points.div_ceil(6000);
     let coord = |i: usize, k: usize| x[i + k * delay];
-    let distance2 = |a: usize, b: usize| {
-        (0..dimension)
-            .map(|k| (coord(a, k) - coord(b, k)).powi(2))
-            .sum::<f64>()
-    };
     let horizon = (4 * period).min(points / 4);
     let mut sums = vec![0.0; horizon];
     let mut counts = vec![0usize; horizon];
     let references: Vec<usize> = (0..points).step_by(stride).collect();
-    let neighbours = super::neighbours::nearest(&references, |i| coord(i, 0), distance2, period);
+    let neighbours = super::neighbours::nearest(&references, dimension, coord, period);
     // The pair's squared differences sample by sample, once: the distance at separation i
     // is the sum of `dimension` of them `delay` apart — the same terms in the same order
-    // as `distance2(a + i, b + i)`, so the same bits, without recomputing each term
+    // as the distance of the points a + i and b + i, so the same bits, without recomputing each term
     // `dimension` times.
     let samples = x.to_vec();
     let mut squares = Vec::new();
