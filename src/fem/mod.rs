@@ -18,6 +18,7 @@ pub mod limb;
 pub mod modal;
 pub mod model;
 pub mod pass;
+pub mod pass_lanes;
 pub mod statics;
 pub mod stress;
 pub mod system;

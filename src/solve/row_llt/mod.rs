@@ -6,6 +6,7 @@
 //! sweeps are then unit-stride loops without index searches (faer's general simplicial
 //! code gathers through an index per entry). faer keeps the fallbacks (LDLᵀ, LU).
 
+pub mod lanes;
 mod structure;
 
 pub use structure::RowLltStructure;

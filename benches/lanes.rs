@@ -1,0 +1,158 @@
+//! Issue 18's go/no-go for several cases per core in lockstep (docs/PERFORMANCE.md): the
+//! batched kernels alone — factorise K*, two solves and one internal-force element pass —
+//! for W = 4 cases of one mesh (diameters 12, 20, 31 (aluminium), 40 mm; K* at t = 0.5 s)
+//! as one lane pass (`RowLltLanes`, `LimbLanes`) against 4 sequential scalar calls of the
+//! same kernels (`RowLlt`, `FrozenLimb::element_pass`). Both give the same bits (tests/
+//! lanes.rs). One core. `cargo bench --bench lanes`.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use divan::Bencher;
+use kedsweep::fem::model::{Frozen, MechanismModel};
+use kedsweep::fem::pass_lanes::LimbLanes;
+use kedsweep::fem::system::MechanismSystem;
+use kedsweep::solve::matrix::{Pattern, SymMatrix};
+use kedsweep::solve::row_llt::lanes::RowLltLanes;
+use kedsweep::solve::row_llt::{RowLlt, RowLltStructure};
+use kedsweep::solve::system::System;
+use kedsweep::study::{LoadOptions, Study};
+
+const W: usize = 4;
+
+fn main() {
+    divan::main();
+}
+
+/// The four cases' frozen models at t = 0.5 s, K* values, a state and a right-hand side.
+struct Fixture {
+    frozen: Vec<Frozen>,
+    structure: RowLltStructure,
+    values: Vec<Vec<f64>>,
+    q: Vec<Vec<f64>>,
+    b: Vec<Vec<f64>>,
+}
+
+fn fixture() -> Fixture {
+    let study = Study::from_text(
+        Path::new("lanes.toml"),
+        "name = \"lanes\"\n[[case]]\ndiameter = 0.012\n[[case]]\ndiameter = 0.02\n[[case]]\ndiameter = 0.031\nmaterial = \"aluminium\"\n[[case]]\ndiameter = 0.04\n".into(),
+        &LoadOptions::default(),
+    )
+    .expect("a valid study");
+    let models: Vec<MechanismModel> = (0..W)
+        .map(|w| MechanismModel::new(&study.cases[w].mechanism().expect("a mechanism")))
+        .collect();
+    let mut values = Vec::new();
+    let mut pattern = None;
+    for model in &models {
+        let mut system = MechanismSystem::with_rayleigh(model.clone(), (0.0, 0.0));
+        system.begin_unit(0.5);
+        let p: &Arc<Pattern> = pattern.get_or_insert_with(|| {
+            Arc::new(Pattern::from_entries(system.n_dof(), system.structure()))
+        });
+        let (mut m, mut k) = (
+            SymMatrix::zeros_like_pattern(p, false),
+            SymMatrix::zeros_like_pattern(p, false),
+        );
+        system.mass(&mut m);
+        system.tangent(&vec![1e-5; system.n_dof()], &mut k);
+        let mut e = k.clone();
+        e.assign_sum(1.0, &k, 4e8, &m);
+        let SymMatrix::Sparse(s) = e else {
+            unreachable!("a sparse K*")
+        };
+        values.push(s.values);
+    }
+    let pattern = pattern.expect("four cases");
+    let n = pattern.n;
+    let wave = |w: usize, scale: f64| -> Vec<f64> {
+        (0..n)
+            .map(|i| scale * ((i * (w + 1)) as f64 * 0.37).sin())
+            .collect()
+    };
+    Fixture {
+        frozen: models.iter().map(|m| m.freeze(&m.pose(0.5))).collect(),
+        structure: RowLltStructure::new(&pattern, &[]),
+        values,
+        q: (0..W).map(|w| wave(w, 1e-4)).collect(),
+        b: (0..W).map(|w| wave(w, 1.0)).collect(),
+    }
+}
+
+fn interleave(columns: &[Vec<f64>]) -> Vec<[f64; W]> {
+    (0..columns[0].len())
+        .map(|i| std::array::from_fn(|w| columns[w][i]))
+        .collect()
+}
+
+/// What is timed: "factorise", "solve" (one), "internal force" (one pass over the five
+/// limbs), or "all" (factorise + two solves + one pass: the issue's go/no-go set).
+const KERNELS: [&str; 4] = ["all", "factorise", "solve", "internal force"];
+
+/// Four cases one after the other, scalar.
+#[divan::bench(args = KERNELS, sample_count = 200)]
+fn scalar_four_cases(bencher: Bencher, kernel: &str) {
+    let f = fixture();
+    let s = &f.structure;
+    let mut factors: Vec<RowLlt> = (0..W).map(|_| RowLlt::new(s)).collect();
+    for (factor, v) in factors.iter_mut().zip(&f.values) {
+        factor.factorise(s, v).expect("SPD");
+    }
+    let (mut x, mut out) = (f.b.clone(), vec![vec![0.0; s.n()]; W]);
+    bencher.bench_local(|| {
+        for w in 0..W {
+            if matches!(kernel, "all" | "factorise") {
+                factors[w].factorise(s, &f.values[w]).expect("SPD");
+            }
+            if matches!(kernel, "all" | "solve") {
+                x[w].copy_from_slice(&f.b[w]);
+                factors[w].solve(s, &mut x[w]);
+            }
+            if kernel == "all" {
+                factors[w].solve(s, &mut x[w]);
+            }
+            if matches!(kernel, "all" | "internal force") {
+                out[w].fill(0.0);
+                for limb in &f.frozen[w].limbs {
+                    limb.element_pass([&f.q[w]], &mut out[w], |e, [d]| {
+                        e.matrices.internal_force(d, true).0
+                    });
+                }
+            }
+        }
+    });
+}
+
+/// The same four cases as the lanes of one pass.
+#[divan::bench(args = KERNELS, sample_count = 200)]
+fn lanes_four_cases(bencher: Bencher, kernel: &str) {
+    let f = fixture();
+    let s = &f.structure;
+    let values = interleave(&f.values);
+    let (q, b) = (interleave(&f.q), interleave(&f.b));
+    let limbs: Vec<LimbLanes<W>> = (0..5)
+        .map(|l| LimbLanes::of(std::array::from_fn(|w| &f.frozen[w].limbs[l])).expect("one shape"))
+        .collect();
+    let mut factor = RowLltLanes::<W>::new(s);
+    factor.factorise(s, &values).expect("SPD");
+    let (mut x, mut out) = (b.clone(), vec![[0.0; W]; s.n()]);
+    bencher.bench_local(|| {
+        if matches!(kernel, "all" | "factorise") {
+            factor.factorise(s, &values).expect("SPD");
+        }
+        if matches!(kernel, "all" | "solve") {
+            x.copy_from_slice(&b);
+            factor.solve(s, &mut x);
+        }
+        if kernel == "all" {
+            factor.solve(s, &mut x);
+        }
+        if matches!(kernel, "all" | "internal force") {
+            out.fill([0.0; W]);
+            for limb in &limbs {
+                limb.add_internal_force(&q, &mut out);
+            }
+        }
+    });
+}

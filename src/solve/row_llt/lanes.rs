@@ -1,0 +1,131 @@
+//! The row-run LLᵀ of W matrices of one structure at once, each value a lane
+//! (`[f64; W]`): the same loops as [`super::RowLlt`] with every scalar operation done on W
+//! lanes, which the compiler turns into vector instructions. Each lane follows the scalar
+//! code's order of operations exactly (the four partial sums of `dot`, their pairing,
+//! the tail), so lane k's factor and solutions are bit for bit those of the scalar
+//! factorisation of matrix k. This is issue 18's go/no-go kernel for running several
+//! cases per core in lockstep (`benches/lanes.rs`, docs/PERFORMANCE.md).
+
+use super::{NotPositiveDefinite, RowLltStructure};
+
+/// W values, one per lane.
+pub type Lanes<const W: usize> = [f64; W];
+
+/// Σ a_k b_k per lane, in the scalar [`super::dot`]'s order.
+#[inline]
+fn dot<const W: usize>(a: &[Lanes<W>], b: &[Lanes<W>]) -> Lanes<W> {
+    let split = a.len() / 4 * 4;
+    let mut acc = [[0.0f64; W]; 4];
+    for (x, y) in a[..split].chunks_exact(4).zip(b[..split].chunks_exact(4)) {
+        for k in 0..4 {
+            for w in 0..W {
+                acc[k][w] += x[k][w] * y[k][w];
+            }
+        }
+    }
+    let mut sum = [0.0; W];
+    for w in 0..W {
+        sum[w] = (acc[0][w] + acc[1][w]) + (acc[2][w] + acc[3][w]);
+    }
+    for (x, y) in a[split..].iter().zip(&b[split..]) {
+        for w in 0..W {
+            sum[w] += x[w] * y[w];
+        }
+    }
+    sum
+}
+
+/// The numeric factors of W matrices on one [`RowLltStructure`].
+#[derive(Debug)]
+pub struct RowLltLanes<const W: usize> {
+    l: Vec<Lanes<W>>,
+    inverse_diagonal: Vec<Lanes<W>>,
+    work: Vec<Lanes<W>>,
+}
+
+impl<const W: usize> RowLltLanes<W> {
+    pub fn new(s: &RowLltStructure) -> Self {
+        RowLltLanes {
+            l: vec![[0.0; W]; s.nnz()],
+            inverse_diagonal: vec![[0.0; W]; s.n],
+            work: vec![[0.0; W]; s.n],
+        }
+    }
+
+    /// Factorises the W matrices whose values (the pattern's order) are `values[..][w]`;
+    /// the error names the first lane whose matrix is not positive definite.
+    pub fn factorise(
+        &mut self,
+        s: &RowLltStructure,
+        values: &[Lanes<W>],
+    ) -> Result<(), (usize, NotPositiveDefinite)> {
+        let l = &mut self.l;
+        l.fill([0.0; W]);
+        for (&p, v) in s.a_to_l.iter().zip(values) {
+            l[p as usize] = *v;
+        }
+        for i in 0..s.n {
+            let (lo, diag) = (s.row_ptr[i] as usize, s.row_ptr[i + 1] as usize - 1);
+            for p in lo..diag {
+                let mut sum = l[p];
+                for g in &s.segments[s.seg_ptr[p] as usize..s.seg_ptr[p + 1] as usize] {
+                    let (a, b, len) = (g.a as usize, g.b as usize, g.len as usize);
+                    let d = dot(&l[a..a + len], &l[b..b + len]);
+                    for w in 0..W {
+                        sum[w] -= d[w];
+                    }
+                }
+                let inv = self.inverse_diagonal[s.cols[p] as usize];
+                l[p] = std::array::from_fn(|w| sum[w] * inv[w]);
+            }
+            let d = dot(&l[lo..diag], &l[lo..diag]);
+            let pivot: Lanes<W> = std::array::from_fn(|w| l[diag][w] - d[w]);
+            if let Some(w) = (0..W).find(|&w| !(pivot[w] > 0.0 && pivot[w].is_finite())) {
+                return Err((
+                    w,
+                    NotPositiveDefinite {
+                        row: i,
+                        pivot: pivot[w],
+                    },
+                ));
+            }
+            l[diag] = pivot.map(f64::sqrt);
+            self.inverse_diagonal[i] = l[diag].map(|v| 1.0 / v);
+        }
+        Ok(())
+    }
+
+    /// Solves A_w x_w = b_w for every lane, in place (b in the pattern's order).
+    pub fn solve(&mut self, s: &RowLltStructure, b: &mut [Lanes<W>]) {
+        let (l, w, inv) = (&self.l, &mut self.work, &self.inverse_diagonal);
+        for (wi, &old) in w.iter_mut().zip(&s.order) {
+            *wi = b[old as usize];
+        }
+        for i in 0..s.n {
+            let mut sum = w[i];
+            for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
+                let (c, p, len) = (r.col as usize, r.pos as usize, r.len as usize);
+                let d = dot(&l[p..p + len], &w[c..c + len]);
+                for k in 0..W {
+                    sum[k] -= d[k];
+                }
+            }
+            w[i] = std::array::from_fn(|k| sum[k] * inv[i][k]);
+        }
+        for i in (0..s.n).rev() {
+            let x: Lanes<W> = std::array::from_fn(|k| w[i][k] * inv[i][k]);
+            w[i] = x;
+            for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
+                let (c, p, len) = (r.col as usize, r.pos as usize, r.len as usize);
+                for (wk, lk) in w[c..c + len].iter_mut().zip(&l[p..p + len]) {
+                    for k in 0..W {
+                        wk[k] -= lk[k] * x[k];
+                    }
+                }
+            }
+        }
+        for (wi, &old) in w.iter().zip(&s.order) {
+            b[old as usize] = *wi;
+        }
+    }
+}

@@ -1,0 +1,133 @@
+//! The lane kernels of issue 18's go/no-go (several cases per core in lockstep): W = 4
+//! cases of one structure in one pass must give each case's numbers bit for bit as its
+//! own scalar pass does (the issue's bit-identity rule: lanes never mix, no operation is
+//! reordered). Compared with `to_bits`, so the tolerance is zero.
+
+use kedsweep::fem::model::MechanismModel;
+use kedsweep::fem::pass_lanes::LimbLanes;
+use kedsweep::rng::SplitMix64;
+use kedsweep::solve::matrix::{Pattern, SymMatrix};
+use kedsweep::solve::row_llt::lanes::RowLltLanes;
+use kedsweep::solve::row_llt::{RowLlt, RowLltStructure};
+use kedsweep::study::{LoadOptions, Study};
+use std::path::Path;
+use std::sync::Arc;
+
+const W: usize = 4;
+
+/// Four cases of one mesh that differ in every element value: diameter and material.
+fn models() -> [MechanismModel; W] {
+    let study = Study::from_text(
+        Path::new("lanes.toml"),
+        "name = \"lanes\"\n[[case]]\ndiameter = 0.012\n[[case]]\ndiameter = 0.02\n[[case]]\ndiameter = 0.031\nmaterial = \"aluminium\"\n[[case]]\ndiameter = 0.04\n".into(),
+        &LoadOptions::default(),
+    )
+    .expect("a valid study");
+    std::array::from_fn(|w| MechanismModel::new(&study.cases[w].mechanism().expect("a mechanism")))
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn the_lane_pass_gives_each_case_its_own_internal_force_bit_for_bit() {
+    let models = models();
+    let frozen: Vec<_> = models.iter().map(|m| m.freeze(&m.pose(0.37))).collect();
+    let n = models[0].n_dof();
+    let mut rng = SplitMix64::new(7);
+    // Displacements of the size the limbs see (1e−4 m), different per case.
+    let q: Vec<Vec<f64>> = (0..W)
+        .map(|_| {
+            (0..n)
+                .map(|_| 1e-4 * (2.0 * rng.next_f64() - 1.0))
+                .collect()
+        })
+        .collect();
+    let q_lanes: Vec<[f64; W]> = (0..n).map(|i| std::array::from_fn(|w| q[w][i])).collect();
+    let mut out_lanes = vec![[0.0; W]; n];
+    let mut checked = 0;
+    for limb in 0..5 {
+        let lanes = LimbLanes::<W>::of(std::array::from_fn(|w| &frozen[w].limbs[limb]))
+            .expect("one mesh: one shape");
+        lanes.add_internal_force(&q_lanes, &mut out_lanes);
+    }
+    for w in 0..W {
+        let mut out = vec![0.0; n];
+        for limb in &frozen[w].limbs {
+            limb.element_pass([&q[w]], &mut out, |e, [d]| {
+                e.matrices.internal_force(d, true).0
+            });
+        }
+        let lane: Vec<f64> = out_lanes.iter().map(|v| v[w]).collect();
+        assert_eq!(bits(&lane), bits(&out), "lane {w}");
+        assert!(out.iter().filter(|v| **v != 0.0).count() > n / 2);
+        checked += 1;
+    }
+    assert_eq!(checked, W);
+    // The lanes differ (the cases do): the comparison is not one case four times.
+    assert_ne!(
+        bits(&out_lanes.iter().map(|v| v[0]).collect::<Vec<_>>()),
+        bits(&out_lanes.iter().map(|v| v[3]).collect::<Vec<_>>())
+    );
+}
+
+#[test]
+fn the_lane_factorisation_and_solve_give_each_matrix_its_own_bits() {
+    // The real K* pattern (the baseline at t = 0.5 s) with four SPD value sets: K_T + c M
+    // of four cases, c differing too.
+    let models = models();
+    let mut values: Vec<Vec<f64>> = Vec::new();
+    let mut pattern: Option<Arc<Pattern>> = None;
+    for (w, model) in models.iter().enumerate() {
+        let mut system =
+            kedsweep::fem::system::MechanismSystem::with_rayleigh(model.clone(), (0.0, 0.0));
+        use kedsweep::solve::system::System;
+        system.begin_unit(0.5);
+        let p = pattern
+            .get_or_insert_with(|| {
+                Arc::new(Pattern::from_entries(system.n_dof(), system.structure()))
+            })
+            .clone();
+        let (mut m, mut k) = (
+            SymMatrix::zeros_like_pattern(&p, false),
+            SymMatrix::zeros_like_pattern(&p, false),
+        );
+        system.mass(&mut m);
+        system.tangent(&vec![1e-5; system.n_dof()], &mut k);
+        let mut e = k.clone();
+        e.assign_sum(1.0, &k, 4e8 * (1.0 + w as f64), &m);
+        let SymMatrix::Sparse(s) = e else {
+            panic!("sparse")
+        };
+        values.push(s.values);
+    }
+    let pattern = pattern.unwrap();
+    let s = RowLltStructure::new(&pattern, &[]);
+    let lane_values: Vec<[f64; W]> = (0..values[0].len())
+        .map(|i| std::array::from_fn(|w| values[w][i]))
+        .collect();
+    let mut lanes = RowLltLanes::<W>::new(&s);
+    lanes.factorise(&s, &lane_values).expect("SPD");
+    let n = pattern.n;
+    let mut rng = SplitMix64::new(11);
+    let b: Vec<Vec<f64>> = (0..W)
+        .map(|_| (0..n).map(|_| rng.next_f64() - 0.5).collect())
+        .collect();
+    let mut b_lanes: Vec<[f64; W]> = (0..n).map(|i| std::array::from_fn(|w| b[w][i])).collect();
+    lanes.solve(&s, &mut b_lanes);
+    for w in 0..W {
+        let mut scalar = RowLlt::new(&s);
+        scalar.factorise(&s, &values[w]).expect("SPD");
+        let mut x = b[w].clone();
+        scalar.solve(&s, &mut x);
+        let lane: Vec<f64> = b_lanes.iter().map(|v| v[w]).collect();
+        assert_eq!(bits(&lane), bits(&x), "lane {w}");
+    }
+    // A lane that is not positive definite is named.
+    let mut bad = lane_values.clone();
+    for v in bad.iter_mut() {
+        v[2] = -v[2];
+    }
+    assert_eq!(lanes.factorise(&s, &bad).map_err(|(w, _)| w), Err(2));
+}
