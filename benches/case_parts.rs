@@ -64,13 +64,15 @@ fn whole_case(bencher: Bencher) {
     bencher.bench_local(|| case::run(&s.cases[0], asked(s), &mut ws, &shared));
 }
 
-#[divan::bench(args = ["plain", "tangent"], sample_count = 5, sample_size = 1)]
+/// The integration alone: plain, with the tangent vector, and with the tangent vector and
+/// the case's recorder (series every 2 steps, limb forces and stresses every step).
+#[divan::bench(args = ["plain", "tangent", "tangent + recorder"], sample_count = 5, sample_size = 1)]
 fn integration(bencher: Bencher, variant: &str) {
     let c = &study().cases[0];
     let shared = integrate::Shared::default();
     let mut ws = None;
     bencher.bench_local(|| {
-        let mut tangents = (variant == "tangent").then(|| {
+        let mut tangents = (variant != "plain").then(|| {
             let settings = TangentSettings {
                 renorm_steps: 10,
                 transient: 0.5,
@@ -82,7 +84,12 @@ fn integration(bencher: Bencher, variant: &str) {
             tangents: tangents.as_mut(),
             twin: None,
         };
-        integrate::integrate_with(c, None, &mut ws, &shared, &mut NoObserver, riders)
+        if variant == "tangent + recorder" {
+            let mut recorder = kedsweep::case::record::Recorder::new(2);
+            integrate::integrate_with(c, None, &mut ws, &shared, &mut recorder, riders)
+        } else {
+            integrate::integrate_with(c, None, &mut ws, &shared, &mut NoObserver, riders)
+        }
     });
 }
 

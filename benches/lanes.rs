@@ -2,7 +2,8 @@
 //! batched kernels alone — factorise K*, two solves and one internal-force element pass —
 //! for W = 4 cases of one mesh (diameters 12, 20, 31 (aluminium), 40 mm; K* at t = 0.5 s)
 //! as one lane pass (`RowLltLanes`, `LimbLanes`) against 4 sequential scalar calls of the
-//! same kernels (`RowLlt`, `FrozenLimb::element_pass`). Both give the same bits (tests/
+//! same kernels (`RowLlt`, `FrozenLimb::element_pass`), and against one case's scalar
+//! kernels with its data warm (×4: the conservative comparison). Both give the same bits (tests/
 //! lanes.rs). One core. `cargo bench --bench lanes`.
 
 use std::path::Path;
@@ -90,8 +91,41 @@ fn interleave(columns: &[Vec<f64>]) -> Vec<[f64; W]> {
 /// limbs), or "all" (factorise + two solves + one pass: the go/no-go set).
 const KERNELS: [&str; 4] = ["all", "factorise", "solve", "internal force"];
 
-/// Four cases one after the other, scalar.
-#[divan::bench(args = KERNELS, sample_count = 200)]
+/// One case's kernels alone, scalar, its data warm in cache (the scalar integrator stays
+/// on one case for its whole run): ×4 for four cases.
+#[divan::bench(args = KERNELS, sample_count = 1000, sample_size = 10)]
+fn scalar_one_case(bencher: Bencher, kernel: &str) {
+    let f = fixture();
+    let s = &f.structure;
+    let w = 1; // d = 20 mm, the baseline
+    let mut factor = RowLlt::new(s);
+    factor.factorise(s, &f.values[w]).expect("SPD");
+    let (mut x, mut out) = (f.b[w].clone(), vec![0.0; s.n()]);
+    bencher.bench_local(|| {
+        if matches!(kernel, "all" | "factorise") {
+            factor.factorise(s, &f.values[w]).expect("SPD");
+        }
+        if matches!(kernel, "all" | "solve") {
+            x.copy_from_slice(&f.b[w]);
+            factor.solve(s, &mut x);
+        }
+        if kernel == "all" {
+            factor.solve(s, &mut x);
+        }
+        if matches!(kernel, "all" | "internal force") {
+            out.fill(0.0);
+            for limb in &f.frozen[w].limbs {
+                limb.element_pass([&f.q[w]], &mut out, |e, [d]| {
+                    e.matrices.internal_force(d, true).0
+                });
+            }
+        }
+    });
+}
+
+/// Four cases one after the other, scalar (each call finds the previous case's data in
+/// cache, not its own).
+#[divan::bench(args = KERNELS, sample_count = 1000, sample_size = 10)]
 fn scalar_four_cases(bencher: Bencher, kernel: &str) {
     let f = fixture();
     let s = &f.structure;
@@ -125,7 +159,7 @@ fn scalar_four_cases(bencher: Bencher, kernel: &str) {
 }
 
 /// The same four cases as the lanes of one pass.
-#[divan::bench(args = KERNELS, sample_count = 200)]
+#[divan::bench(args = KERNELS, sample_count = 1000, sample_size = 10)]
 fn lanes_four_cases(bencher: Bencher, kernel: &str) {
     let f = fixture();
     let s = &f.structure;

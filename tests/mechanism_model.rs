@@ -595,6 +595,33 @@ fn modal_damping_uses_the_two_lowest_frequencies_above_f_min() {
             m.frequency_hz
         );
     }
+    // A case's setup runs that modal analysis once and keeps its lowest six modes for the
+    // case to report: the same coefficients and frequencies, bit for bit.
+    let setup = kedsweep::case::MechanismSetup::of(&c).unwrap();
+    assert_eq!(
+        setup
+            .rayleigh
+            .as_ref()
+            .map(|r| [r.0.to_bits(), r.1.to_bits()]),
+        Ok([a_m.to_bits(), a_k.to_bits()])
+    );
+    let kept = setup
+        .modes_at_t0
+        .as_ref()
+        .expect("modal damping keeps its modes");
+    let six = modal::modes(&model, &model.freeze(&model.pose(0.0)), None, 6).unwrap();
+    assert_eq!(kept.len(), 6);
+    for (a, b) in kept.iter().zip(&six) {
+        assert_eq!(a.frequency_hz.to_bits(), b.frequency_hz.to_bits());
+        assert_eq!(a.bending.to_bits(), b.bending.to_bits());
+    }
+    // Fixed coefficients run no modal analysis in the setup.
+    assert!(
+        kedsweep::case::MechanismSetup::of(&case(""))
+            .unwrap()
+            .modes_at_t0
+            .is_none()
+    );
     let none = case("[damping]\nmode = \"modal\"\nf_min_hz = 1e6\n");
     let model = MechanismModel::new(&none.mechanism().unwrap());
     let err = kedsweep::fem::damping::coefficients(&none.params.damping, &model).unwrap_err();

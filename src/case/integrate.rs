@@ -7,7 +7,7 @@ use crate::chaos::convergence;
 use crate::duffing::DuffingSystem;
 use crate::fem::buckling::ModeSplit;
 use crate::fem::damping::{self, DampingError};
-use crate::fem::modal;
+use crate::fem::modal::{self, Mode};
 use crate::fem::model::MechanismModel;
 use crate::fem::system::MechanismSystem;
 use crate::mechanism::trajectory::KinematicsCache;
@@ -123,19 +123,41 @@ pub fn model_of(case: &ResolvedCase) -> Option<MechanismModel> {
     case.mechanism().map(|inputs| MechanismModel::new(&inputs))
 }
 
-/// A mechanism case's model and its Rayleigh coefficients, each computed once per case
-/// (modal damping runs a modal analysis for them); the error is the case's failure.
+/// The natural frequencies at t = 0 a case reports (`f1_hz` … `f6_hz`).
+pub const REPORTED_MODES: usize = 6;
+
+/// A mechanism case's model and its Rayleigh coefficients, each computed once per case;
+/// the error is the case's failure. Modal damping runs the modal analysis at t = 0 for
+/// them, and keeps its lowest modes for the case to report (one eigen-solve per case).
 pub struct MechanismSetup {
     pub model: MechanismModel,
     pub rayleigh: Result<(f64, f64), DampingError>,
+    /// The lowest [`REPORTED_MODES`] modes at t = 0 when the damping computed them.
+    pub modes_at_t0: Option<Vec<Mode>>,
 }
 
 impl MechanismSetup {
     /// `None` for a Duffing case.
     pub fn of(case: &ResolvedCase) -> Option<Self> {
         let model = model_of(case)?;
-        let rayleigh = damping::coefficients(&case.params.damping, &model);
-        Some(MechanismSetup { model, rayleigh })
+        let d = &case.params.damping;
+        let (rayleigh, modes_at_t0) = match d.coefficients() {
+            Some(c) => (Ok(c), None),
+            None => {
+                let frozen = model.freeze(&model.pose(0.0));
+                match modal::modes_and_frequencies(&model, &frozen, None, REPORTED_MODES) {
+                    Ok((modes, frequencies)) => {
+                        (damping::coefficients_from(d, &frequencies), Some(modes))
+                    }
+                    Err(e) => (Err(e.into()), None),
+                }
+            }
+        };
+        Some(MechanismSetup {
+            model,
+            rayleigh,
+            modes_at_t0,
+        })
     }
 }
 
@@ -186,6 +208,7 @@ pub fn integrate_with<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
             Some(MechanismSetup {
                 model,
                 rayleigh: Ok(rayleigh),
+                ..
             }) => {
                 let mut system = MechanismSystem::with_rayleigh(model, rayleigh);
                 let (a_m, a_k, n_dof) = (system.a_m, system.a_k, system.n_dof());
@@ -248,12 +271,17 @@ pub fn slowest_decay_rate(case: &ResolvedCase) -> Option<f64> {
         return decay_rate_at(case, None, None);
     }
     let setup = MechanismSetup::of(case)?;
-    let model = &setup.model;
-    let frozen = model.freeze(&model.pose(0.0));
-    let f1 = modal::modes(model, &frozen, None, 1)
-        .ok()?
-        .first()?
-        .frequency_hz;
+    let f1 = match &setup.modes_at_t0 {
+        Some(modes) => modes.first()?.frequency_hz,
+        None => {
+            let model = &setup.model;
+            let frozen = model.freeze(&model.pose(0.0));
+            modal::modes(model, &frozen, None, 1)
+                .ok()?
+                .first()?
+                .frequency_hz
+        }
+    };
     decay_rate_at(case, setup.rayleigh.ok(), Some(f1))
 }
 

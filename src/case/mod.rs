@@ -56,9 +56,16 @@ pub fn run(
     let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         faer::set_global_parallelism(faer::Par::Seq);
         let setup = integrate::MechanismSetup::of(case);
-        let frequencies_hz = setup.as_ref().and_then(|MechanismSetup { model, .. }| {
-            let frozen = model.freeze(&model.pose(0.0));
-            let modes = modal::modes(model, &frozen, None, REPORTED_MODES).ok()?;
+        let frequencies_hz = setup.as_ref().and_then(|s| {
+            let computed;
+            let modes = match &s.modes_at_t0 {
+                Some(modes) => modes,
+                None => {
+                    let frozen = s.model.freeze(&s.model.pose(0.0));
+                    computed = modal::modes(&s.model, &frozen, None, REPORTED_MODES).ok()?;
+                    &computed
+                }
+            };
             (modes.len() == REPORTED_MODES).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
         });
         let n_dof = setup.as_ref().map_or(1, |s| s.model.n_dof());

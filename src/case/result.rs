@@ -6,8 +6,7 @@ use super::record::Recorder;
 use crate::chaos::convergence::{LleStatus, StandardError};
 use crate::solve::newmark::Outcome;
 
-/// The natural frequencies at t = 0 a case reports (`f1_hz` … `f6_hz`).
-pub const REPORTED_MODES: usize = 6;
+pub use super::integrate::REPORTED_MODES;
 
 /// `ok | buckled | diverged | failed | timeout`. `buckled` is a physical finding, not an error:
 /// the static start found the tangent stiffness indefinite under the t = 0 load.

@@ -79,7 +79,7 @@ pub enum DampingError {
     Modal(#[from] ModalError),
 }
 
-/// (a_M, a_K) for this case.
+/// (a_M, a_K) for this case (modal damping: from a modal analysis at t = 0).
 pub fn coefficients(
     damping: &DampingParams,
     model: &MechanismModel,
@@ -88,10 +88,22 @@ pub fn coefficients(
         return Ok(c);
     }
     let frozen = model.freeze(&model.pose(0.0));
-    let modes = modal::modes(model, &frozen, None, model.n_dof())?;
-    let above: Vec<f64> = modes
+    let (_, frequencies) = modal::modes_and_frequencies(model, &frozen, None, 0)?;
+    coefficients_from(damping, &frequencies)
+}
+
+/// (a_M, a_K) for this case from its natural frequencies at t = 0, Hz, ascending (unused
+/// by fixed coefficients).
+pub fn coefficients_from(
+    damping: &DampingParams,
+    frequencies_hz: &[f64],
+) -> Result<(f64, f64), DampingError> {
+    if let Some(c) = damping.coefficients() {
+        return Ok(c);
+    }
+    let above: Vec<f64> = frequencies_hz
         .iter()
-        .map(|m| m.frequency_hz)
+        .copied()
         .filter(|&f| f > damping.f_min_hz)
         .take(2)
         .collect();

@@ -81,6 +81,18 @@ pub fn modes(
     stiffness: Option<&Mat<f64>>,
     count: usize,
 ) -> Result<Vec<Mode>, ModalError> {
+    modes_and_frequencies(model, frozen, stiffness, count).map(|(modes, _)| modes)
+}
+
+/// The lowest `count` modes with their energy splits, and every natural frequency, Hz
+/// (ascending), from one eigen-solve: modal damping needs the frequencies and the case
+/// reports the lowest modes.
+pub fn modes_and_frequencies(
+    model: &MechanismModel,
+    frozen: &Frozen,
+    stiffness: Option<&Mat<f64>>,
+    count: usize,
+) -> Result<(Vec<Mode>, Vec<f64>), ModalError> {
     let (m, k_linear) = dense_mass_stiffness(model, frozen);
     let k = stiffness.unwrap_or(&k_linear);
     let n = model.n_dof();
@@ -107,7 +119,13 @@ pub fn modes(
         }
     };
     let platform = model.layout.platform();
-    Ok(pairs
+    let frequency_hz =
+        |lambda: f64| lambda.signum() * lambda.abs().sqrt() / (2.0 * std::f64::consts::PI);
+    let frequencies = pairs
+        .iter()
+        .map(|(lambda, _)| frequency_hz(*lambda))
+        .collect();
+    let modes = pairs
         .into_iter()
         .take(count)
         .map(|(lambda, shape)| {
@@ -121,7 +139,7 @@ pub fn modes(
                 })
                 .sum();
             Mode {
-                frequency_hz: lambda.signum() * lambda.abs().sqrt() / (2.0 * std::f64::consts::PI),
+                frequency_hz: frequency_hz(lambda),
                 shape,
                 axial,
                 bending,
@@ -129,7 +147,8 @@ pub fn modes(
                 platform: platform_kinetic,
             }
         })
-        .collect())
+        .collect();
+    Ok((modes, frequencies))
 }
 
 /// Fractions of ½φᵀK_Lφ in the elements' axial, bending and torsion parts.

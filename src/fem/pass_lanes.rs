@@ -109,6 +109,7 @@ impl<const W: usize> LimbLanes<W> {
         })
     }
 
+    #[inline(always)]
     fn gather(&self, node: &NodeLanes<W>, q: &[Lanes<W>]) -> [Lanes<W>; 6] {
         let f = &self.frame;
         match node {
@@ -139,6 +140,7 @@ impl<const W: usize> LimbLanes<W> {
         }
     }
 
+    #[inline(always)]
     fn scatter(&self, node: &NodeLanes<W>, f: &[Lanes<W>; 6], out: &mut [Lanes<W>]) {
         let fr = &self.frame;
         match node {
@@ -169,8 +171,26 @@ impl<const W: usize> LimbLanes<W> {
         }
     }
 
-    /// `out += Σ_e A_eᵀ f_int,e(A_e q)` on every lane (nonlinear internal force).
+    /// `out += Σ_e A_eᵀ f_int,e(A_e q)` on every lane (nonlinear internal force). On
+    /// x86-64 with AVX2 the loops are compiled for it (no FMA: the bits stay the scalar
+    /// code's).
     pub fn add_internal_force(&self, q: &[Lanes<W>], out: &mut [Lanes<W>]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.add_internal_force_avx2(q, out) };
+        }
+        self.add_internal_force_any(q, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn add_internal_force_avx2(&self, q: &[Lanes<W>], out: &mut [Lanes<W>]) {
+        self.add_internal_force_any(q, out)
+    }
+
+    #[inline(always)]
+    fn add_internal_force_any(&self, q: &[Lanes<W>], out: &mut [Lanes<W>]) {
         let mut left = self.gather(&self.nodes[0], q);
         let mut carry = [[0.0; W]; 6];
         for (e, element) in self.elements.iter().enumerate() {
@@ -190,6 +210,7 @@ impl<const W: usize> LimbLanes<W> {
 }
 
 /// `m v` on the entries within `groups`, per lane (the scalar `group_mul`'s order).
+#[inline(always)]
 fn group_mul<const W: usize>(
     m: &[[Lanes<W>; 12]; 12],
     groups: &[&[usize]],
@@ -212,6 +233,7 @@ fn group_mul<const W: usize>(
 
 impl<const W: usize> ElementLanes<W> {
     /// f_int(δ) = K_b δ + N (s_ax + Gδ), N = EA (ε_lin + δᵀGδ / 2L), per lane.
+    #[inline(always)]
     fn internal_force(&self, delta: &Vec12<W>) -> Vec12<W> {
         let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
         let gd = group_mul(&self.g, &GROUPS[2..], delta);

@@ -12,7 +12,7 @@ use super::{NotPositiveDefinite, RowLltStructure};
 pub type Lanes<const W: usize> = [f64; W];
 
 /// Σ a_k b_k per lane, in the scalar [`super::dot`]'s order.
-#[inline]
+#[inline(always)]
 fn dot<const W: usize>(a: &[Lanes<W>], b: &[Lanes<W>]) -> Lanes<W> {
     let split = a.len() / 4 * 4;
     let mut acc = [[0.0f64; W]; 4];
@@ -53,8 +53,33 @@ impl<const W: usize> RowLltLanes<W> {
     }
 
     /// Factorises the W matrices whose values (the pattern's order) are `values[..][w]`;
-    /// the error names the first lane whose matrix is not positive definite.
+    /// the error names the first lane whose matrix is not positive definite. On x86-64
+    /// with AVX2 the loops are compiled for it (no FMA: the bits stay the scalar code's).
     pub fn factorise(
+        &mut self,
+        s: &RowLltStructure,
+        values: &[Lanes<W>],
+    ) -> Result<(), (usize, NotPositiveDefinite)> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.factorise_avx2(s, values) };
+        }
+        self.factorise_any(s, values)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn factorise_avx2(
+        &mut self,
+        s: &RowLltStructure,
+        values: &[Lanes<W>],
+    ) -> Result<(), (usize, NotPositiveDefinite)> {
+        self.factorise_any(s, values)
+    }
+
+    #[inline(always)]
+    fn factorise_any(
         &mut self,
         s: &RowLltStructure,
         values: &[Lanes<W>],
@@ -97,6 +122,22 @@ impl<const W: usize> RowLltLanes<W> {
 
     /// Solves A_w x_w = b_w for every lane, in place (b in the pattern's order).
     pub fn solve(&mut self, s: &RowLltStructure, b: &mut [Lanes<W>]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.solve_avx2(s, b) };
+        }
+        self.solve_any(s, b)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn solve_avx2(&mut self, s: &RowLltStructure, b: &mut [Lanes<W>]) {
+        self.solve_any(s, b)
+    }
+
+    #[inline(always)]
+    fn solve_any(&mut self, s: &RowLltStructure, b: &mut [Lanes<W>]) {
         let (l, w, inv) = (&self.l, &mut self.work, &self.inverse_diagonal);
         for (wi, &old) in w.iter_mut().zip(&s.order) {
             *wi = b[old as usize];
