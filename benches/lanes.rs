@@ -20,12 +20,14 @@ use kedsweep::solve::system::System;
 use kedsweep::study::{LoadOptions, Study};
 
 const W: usize = 4;
+/// The widest batch measured (`lanes_width`).
+const MAX_W: usize = 8;
 
 fn main() {
     divan::main();
 }
 
-/// The four cases' frozen models at t = 0.5 s, K* values, a state and a right-hand side.
+/// The eight cases' (the first four: the go/no-go's) frozen models at t = 0.5 s, K* values, a state and a right-hand side.
 struct Fixture {
     frozen: Vec<Frozen>,
     structure: RowLltStructure,
@@ -37,11 +39,11 @@ struct Fixture {
 fn fixture() -> Fixture {
     let study = Study::from_text(
         Path::new("lanes.toml"),
-        "name = \"lanes\"\n[[case]]\ndiameter = 0.012\n[[case]]\ndiameter = 0.02\n[[case]]\ndiameter = 0.031\nmaterial = \"aluminium\"\n[[case]]\ndiameter = 0.04\n".into(),
+        "name = \"lanes\"\n[[case]]\ndiameter = 0.012\n[[case]]\ndiameter = 0.02\n[[case]]\ndiameter = 0.031\nmaterial = \"aluminium\"\n[[case]]\ndiameter = 0.04\n[[case]]\ndiameter = 0.015\n[[case]]\ndiameter = 0.025\nmaterial = \"aluminium\"\n[[case]]\ndiameter = 0.035\n[[case]]\ndiameter = 0.018\n".into(),
         &LoadOptions::default(),
     )
     .expect("a valid study");
-    let models: Vec<MechanismModel> = (0..W)
+    let models: Vec<MechanismModel> = (0..MAX_W)
         .map(|w| MechanismModel::new(&study.cases[w].mechanism().expect("a mechanism")))
         .collect();
     let mut values = Vec::new();
@@ -65,7 +67,7 @@ fn fixture() -> Fixture {
         };
         values.push(s.values);
     }
-    let pattern = pattern.expect("four cases");
+    let pattern = pattern.expect("the cases");
     let n = pattern.n;
     let wave = |w: usize, scale: f64| -> Vec<f64> {
         (0..n)
@@ -76,12 +78,12 @@ fn fixture() -> Fixture {
         frozen: models.iter().map(|m| m.freeze(&m.pose(0.5))).collect(),
         structure: RowLltStructure::new(&pattern, &[]),
         values,
-        q: (0..W).map(|w| wave(w, 1e-4)).collect(),
-        b: (0..W).map(|w| wave(w, 1.0)).collect(),
+        q: (0..MAX_W).map(|w| wave(w, 1e-4)).collect(),
+        b: (0..MAX_W).map(|w| wave(w, 1.0)).collect(),
     }
 }
 
-fn interleave(columns: &[Vec<f64>]) -> Vec<[f64; W]> {
+fn interleave<const W: usize>(columns: &[Vec<f64>]) -> Vec<[f64; W]> {
     (0..columns[0].len())
         .map(|i| std::array::from_fn(|w| columns[w][i]))
         .collect()
@@ -187,6 +189,31 @@ fn lanes_four_cases(bencher: Bencher, kernel: &str) {
             for limb in &limbs {
                 limb.add_internal_force(&q, &mut out);
             }
+        }
+    });
+}
+
+/// The go/no-go set (factorise + two solves + one pass) for W = 2, 4, 8 cases as lanes:
+/// against W × `scalar_one_case` "all", which batch width pays.
+#[divan::bench(consts = [2, 4, 8], sample_count = 1000, sample_size = 10)]
+fn lanes_width<const WIDTH: usize>(bencher: Bencher) {
+    let f = fixture();
+    let s = &f.structure;
+    let values = interleave::<WIDTH>(&f.values);
+    let (q, b) = (interleave::<WIDTH>(&f.q), interleave::<WIDTH>(&f.b));
+    let limbs: Vec<LimbLanes<WIDTH>> = (0..5)
+        .map(|l| LimbLanes::of(std::array::from_fn(|w| &f.frozen[w].limbs[l])).expect("one shape"))
+        .collect();
+    let mut factor = RowLltLanes::<WIDTH>::new(s);
+    let (mut x, mut out) = (b.clone(), vec![[0.0; WIDTH]; s.n()]);
+    bencher.bench_local(|| {
+        factor.factorise(s, &values).expect("SPD");
+        x.copy_from_slice(&b);
+        factor.solve(s, &mut x);
+        factor.solve(s, &mut x);
+        out.fill([0.0; WIDTH]);
+        for limb in &limbs {
+            limb.add_internal_force(&q, &mut out);
         }
     });
 }

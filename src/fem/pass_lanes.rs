@@ -16,8 +16,10 @@ pub type Lanes<const W: usize> = [f64; W];
 
 type Vec12<const W: usize> = [Lanes<W>; 12];
 
-/// One node's map on W lanes.
+/// One node's map on W lanes (on a cache line, as the other lane types: see
+/// `solve::row_llt::lanes::LaneVec`).
 #[derive(Debug, Clone)]
+#[repr(align(64))]
 enum NodeLanes<const W: usize> {
     Free {
         start: usize,
@@ -31,6 +33,7 @@ enum NodeLanes<const W: usize> {
 
 /// One element's K_b and G on W lanes, and EA, L.
 #[derive(Debug, Clone)]
+#[repr(C, align(64))]
 struct ElementLanes<const W: usize> {
     k_b: [[Lanes<W>; 12]; 12],
     g: [[Lanes<W>; 12]; 12],
@@ -40,6 +43,7 @@ struct ElementLanes<const W: usize> {
 
 /// W frozen limbs of one shape, lane by lane.
 #[derive(Debug, Clone)]
+#[repr(align(64))]
 pub struct LimbLanes<const W: usize> {
     frame: [[Lanes<W>; 3]; 3],
     nodes: Vec<NodeLanes<W>>,
