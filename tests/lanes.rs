@@ -5,10 +5,12 @@
 
 use kedsweep::fem::model::MechanismModel;
 use kedsweep::fem::pass_lanes::LimbLanes;
+use kedsweep::fem::system::MechanismSystem;
 use kedsweep::rng::SplitMix64;
 use kedsweep::solve::matrix::{Pattern, SymMatrix};
 use kedsweep::solve::row_llt::lanes::RowLltLanes;
 use kedsweep::solve::row_llt::{RowLlt, RowLltStructure};
+use kedsweep::solve::system::System;
 use kedsweep::study::{LoadOptions, Study};
 use std::path::Path;
 use std::sync::Arc;
@@ -80,9 +82,7 @@ fn the_lane_factorisation_and_solve_give_each_matrix_its_own_bits() {
     let mut values: Vec<Vec<f64>> = Vec::new();
     let mut pattern: Option<Arc<Pattern>> = None;
     for (w, model) in models.iter().enumerate() {
-        let mut system =
-            kedsweep::fem::system::MechanismSystem::with_rayleigh(model.clone(), (0.0, 0.0));
-        use kedsweep::solve::system::System;
+        let mut system = MechanismSystem::with_rayleigh(model.clone(), (0.0, 0.0));
         system.begin_unit(0.5);
         let p = pattern
             .get_or_insert_with(|| {

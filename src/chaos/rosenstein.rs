@@ -1,9 +1,10 @@
 //! The largest Lyapunov exponent from a scalar series (Rosenstein, Collins & De Luca
 //! 1993): delay embedding, each point's nearest neighbour outside a Theiler window of one
-//! mean period (`neighbours`: a k-d tree, exact), the mean log-divergence of the pairs against time, and the slope of its
-//! linear part. The fit region is chosen from the curve itself: from where it has risen
-//! 10 % to where it has risen 70 % of the way from its start to its saturation, and is
-//! reported (a finite-time slope of a curve that has not saturated is not an exponent).
+//! mean period (`neighbours`: a k-d tree, exact), the mean log-divergence of the pairs
+//! against time, and the slope of its linear part. The fit region is chosen from the
+//! curve itself: from where it has risen 10 % to where it has risen 70 % of the way from
+//! its start to its saturation, and is reported (a finite-time slope of a curve that has
+//! not saturated is not an exponent).
 
 use ndarray::ArrayView1;
 
@@ -47,8 +48,8 @@ pub fn rosenstein(x: ArrayView1<f64>, dt: f64, dimension: usize) -> Option<Rosen
     let neighbours = super::neighbours::nearest(&references, dimension, coord, period);
     // The pair's squared differences sample by sample, once: the distance at separation i
     // is the sum of `dimension` of them `delay` apart — the same terms in the same order
-    // as the distance of the points a + i and b + i, so the same bits, without recomputing each term
-    // `dimension` times.
+    // as the distance of the points a + i and b + i, so the same bits, without
+    // recomputing each term `dimension` times.
     let samples = x.to_vec();
     let (mut squares, mut distances) = (Vec::new(), Vec::new());
     for (pair, (&a, neighbour)) in references.iter().zip(neighbours).enumerate() {
