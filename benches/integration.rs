@@ -134,9 +134,9 @@ fn solve<const DENSE: bool>(bencher: Bencher, rhs: usize) {
 
 /// The per-step kernels of the baseline at t = 0.5 s: a sparse symmetric product
 /// (K*, lower-triangle storage; two matrices; two matrices on two lanes, the step's and the
-/// tangent vector's), the internal force, the matrix-free tangent product and the load of
-/// one step.
-#[divan::bench(args = ["mul", "mul_two", "mul_two_paired", "internal_force", "tangent_mul", "load"])]
+/// tangent vector's), the internal force, the matrix-free tangent product, the tangent
+/// λ₁'s ΔK products and the load of one step.
+#[divan::bench(args = ["mul", "mul_two", "mul_two_paired", "internal_force", "tangent_mul", "tangent_change_fresh", "tangent_change_cached", "load"])]
 fn kernel(bencher: Bencher, what: &str) {
     let c = case("");
     let mut system =
@@ -156,6 +156,21 @@ fn kernel(bencher: Bencher, what: &str) {
         }
         "internal_force" => bencher.bench_local(|| system.internal_force(&x, &mut y)),
         "tangent_mul" => bencher.bench_local(|| system.tangent_mul(&x, &x, &mut y)),
+        // The tangent λ₁'s refinement products ΔK y = (K_T(q) − K_T(q_F)) y: at a new q
+        // (the first of a step: N, b and the ends at q in the same pass; two states
+        // alternate so that every call is fresh) and at a cached one (the check).
+        "tangent_change_fresh" | "tangent_change_cached" => {
+            let q_f: Vec<f64> = x.iter().map(|v| 0.5 * v).collect();
+            let q2: Vec<f64> = x.iter().map(|v| 1.01 * v).collect();
+            let fresh = what == "tangent_change_fresh";
+            let mut flip = false;
+            let mut work = vec![0.0; n];
+            bencher.bench_local(|| {
+                flip = fresh && !flip;
+                let q = if flip { &q2 } else { &x };
+                system.tangent_change_mul(q, &q_f, &x, &mut y, &mut work)
+            })
+        }
         _ => bencher.bench_local(|| system.load(0.5005, &mut y)),
     }
 }
