@@ -136,7 +136,7 @@ fn solve<const DENSE: bool>(bencher: Bencher, rhs: usize) {
 /// (K*, lower-triangle storage; two matrices; two matrices on two lanes, the step's and the
 /// tangent vector's), the internal force, the matrix-free tangent product, the tangent
 /// λ₁'s ΔK products and the load of one step.
-#[divan::bench(args = ["mul", "mul_two", "mul_two_paired", "internal_force", "tangent_mul", "tangent_change_fresh", "tangent_change_cached", "load"])]
+#[divan::bench(args = ["mul", "mul_two", "mul_two_paired", "internal_force", "tangent_mul", "tangent_change_fresh", "tangent_change_cached", "load", "unit", "unit_refreeze"])]
 fn kernel(bencher: Bencher, what: &str) {
     let c = case("");
     let mut system =
@@ -169,6 +169,26 @@ fn kernel(bencher: Bencher, what: &str) {
                 flip = fresh && !flip;
                 let q = if flip { &q2 } else { &x };
                 system.tangent_change_mul(q, &q_f, &x, &mut y, &mut work)
+            })
+        }
+        // A time unit's matrices: refreeze at t, then M, K_L and K_T assembled into the
+        // sparse pattern ("unit"), or the refreeze alone.
+        "unit" | "unit_refreeze" => {
+            let pattern = Arc::new(Pattern::from_entries(n, system.structure()));
+            let mut matrices: Vec<SymMatrix> = (0..3)
+                .map(|_| SymMatrix::zeros_like_pattern(&pattern, false))
+                .collect();
+            let assemble = what == "unit";
+            bencher.bench_local(|| {
+                system.begin_unit(0.5);
+                if assemble {
+                    for m in matrices.iter_mut() {
+                        m.clear();
+                    }
+                    system.mass(&mut matrices[0]);
+                    system.linear_stiffness(&mut matrices[1]);
+                    system.tangent(&x, &mut matrices[2]);
+                }
             })
         }
         _ => bencher.bench_local(|| system.load(0.5005, &mut y)),
