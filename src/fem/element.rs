@@ -243,19 +243,26 @@ impl ElementMatrices {
     /// f_int(δ) = K_b δ + N (s_ax + Gδ) (nonlinear) or K_L δ (linear), and N. K_b and G
     /// act within the DOF groups of [`GROUPS`], so only those blocks are multiplied.
     pub fn internal_force(&self, delta: &Vec12, nonlinear: bool) -> (Vec12, f64) {
-        let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
         if nonlinear {
             let (n, gd) = self.axial_force_and_g_delta(delta);
-            for i in 0..12 {
-                f[i] += n * (AXIAL_SELECTOR[i] + gd[i]);
-            }
-            return (f, n);
+            return (self.nonlinear_internal_force(delta, n, &gd), n);
         }
+        let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
         let n = self.axial_force(delta, false);
         for i in 0..12 {
             f[i] += n * AXIAL_SELECTOR[i];
         }
         (f, n)
+    }
+
+    /// The nonlinear f_int(δ) = K_b δ + N (s_ax + Gδ) from N and Gδ already computed
+    /// ([`Self::axial_force_and_g_delta`]): the same numbers as [`Self::internal_force`].
+    pub fn nonlinear_internal_force(&self, delta: &Vec12, n: f64, gd: &Vec12) -> Vec12 {
+        let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
+        for i in 0..12 {
+            f[i] += n * (AXIAL_SELECTOR[i] + gd[i]);
+        }
+        f
     }
 
     /// K_T(δ) y = K_b y + (EA/L) b (bᵀy) + N G y, b = s_ax + Gδ, without forming K_T.

@@ -81,9 +81,16 @@ pub struct TangentChange {
 
 fn axial_state(e: &FrozenElement, delta: &Vec12) -> AxialState {
     let (n, gd) = e.matrices.axial_force_and_g_delta(delta);
-    AxialState {
-        n,
-        b: std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]),
+    AxialState::of(n, &gd)
+}
+
+impl AxialState {
+    /// From N and Gδ: b = s_ax + Gδ.
+    fn of(n: f64, gd: &Vec12) -> Self {
+        AxialState {
+            n,
+            b: std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]),
+        }
     }
 }
 
@@ -225,9 +232,14 @@ impl TangentChange {
                     let mut delta = *linear;
                     if let (Some(j), Some(s)) = (end, now) {
                         add_at_end(&mut delta, j, &s.offset[j]);
-                        forces[j] = at_end(&e.matrices.internal_force(&delta, true).0, j);
                     }
-                    entry.current = axial_state(e, &delta);
+                    let (n, gd) = e.matrices.axial_force_and_g_delta(&delta);
+                    if let (Some(j), Some(_)) = (end, now) {
+                        // The end force from the same N and Gδ (computed once).
+                        let f = e.matrices.nonlinear_internal_force(&delta, n, &gd);
+                        forces[j] = at_end(&f, j);
+                    }
+                    entry.current = AxialState::of(n, &gd);
                 }
                 let Some(j) = end else {
                     return change_mul(entry, e, y);
