@@ -6,6 +6,7 @@ pub mod factor;
 pub mod matrix;
 pub mod newmark;
 pub mod outcome;
+pub mod pattern;
 pub mod refactorise;
 pub mod rider;
 pub mod row_llt;
