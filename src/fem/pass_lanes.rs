@@ -10,14 +10,12 @@
 use super::element::{AXIAL_SELECTOR, GROUPS};
 use super::limb::FrozenLimb;
 use super::pass::{LocalNode, MAX_NODE_COLS};
-
-/// W values, one per lane.
-pub type Lanes<const W: usize> = [f64; W];
+use crate::solve::lanes::Lanes;
 
 type Vec12<const W: usize> = [Lanes<W>; 12];
 
 /// One node's map on W lanes (on a cache line, as the other lane types: see
-/// `solve::row_llt::lanes::LaneVec`).
+/// `solve::lanes::LaneVec`).
 #[derive(Debug, Clone)]
 #[repr(align(64))]
 enum NodeLanes<const W: usize> {

@@ -3,6 +3,7 @@
 
 pub mod constants;
 pub mod factor;
+pub mod lanes;
 pub mod matrix;
 pub mod newmark;
 pub mod outcome;

@@ -7,50 +7,7 @@
 //! cases per core in lockstep (`benches/lanes.rs`, docs/PERFORMANCE.md).
 
 use super::{NotPositiveDefinite, RowLltStructure};
-
-/// W values, one per lane.
-pub type Lanes<const W: usize> = [f64; W];
-
-/// A cache line of f64s.
-#[derive(Debug, Clone, Copy)]
-#[repr(C, align(64))]
-struct Line([f64; 8]);
-
-/// A zeroed buffer of lanes that starts on a cache line, so that with W·8 bytes dividing
-/// 64 no lane straddles two lines (an unaligned buffer made the same factorisation take
-/// 16 or 23 µs from one allocation to the next).
-#[derive(Debug)]
-pub struct LaneVec<const W: usize> {
-    lines: Vec<Line>,
-    len: usize,
-}
-
-impl<const W: usize> LaneVec<W> {
-    pub fn zeros(len: usize) -> Self {
-        LaneVec {
-            lines: vec![Line([0.0; 8]); (len * W).div_ceil(8)],
-            len,
-        }
-    }
-}
-
-impl<const W: usize> std::ops::Deref for LaneVec<W> {
-    type Target = [Lanes<W>];
-    fn deref(&self) -> &[Lanes<W>] {
-        // SAFETY: `lines` holds at least len·W f64s, contiguous (Line is 8 f64s, no
-        // padding), and [f64; W] has the alignment and layout of f64s.
-        unsafe { std::slice::from_raw_parts(self.lines.as_ptr().cast::<Lanes<W>>(), self.len) }
-    }
-}
-
-impl<const W: usize> std::ops::DerefMut for LaneVec<W> {
-    fn deref_mut(&mut self) -> &mut [Lanes<W>] {
-        // SAFETY: as in `deref`, and the borrow is unique.
-        unsafe {
-            std::slice::from_raw_parts_mut(self.lines.as_mut_ptr().cast::<Lanes<W>>(), self.len)
-        }
-    }
-}
+use crate::solve::lanes::{LaneVec, Lanes};
 
 /// Σ a_k b_k per lane, in the scalar [`super::dot`]'s order.
 #[inline(always)]
