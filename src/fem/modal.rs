@@ -96,39 +96,30 @@ pub fn modes_and_frequencies(
     let (m, k_linear) = dense_mass_stiffness(model, frozen);
     let k = stiffness.unwrap_or(&k_linear);
     let n = model.n_dof();
-    // (ω², mass-normalised shape), ascending in ω².
-    let pairs: Vec<(f64, Vec<f64>)> = match generalised(&m, k) {
+    // ω² ascending, each with its shape's column in `x` and the divisor that
+    // mass-normalises it (the shapes are built only for the modes reported: the damping
+    // wants every frequency, not 180 shapes).
+    let (omega2, x, columns): (Vec<f64>, Mat<f64>, Vec<(usize, f64)>) = match generalised(&m, k) {
         Some(result) => {
             // M x = μ K x, xᵀ K x = 1: ω² = 1/μ, and x/√μ is mass-normalised.
             let (mu, x) = result?;
-            (0..n)
-                .rev()
-                .map(|i| {
-                    (
-                        1.0 / mu[i],
-                        (0..n).map(|r| x[(r, i)] / mu[i].sqrt()).collect(),
-                    )
-                })
-                .collect()
+            let omega2 = (0..n).rev().map(|i| 1.0 / mu[i]).collect();
+            (omega2, x, (0..n).rev().map(|i| (i, mu[i].sqrt())).collect())
         }
         None => {
             let (lambda, x) = generalised(k, &m).ok_or(ModalError::MassNotPositiveDefinite)??;
-            (0..n)
-                .map(|i| (lambda[i], (0..n).map(|r| x[(r, i)]).collect()))
-                .collect()
+            (lambda, x, (0..n).map(|i| (i, 1.0)).collect())
         }
     };
     let platform = model.layout.platform();
     let frequency_hz =
         |lambda: f64| lambda.signum() * lambda.abs().sqrt() / (2.0 * std::f64::consts::PI);
-    let frequencies = pairs
-        .iter()
-        .map(|(lambda, _)| frequency_hz(*lambda))
-        .collect();
-    let modes = pairs
-        .into_iter()
-        .take(count)
-        .map(|(lambda, shape)| {
+    let frequencies = omega2.iter().map(|&lambda| frequency_hz(lambda)).collect();
+    let modes = (0..count.min(n))
+        .map(|k| {
+            let (i, divisor) = columns[k];
+            let shape: Vec<f64> = (0..n).map(|r| x[(r, i)] / divisor).collect();
+            let lambda = omega2[k];
             let [axial, bending, torsion] = strain_energy_split(frozen, &shape);
             let p = &shape[platform.clone()];
             let platform_kinetic: f64 = (0..6)
