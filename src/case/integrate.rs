@@ -7,7 +7,7 @@ use crate::chaos::convergence;
 use crate::duffing::DuffingSystem;
 use crate::fem::buckling::ModeSplit;
 use crate::fem::damping::{self, DampingError};
-use crate::fem::modal::{self, Mode};
+use crate::fem::modal::{self, ModalError, Mode};
 use crate::fem::model::MechanismModel;
 use crate::fem::system::MechanismSystem;
 use crate::mechanism::trajectory::KinematicsCache;
@@ -158,6 +158,15 @@ impl MechanismSetup {
             rayleigh,
             modes_at_t0,
         })
+    }
+
+    /// The lowest [`REPORTED_MODES`] modes at t = 0: those the setup kept, else computed.
+    pub fn lowest_modes(&self) -> Result<std::borrow::Cow<'_, [Mode]>, ModalError> {
+        if let Some(modes) = &self.modes_at_t0 {
+            return Ok(modes.into());
+        }
+        let frozen = self.model.freeze(&self.model.pose(0.0));
+        modal::modes(&self.model, &frozen, None, REPORTED_MODES).map(Into::into)
     }
 }
 

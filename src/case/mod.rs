@@ -14,7 +14,6 @@ pub mod validity;
 
 use std::time::Instant;
 
-use crate::fem::modal;
 use crate::solve::newmark::Workspace;
 use crate::study::settings::Indicators;
 use crate::study::{ModelKind, ResolvedCase};
@@ -57,15 +56,7 @@ pub fn run(
         faer::set_global_parallelism(faer::Par::Seq);
         let setup = integrate::MechanismSetup::of(case);
         let frequencies_hz = setup.as_ref().and_then(|s| {
-            let computed;
-            let modes = match &s.modes_at_t0 {
-                Some(modes) => modes,
-                None => {
-                    let frozen = s.model.freeze(&s.model.pose(0.0));
-                    computed = modal::modes(&s.model, &frozen, None, REPORTED_MODES).ok()?;
-                    &computed
-                }
-            };
+            let modes = s.lowest_modes().ok()?;
             (modes.len() == REPORTED_MODES).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
         });
         let n_dof = setup.as_ref().map_or(1, |s| s.model.n_dof());
