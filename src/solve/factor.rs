@@ -224,6 +224,14 @@ impl Llt {
         Ok(self.kind)
     }
 
+    /// The shared symbolic analyses of a sparse slot (`None` when dense).
+    pub fn sparse_symbolic(&self) -> Option<&Arc<LltSymbolic>> {
+        match &self.numeric {
+            Numeric::Sparse { symbolic, .. } => Some(symbolic),
+            Numeric::Dense { .. } => None,
+        }
+    }
+
     pub fn kind(&self) -> LltKind {
         self.kind
     }

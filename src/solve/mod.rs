@@ -4,6 +4,7 @@
 pub mod constants;
 pub mod factor;
 pub mod lanes;
+pub mod lockstep;
 pub mod matrix;
 pub mod newmark;
 pub mod outcome;

@@ -7,9 +7,10 @@
 use std::time::Instant;
 
 pub use super::constants::NewmarkConstants;
+use super::factor::LltError;
 use super::matrix::Pattern;
 pub use super::outcome::{NoObserver, Observer, Outcome};
-use super::refactorise::{Moment, refactorisation};
+use super::refactorise::{Moment, Refactorisation, refactorisation};
 use super::rider::Rider;
 use super::settings::{Initial, NewmarkSettings};
 use super::statics::static_start;
@@ -90,65 +91,20 @@ fn run<S: System, O: Observer<S>>(
     given: Option<(&[f64], &[f64])>,
     riders: &mut [&mut dyn Rider<S>],
 ) -> Outcome {
-    let n = system.n_dof();
     let k = NewmarkConstants::new(settings.dt, settings.gamma, settings.beta);
-    for s in [&mut ws.state, &mut ws.next] {
-        s.q.fill(0.0);
-        s.v.fill(0.0);
-        s.a.fill(0.0);
+    match start(system, settings, ws, observer, stats, given, riders, &k) {
+        Err(outcome) => return outcome,
+        Ok(true) => return Outcome::Completed,
+        Ok(false) => {}
     }
-    // Initial state (MODEL.md §8).
-    assemble_unit(system, ws, 0.0, &k);
-    system.load(0.0, &mut ws.load);
-    if let Some((q0, v0)) = given {
-        ws.state.q.copy_from_slice(q0);
-        ws.state.v.copy_from_slice(v0);
-    } else if settings.initial == Initial::Static {
-        if let Err(outcome) = static_start(system, ws, stats) {
-            return outcome;
-        }
-    }
-    // q̈(0) = M⁻¹ (Q(0) − f_int(q0) − C q̇0).
-    system.internal_force(&ws.state.q, &mut ws.force);
-    ws.damping.mul(&ws.state.v, &mut ws.work);
-    for i in 0..n {
-        ws.state.a[i] = ws.load[i] - ws.force[i] - ws.work[i];
-    }
-    match ws.factor.factorise(&ws.mass) {
-        Ok(kind) => stats.count_fallback(kind),
-        Err(e) => {
-            return Outcome::Failed {
-                message: format!("mass matrix: {e}"),
-            };
-        }
-    }
-    stats.factorisations_initial += 1;
-    ws.factor.solve(&mut ws.state.a);
-    for rider in riders.iter_mut() {
-        rider.start(system, ws); // while the factorisation holds M
-    }
-    observer.initial(&ws.state, system);
-    if observer.stop() {
-        return Outcome::Completed;
-    }
-
     let nonlinear = system.nonlinear();
     for step in 0..settings.steps {
         let t_next = (step + 1) as f64 * settings.dt;
-        let start = Moment::StepStart {
-            step,
-            steps_per_unit: settings.steps_per_unit,
-        };
-        if let Some(reason) = refactorisation(start) {
-            ws.next.q.copy_from_slice(&ws.state.q);
-            assemble_unit(system, ws, step as f64 * settings.dt, &k);
+        if let Some(reason) = unit_due(settings, step) {
+            assemble_unit_from_state(system, ws, &k, step as f64 * settings.dt);
             match ws.factor.factorise(&ws.effective) {
                 Ok(kind) => stats.count_fallback(kind),
-                Err(e) => {
-                    return Outcome::Failed {
-                        message: format!("time unit at t = {} s: {e}", step as f64 * settings.dt),
-                    };
-                }
+                Err(e) => return unit_failed(step, settings, e),
             }
             stats.count_refactorisation(reason);
         }
@@ -163,27 +119,130 @@ fn run<S: System, O: Observer<S>>(
             }
         } else {
             linear_step(ws, &k, pending.as_mut());
-            if !ws.next.q.iter().all(|x| x.is_finite()) {
-                return Outcome::Diverged {
-                    time: t_next,
-                    residual: f64::NAN,
-                    reason: "non-finite displacement".into(),
-                };
+            if let Err(outcome) = linear_finite(ws, t_next) {
+                return outcome;
             }
             1
         };
-        update_kinematics(ws, &k);
-        for rider in riders.iter_mut() {
-            rider.step(system, ws, &k, step + 1, t_next);
-        }
-        stats.steps += 1;
-        stats.newton_solves += solves as u64;
-        stats.max_solves_per_step = stats.max_solves_per_step.max(solves);
-        std::mem::swap(&mut ws.state, &mut ws.next);
-        observer.step(step + 1, t_next, &ws.state, system);
-        if observer.stop() {
+        if end_step(
+            system, ws, &k, riders, stats, solves, step, t_next, observer,
+        ) {
             break;
         }
     }
     Outcome::Completed
+}
+
+/// The initial state (MODEL.md §8) into `ws.state`: the settings' start or `given`,
+/// q̈(0) = M⁻¹ (Q(0) − f_int(q0) − C q̇0); the riders started and the observer told.
+/// `Ok(true)` when the observer stops the integration here.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn start<S: System, O: Observer<S>>(
+    system: &mut S,
+    settings: &NewmarkSettings,
+    ws: &mut Workspace,
+    observer: &mut O,
+    stats: &mut IntegrationStats,
+    given: Option<(&[f64], &[f64])>,
+    riders: &mut [&mut dyn Rider<S>],
+    k: &NewmarkConstants,
+) -> Result<bool, Outcome> {
+    let n = system.n_dof();
+    for s in [&mut ws.state, &mut ws.next] {
+        s.q.fill(0.0);
+        s.v.fill(0.0);
+        s.a.fill(0.0);
+    }
+    assemble_unit(system, ws, 0.0, k);
+    system.load(0.0, &mut ws.load);
+    if let Some((q0, v0)) = given {
+        ws.state.q.copy_from_slice(q0);
+        ws.state.v.copy_from_slice(v0);
+    } else if settings.initial == Initial::Static {
+        static_start(system, ws, stats)?;
+    }
+    system.internal_force(&ws.state.q, &mut ws.force);
+    ws.damping.mul(&ws.state.v, &mut ws.work);
+    for i in 0..n {
+        ws.state.a[i] = ws.load[i] - ws.force[i] - ws.work[i];
+    }
+    match ws.factor.factorise(&ws.mass) {
+        Ok(kind) => stats.count_fallback(kind),
+        Err(e) => {
+            return Err(Outcome::Failed {
+                message: format!("mass matrix: {e}"),
+            });
+        }
+    }
+    stats.factorisations_initial += 1;
+    ws.factor.solve(&mut ws.state.a);
+    for rider in riders.iter_mut() {
+        rider.start(system, ws); // while the factorisation holds M
+    }
+    observer.initial(&ws.state, system);
+    Ok(observer.stop())
+}
+
+/// Whether step `step` (from 0) starts a time unit, and so refactorises K*.
+pub(super) fn unit_due(settings: &NewmarkSettings, step: u64) -> Option<Refactorisation> {
+    refactorisation(Moment::StepStart {
+        step,
+        steps_per_unit: settings.steps_per_unit,
+    })
+}
+
+/// A time unit's matrices frozen at `t`, K* at the current state.
+pub(super) fn assemble_unit_from_state<S: System>(
+    system: &mut S,
+    ws: &mut Workspace,
+    k: &NewmarkConstants,
+    t: f64,
+) {
+    ws.next.q.copy_from_slice(&ws.state.q);
+    assemble_unit(system, ws, t, k);
+}
+
+/// The outcome of a time unit whose K* could not be factorised.
+pub(super) fn unit_failed(step: u64, settings: &NewmarkSettings, e: LltError) -> Outcome {
+    Outcome::Failed {
+        message: format!("time unit at t = {} s: {e}", step as f64 * settings.dt),
+    }
+}
+
+/// A linear step's displacement is finite, else its divergence.
+pub(super) fn linear_finite(ws: &Workspace, t: f64) -> Result<(), Outcome> {
+    if ws.next.q.iter().all(|x| x.is_finite()) {
+        return Ok(());
+    }
+    Err(Outcome::Diverged {
+        time: t,
+        residual: f64::NAN,
+        reason: "non-finite displacement".into(),
+    })
+}
+
+/// Step 7 and the books of a converged step (`ws.next`): the riders stepped, the counts,
+/// the state advanced and the observer told; whether the observer stops here.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn end_step<S: System, O: Observer<S>>(
+    system: &S,
+    ws: &mut Workspace,
+    k: &NewmarkConstants,
+    riders: &mut [&mut dyn Rider<S>],
+    stats: &mut IntegrationStats,
+    solves: u32,
+    step: u64,
+    t_next: f64,
+    observer: &mut O,
+) -> bool {
+    update_kinematics(ws, k);
+    for rider in riders.iter_mut() {
+        rider.step(system, ws, k, step + 1, t_next);
+    }
+    stats.steps += 1;
+    stats.newton_solves += solves as u64;
+    stats.max_solves_per_step = stats.max_solves_per_step.max(solves);
+    std::mem::swap(&mut ws.state, &mut ws.next);
+    observer.step(step + 1, t_next, &ws.state, system);
+    observer.stop()
 }

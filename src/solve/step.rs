@@ -109,6 +109,15 @@ pub(super) fn nonlinear_step<S: System>(
             );
         }
     }
+    let floor = effective_load_and_predictor(ws, h);
+    newton(system, ws, floor, stats, t, pending)
+}
+
+/// Step 6 after Step 5's products M u, C w (in `ws.residual`, `ws.force`): Q* into
+/// `ws.effective_load` and the predictor q + h q̇ + ½h² q̈ into `ws.next.q`; returns the
+/// floor of the residual test, max(‖Q‖, ‖a0 M q‖, 1 N).
+pub(super) fn effective_load_and_predictor(ws: &mut Workspace, h: f64) -> f64 {
+    let n = ws.state.q.len();
     // (Slices of length n: the loops below run without bounds checks, vectorised.)
     let (load, inertia, damping) = (&ws.load[..n], &ws.residual[..n], &ws.force[..n]);
     let effective_load = &mut ws.effective_load[..n];
@@ -118,11 +127,12 @@ pub(super) fn nonlinear_step<S: System>(
     // The floor of the residual test: ‖Q‖, ‖a0 M q‖ (taken as the inertia part of
     // Q*, M(a0 q + a2 q̇ + a3 q̈), which is a0 M q to O(dt)) and 1 N.
     let floor = norm(load).max(norm(inertia)).max(1.0);
-    let (q, v, acc, predictor) = (&q[..n], &v[..n], &acc[..n], &mut ws.next.q[..n]);
+    let (q, v, acc) = (&ws.state.q[..n], &ws.state.v[..n], &ws.state.a[..n]);
+    let predictor = &mut ws.next.q[..n];
     for i in 0..n {
         predictor[i] = q[i] + h * v[i] + 0.5 * h * h * acc[i];
     }
-    newton(system, ws, floor, stats, t, pending)
+    floor
 }
 
 /// Steps 5–6 of a linear step, K* q' = Q*, with one product instead of Q*'s two: with
@@ -131,19 +141,7 @@ pub(super) fn nonlinear_step<S: System>(
 /// q' = K*⁻¹ (Q + M u') + s w — the same equation, the K* w term solved exactly.
 /// (u = a0 q + a2 q̇ + a3 q̈, w = a1 q + a4 q̇ + a5 q̈.)
 pub(super) fn linear_step(ws: &mut Workspace, k: &NewmarkConstants, pending: Option<&mut Pending>) {
-    let (a_m, a_k) = ws.rayleigh;
-    let d = ws.coefficients;
-    let s = a_k / (1.0 + d.d_k);
-    let c = a_m - s * d.d_m;
-    let (q, v, acc) = (&ws.state.q, &ws.state.v, &ws.state.a);
-    k.step5(q, v, acc, &mut ws.work, &mut ws.work2);
-    for (u, w) in ws.work.iter_mut().zip(&ws.work2) {
-        *u += c * w;
-    }
-    ws.mass.mul(&ws.work, &mut ws.residual);
-    for ((x, l), m) in ws.next.q.iter_mut().zip(&ws.load).zip(&ws.residual) {
-        *x = l + m;
-    }
+    let s = linear_right_hand_side(ws, k);
     match pending {
         Some(tangent) => {
             // The tangent's right-hand side by its own product (this step has only M·).
@@ -160,6 +158,30 @@ pub(super) fn linear_step(ws: &mut Workspace, k: &NewmarkConstants, pending: Opt
         }
         None => ws.factor.solve(&mut ws.next.q),
     }
+    linear_finish(ws, s);
+}
+
+/// The linear step's right-hand side Q + M u' into `ws.next.q` (w in `ws.work2`);
+/// returns s = a_K / (1 + d_k).
+pub(super) fn linear_right_hand_side(ws: &mut Workspace, k: &NewmarkConstants) -> f64 {
+    let (a_m, a_k) = ws.rayleigh;
+    let d = ws.coefficients;
+    let s = a_k / (1.0 + d.d_k);
+    let c = a_m - s * d.d_m;
+    let (q, v, acc) = (&ws.state.q, &ws.state.v, &ws.state.a);
+    k.step5(q, v, acc, &mut ws.work, &mut ws.work2);
+    for (u, w) in ws.work.iter_mut().zip(&ws.work2) {
+        *u += c * w;
+    }
+    ws.mass.mul(&ws.work, &mut ws.residual);
+    for ((x, l), m) in ws.next.q.iter_mut().zip(&ws.load).zip(&ws.residual) {
+        *x = l + m;
+    }
+    s
+}
+
+/// After the linear step's solve: q' += s w.
+pub(super) fn linear_finish(ws: &mut Workspace, s: f64) {
     for (x, w) in ws.next.q.iter_mut().zip(&ws.work2) {
         *x += s * w;
     }
@@ -190,49 +212,10 @@ fn newton<S: System>(
 ) -> Result<u32, Outcome> {
     let mut solves = 0u32;
     loop {
-        let d = ws.coefficients;
-        system.restoring_force(&ws.next.q, &ws.dynamic, d, &mut ws.force, &mut ws.work);
-        for ((r, e), f) in ws
-            .residual
-            .iter_mut()
-            .zip(&ws.effective_load)
-            .zip(&ws.force)
-        {
-            *r = e - f;
-        }
-        let r = norm(&ws.residual);
-        if !r.is_finite() {
-            return Err(Outcome::Diverged {
-                time: t,
-                residual: r,
-                reason: "non-finite residual".into(),
-            });
-        }
-        if r <= RESIDUAL_TOLERANCE * floor {
+        if newton_residual(system, ws, floor, solves, t)? {
             return Ok(solves);
         }
-        if solves >= MAX_SOLVES {
-            return Err(Outcome::Diverged {
-                time: t,
-                residual: r,
-                reason: format!("Newton did not converge in {MAX_SOLVES} solves"),
-            });
-        }
-        if let Some(reason) = refactorisation(Moment::Solve { solves }) {
-            if solves == MODIFIED_SOLVES {
-                stats.full_newton_steps += 1;
-            }
-            refresh_effective(system, ws);
-            match ws.factor.factorise(&ws.effective) {
-                Ok(kind) => stats.count_fallback(kind),
-                Err(e) => {
-                    return Err(Outcome::Failed {
-                        message: format!("full Newton at t = {t} s: {e}"),
-                    });
-                }
-            }
-            stats.count_refactorisation(reason);
-        }
+        newton_refactorisation(system, ws, solves, stats, t)?;
         match pending.take() {
             Some(tangent) => {
                 ws.factor.solve_two(&mut ws.residual, tangent.x);
@@ -241,11 +224,86 @@ fn newton<S: System>(
             None => ws.factor.solve(&mut ws.residual),
         }
         solves += 1;
-        for (x, d) in ws.next.q.iter_mut().zip(&ws.residual) {
-            *x += d;
-        }
-        if norm(&ws.residual) <= UPDATE_TOLERANCE * norm(&ws.next.q).max(1e-9) {
+        if newton_update(ws) {
             return Ok(solves);
         }
     }
+}
+
+/// A Newton iterate's residual test: r = Q* − D q' − f_int(q') at `ws.next.q` into
+/// `ws.residual`; `Ok(true)` when ‖r‖ ≤ 1e−9 `floor` (converged), `Ok(false)` when a
+/// solve is to be taken, the divergence when r is not finite or `solves` reached the limit.
+pub(super) fn newton_residual<S: System>(
+    system: &S,
+    ws: &mut Workspace,
+    floor: f64,
+    solves: u32,
+    t: f64,
+) -> Result<bool, Outcome> {
+    let d = ws.coefficients;
+    system.restoring_force(&ws.next.q, &ws.dynamic, d, &mut ws.force, &mut ws.work);
+    for ((r, e), f) in ws
+        .residual
+        .iter_mut()
+        .zip(&ws.effective_load)
+        .zip(&ws.force)
+    {
+        *r = e - f;
+    }
+    let r = norm(&ws.residual);
+    if !r.is_finite() {
+        return Err(Outcome::Diverged {
+            time: t,
+            residual: r,
+            reason: "non-finite residual".into(),
+        });
+    }
+    if r <= RESIDUAL_TOLERANCE * floor {
+        return Ok(true);
+    }
+    if solves >= MAX_SOLVES {
+        return Err(Outcome::Diverged {
+            time: t,
+            residual: r,
+            reason: format!("Newton did not converge in {MAX_SOLVES} solves"),
+        });
+    }
+    Ok(false)
+}
+
+/// Before Newton solve `solves` (from 0): K* = K_T(q') + D assembled and factorised anew
+/// at the iterate when the refactorise policy asks (full Newton); returns whether it did.
+pub(super) fn newton_refactorisation<S: System>(
+    system: &S,
+    ws: &mut Workspace,
+    solves: u32,
+    stats: &mut IntegrationStats,
+    t: f64,
+) -> Result<bool, Outcome> {
+    let Some(reason) = refactorisation(Moment::Solve { solves }) else {
+        return Ok(false);
+    };
+    if solves == MODIFIED_SOLVES {
+        stats.full_newton_steps += 1;
+    }
+    refresh_effective(system, ws);
+    match ws.factor.factorise(&ws.effective) {
+        Ok(kind) => stats.count_fallback(kind),
+        Err(e) => {
+            return Err(Outcome::Failed {
+                message: format!("full Newton at t = {t} s: {e}"),
+            });
+        }
+    }
+    stats.count_refactorisation(reason);
+    Ok(true)
+}
+
+/// After the solve of `ws.residual` (Δq): q' += Δq; whether the update test
+/// ‖Δq‖ ≤ 1e−12 max(‖q'‖, 1e−9 m) passed (converged).
+pub(super) fn newton_update(ws: &mut Workspace) -> bool {
+    for (x, d) in ws.next.q.iter_mut().zip(&ws.residual) {
+        *x += d;
+    }
+    norm(&ws.residual) <= UPDATE_TOLERANCE * norm(&ws.next.q).max(1e-9)
 }

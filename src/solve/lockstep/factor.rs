@@ -1,0 +1,109 @@
+//! The time unit's factorisation of a batch: one row-run LLᵀ of the W K* in lanes, and
+//! per lane the case's own factorisation slot where the lanes cannot serve it — its K*
+//! met a pivot ≤ 0 (its slot then takes faer's fallbacks exactly as a case alone does),
+//! or full Newton refactorised its K* within the unit. Which lanes use their own slot is
+//! reset at every unit start. Lane solves are bit for bit the scalar row-run solves.
+
+use std::sync::Arc;
+
+use super::products::interleave_values;
+use crate::solve::factor::{LltError, LltKind, LltSymbolic};
+use crate::solve::lanes::LaneVec;
+use crate::solve::row_llt::lanes::RowLltLanes;
+use crate::solve::workspace::Workspace;
+
+/// The batch's factorisation of the unit's K*.
+#[derive(Debug)]
+pub struct LaneFactor<const W: usize> {
+    symbolic: Arc<LltSymbolic>,
+    factor: RowLltLanes<W>,
+    values: LaneVec<W>,
+    rhs: LaneVec<W>,
+    /// Lanes whose solves go to their own workspace's slot until the next unit.
+    pub own: [bool; W],
+}
+
+impl<const W: usize> LaneFactor<W> {
+    pub fn new(symbolic: Arc<LltSymbolic>, nnz: usize, n: usize) -> Self {
+        LaneFactor {
+            factor: RowLltLanes::new(&symbolic.rows),
+            symbolic,
+            values: LaneVec::zeros(nnz),
+            rhs: LaneVec::zeros(n),
+            own: [false; W],
+        }
+    }
+
+    /// Factorises the K* (`ws.effective`) of the lanes in `live`; the result of each, as
+    /// its own slot's `factorise` would give it (`None` for a lane not live). A lane whose
+    /// K* is not positive definite for the row-run LLᵀ is factorised by its own slot and
+    /// the others again without it (their factors are the same: each lane is its own).
+    pub fn factorise_unit(
+        &mut self,
+        lanes: &mut [&mut Workspace; W],
+        live: [bool; W],
+    ) -> [Option<Result<LltKind, LltError>>; W] {
+        let mut results = [const { None }; W];
+        let mut serve = live;
+        self.own = [false; W];
+        while let Some(donor) = serve.iter().position(|&s| s) {
+            // A lane not served holds a served lane's K*: positive definite, and unread.
+            let matrices = std::array::from_fn(|l| {
+                let from = if serve[l] { l } else { donor };
+                &lanes[from].effective
+            });
+            interleave_values(matrices, &mut self.values);
+            match self.factor.factorise(&self.symbolic.rows, &self.values) {
+                Ok(()) => break,
+                Err((l, _)) => {
+                    serve[l] = false;
+                    self.own[l] = true;
+                    results[l] = Some(lanes[l].factor.factorise(&lanes[l].effective));
+                }
+            }
+        }
+        for l in 0..W {
+            if serve[l] {
+                results[l] = Some(Ok(LltKind::Llt));
+            }
+        }
+        results
+    }
+
+    /// Solves K*_l x = b_l in place for each lane l in `which`, `b_l = vector(lane l)`:
+    /// in lanes, or by the lane's own slot.
+    pub fn solve(
+        &mut self,
+        lanes: &mut [&mut Workspace; W],
+        which: [bool; W],
+        vector: impl Fn(&mut Workspace) -> &mut Vec<f64>,
+    ) {
+        let in_lanes: [bool; W] = std::array::from_fn(|l| which[l] && !self.own[l]);
+        if in_lanes.iter().any(|&b| b) {
+            for (l, ws) in lanes.iter_mut().enumerate() {
+                if in_lanes[l] {
+                    for (r, b) in self.rhs.iter_mut().zip(vector(ws).iter()) {
+                        r[l] = *b;
+                    }
+                } else {
+                    self.rhs.iter_mut().for_each(|r| r[l] = 0.0);
+                }
+            }
+            self.factor.solve(&self.symbolic.rows, &mut self.rhs);
+            for (l, ws) in lanes.iter_mut().enumerate() {
+                if in_lanes[l] {
+                    for (b, r) in vector(ws).iter_mut().zip(self.rhs.iter()) {
+                        *b = r[l];
+                    }
+                }
+            }
+        }
+        for (l, ws) in lanes.iter_mut().enumerate() {
+            if which[l] && self.own[l] {
+                let mut v = std::mem::take(vector(ws));
+                ws.factor.solve(&mut v);
+                *vector(ws) = v;
+            }
+        }
+    }
+}

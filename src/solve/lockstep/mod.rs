@@ -1,0 +1,241 @@
+//! Several cases per core in lockstep (issue 18, part 2; docs/LOCKSTEP.md): W cases of
+//! one structure and one set of Newmark settings integrated together, step by step. Each
+//! case keeps its own system, workspace and observer, and every scalar part of its step is
+//! the scalar integrator's own code ([`crate::solve::newmark`], [`crate::solve::step`]);
+//! what the lanes share is done once for W cases with every value a lane: the unit's K*
+//! factorisation, the Newton and linear solves, and the Step-5 product M u, C w. Lanes
+//! never mix and follow the scalar operation order, so a case's numbers are bit for bit
+//! those of its run alone, in any batch position and with any partners.
+//!
+//! Riders (tangent vectors, twins) do not ride a batch yet: their cases run alone.
+
+pub mod factor;
+pub mod newton;
+pub mod products;
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use self::factor::LaneFactor;
+use self::products::UnitMatrices;
+use super::constants::NewmarkConstants;
+use super::lanes::LaneVec;
+use super::matrix::{Pattern, SymMatrix};
+use super::newmark::{
+    assemble_unit_from_state, end_step, linear_finite, start, unit_due, unit_failed,
+};
+use super::outcome::{Observer, Outcome};
+use super::settings::NewmarkSettings;
+use super::stats::IntegrationStats;
+use super::step::{effective_load_and_predictor, linear_finish, linear_right_hand_side};
+use super::system::System;
+use super::workspace::Workspace;
+
+/// What a batch of W cases shares besides their workspaces: the lane factorisation, the
+/// unit's M and C in lanes, and the lane vectors of the Step-5 product.
+#[derive(Debug)]
+pub struct Batch<const W: usize> {
+    pattern: Arc<Pattern>,
+    factor: LaneFactor<W>,
+    unit: UnitMatrices<W>,
+    u: LaneVec<W>,
+    w: LaneVec<W>,
+    m_u: LaneVec<W>,
+    c_w: LaneVec<W>,
+}
+
+impl<const W: usize> Batch<W> {
+    /// The batch of these workspaces: `None` unless all are sparse on one structure.
+    pub fn for_workspaces(workspaces: [&Workspace; W]) -> Option<Self> {
+        let first = workspaces[0];
+        let symbolic = first.factor.sparse_symbolic()?.clone();
+        let same = workspaces.iter().all(|ws| {
+            *ws.pattern == *first.pattern
+                && matches!(ws.mass, SymMatrix::Sparse(_))
+                && ws.factor.sparse_symbolic().is_some()
+        });
+        if !same {
+            return None;
+        }
+        let (n, nnz) = (first.pattern.n, first.pattern.nnz());
+        Some(Batch {
+            pattern: first.pattern.clone(),
+            factor: LaneFactor::new(symbolic, nnz, n),
+            unit: UnitMatrices::new(nnz),
+            u: LaneVec::zeros(n),
+            w: LaneVec::zeros(n),
+            m_u: LaneVec::zeros(n),
+            c_w: LaneVec::zeros(n),
+        })
+    }
+
+    /// Step 5's M u, C w of each live lane into its `ws.residual`, `ws.force` (u, w in
+    /// its `ws.work`, `ws.work2`), as the scalar `mul_two` gives them.
+    fn step5_products(&mut self, lanes: &mut [&mut Workspace; W], live: [bool; W]) {
+        for (l, ws) in lanes.iter().enumerate() {
+            let on = live[l];
+            for ((u, w), (a, b)) in self
+                .u
+                .iter_mut()
+                .zip(self.w.iter_mut())
+                .zip(ws.work.iter().zip(&ws.work2))
+            {
+                (u[l], w[l]) = if on { (*a, *b) } else { (0.0, 0.0) };
+            }
+        }
+        let (u, w) = (&self.u[..], &self.w[..]);
+        self.unit
+            .mul_two(&self.pattern, u, w, &mut self.m_u, &mut self.c_w);
+        for (l, ws) in lanes.iter_mut().enumerate() {
+            if live[l] {
+                let pairs = ws.residual.iter_mut().zip(ws.force.iter_mut());
+                for ((m, c), (mu, cw)) in pairs.zip(self.m_u.iter().zip(self.c_w.iter())) {
+                    (*m, *c) = (mu[l], cw[l]);
+                }
+            }
+        }
+    }
+}
+
+/// Integrates W cases from t = 0 over `settings.steps` steps in lockstep (`batch` from
+/// their workspaces); each case's outcome and statistics, as its run alone gives them
+/// (its wall time is the batch's divided by W).
+pub fn integrate<const W: usize, S: System, O: Observer<S>>(
+    batch: &mut Batch<W>,
+    settings: &NewmarkSettings,
+    systems: [&mut S; W],
+    mut lanes: [&mut Workspace; W],
+    observers: [&mut O; W],
+) -> [(Outcome, IntegrationStats); W] {
+    let started = Instant::now();
+    let k = NewmarkConstants::new(settings.dt, settings.gamma, settings.beta);
+    let mut stats: [IntegrationStats; W] = std::array::from_fn(|_| IntegrationStats::default());
+    let mut ended: [Option<Outcome>; W] = [const { None }; W];
+    for l in 0..W {
+        let (system, ws, observer) = (&mut *systems[l], &mut *lanes[l], &mut *observers[l]);
+        ended[l] = match start(
+            system,
+            settings,
+            ws,
+            observer,
+            &mut stats[l],
+            None,
+            &mut [],
+            &k,
+        ) {
+            Err(outcome) => Some(outcome),
+            Ok(true) => Some(Outcome::Completed),
+            Ok(false) => None,
+        };
+    }
+    let nonlinear = systems[0].nonlinear();
+    for step in 0..settings.steps {
+        let live: [bool; W] = std::array::from_fn(|l| ended[l].is_none());
+        if !live.iter().any(|&b| b) {
+            break;
+        }
+        let t_next = (step + 1) as f64 * settings.dt;
+        if let Some(reason) = unit_due(settings, step) {
+            let t = step as f64 * settings.dt;
+            for l in (0..W).filter(|&l| live[l]) {
+                assemble_unit_from_state(&mut *systems[l], &mut *lanes[l], &k, t);
+            }
+            let results = batch.factor.factorise_unit(&mut lanes, live);
+            for (l, result) in results.into_iter().enumerate() {
+                match result {
+                    Some(Ok(kind)) => {
+                        stats[l].count_fallback(kind);
+                        stats[l].count_refactorisation(reason);
+                    }
+                    Some(Err(e)) => ended[l] = Some(unit_failed(step, settings, e)),
+                    None => {}
+                }
+            }
+            if nonlinear {
+                let by_lane =
+                    |f: fn(&Workspace) -> &SymMatrix| std::array::from_fn(|l| f(&lanes[l]));
+                products::interleave_values(by_lane(|ws| &ws.mass), &mut batch.unit.mass);
+                products::interleave_values(by_lane(|ws| &ws.damping), &mut batch.unit.damping);
+            }
+        }
+        let live: [bool; W] = std::array::from_fn(|l| ended[l].is_none());
+        for l in (0..W).filter(|&l| live[l]) {
+            systems[l].load(t_next, &mut lanes[l].load);
+        }
+        let mut solves = [1u32; W];
+        if nonlinear {
+            for ws in lanes
+                .iter_mut()
+                .zip(live)
+                .filter_map(|(ws, on)| on.then_some(ws))
+            {
+                let (q, v, a) = (&ws.state.q, &ws.state.v, &ws.state.a);
+                k.step5(q, v, a, &mut ws.work, &mut ws.work2);
+            }
+            batch.step5_products(&mut lanes, live);
+            let floors = std::array::from_fn(|l| {
+                if live[l] {
+                    effective_load_and_predictor(lanes[l], settings.dt)
+                } else {
+                    1.0
+                }
+            });
+            let mut results = newton::newton(
+                &systems,
+                &mut lanes,
+                &mut batch.factor,
+                live,
+                floors,
+                &mut stats,
+                t_next,
+            );
+            for l in 0..W {
+                match results[l].take() {
+                    Some(Ok(s)) => solves[l] = s,
+                    Some(Err(outcome)) => ended[l] = Some(outcome),
+                    None => {}
+                }
+            }
+        } else {
+            let s: [f64; W] = std::array::from_fn(|l| {
+                if live[l] {
+                    linear_right_hand_side(lanes[l], &k)
+                } else {
+                    0.0
+                }
+            });
+            batch.factor.solve(&mut lanes, live, |ws| &mut ws.next.q);
+            for l in (0..W).filter(|&l| live[l]) {
+                linear_finish(lanes[l], s[l]);
+                if let Err(outcome) = linear_finite(lanes[l], t_next) {
+                    ended[l] = Some(outcome);
+                }
+            }
+        }
+        for l in 0..W {
+            if ended[l].is_some() {
+                continue;
+            }
+            let (system, ws, observer) = (&*systems[l], &mut *lanes[l], &mut *observers[l]);
+            if end_step(
+                system,
+                ws,
+                &k,
+                &mut [],
+                &mut stats[l],
+                solves[l],
+                step,
+                t_next,
+                observer,
+            ) {
+                ended[l] = Some(Outcome::Completed);
+            }
+        }
+    }
+    let share = started.elapsed().as_secs_f64() / W as f64;
+    std::array::from_fn(|l| {
+        let mut s = std::mem::take(&mut stats[l]);
+        s.wall_time_s = share;
+        (ended[l].take().unwrap_or(Outcome::Completed), s)
+    })
+}
