@@ -125,3 +125,20 @@ impl System for DuffingSystem {
         out[0] = self.params.forcing_amplitude * (self.params.forcing_frequency * t).cos();
     }
 }
+
+/// One degree of freedom: no lane kernel (each lane runs its own restoring force).
+impl<const W: usize> crate::solve::lockstep::LaneSystem<W> for DuffingSystem {
+    type UnitLanes = ();
+
+    fn unit_lanes(_: &mut Option<()>, _: [&Self; W]) {}
+
+    fn restoring_force_lanes(
+        _: &(),
+        _: [&Self; W],
+        _: &[crate::solve::lanes::Lanes<W>],
+        _: [crate::solve::system::Dynamic; W],
+        _: &mut [crate::solve::lanes::Lanes<W>],
+    ) {
+        unreachable!("no lane kernel: unit_lanes is None");
+    }
+}

@@ -131,3 +131,52 @@ fn the_lane_factorisation_and_solve_give_each_matrix_its_own_bits() {
     }
     assert_eq!(lanes.factorise(&s, &bad).map_err(|(w, _)| w), Err(2));
 }
+
+/// The restoring force f_int(q) − (Q(q) − Q) + D q of the lockstep integrator's Newton,
+/// with the second-order joint map (the default) and the first-order one: each lane bit
+/// for bit its system's own `restoring_force`, with its own loads and D coefficients.
+#[test]
+fn the_lane_restoring_force_gives_each_case_its_own_bits_with_either_joint_map() {
+    use kedsweep::fem::force_lanes::MechanismLanes;
+    use kedsweep::fem::model::JointMap;
+    use kedsweep::solve::system::Dynamic;
+    for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
+        let mut systems: Vec<MechanismSystem> = models()
+            .into_iter()
+            .map(|mut m| {
+                m.joint_map = map;
+                MechanismSystem::with_rayleigh(m, (0.5, 1e-5))
+            })
+            .collect();
+        let n = systems[0].n_dof();
+        let mut load = vec![0.0; n];
+        for s in systems.iter_mut() {
+            s.begin_unit(0.37);
+            s.load(0.3705, &mut load);
+        }
+        let mut rng = SplitMix64::new(11);
+        let q: Vec<Vec<f64>> = (0..W)
+            .map(|_| {
+                (0..n)
+                    .map(|_| 1e-3 * (2.0 * rng.next_f64() - 1.0))
+                    .collect()
+            })
+            .collect();
+        let d: [Dynamic; W] =
+            std::array::from_fn(|w| Dynamic::new(4e8, 2e4 + w as f64, (0.5, 1e-5)));
+        let q_lanes: Vec<[f64; W]> = (0..n).map(|i| std::array::from_fn(|w| q[w][i])).collect();
+        let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
+        let lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
+        let mut out_lanes = vec![[0.0; W]; n];
+        lanes.restoring_force(by_lane, &q_lanes, d, &mut out_lanes);
+        let dummy =
+            SymMatrix::zeros_like_pattern(&Arc::new(Pattern::from_entries(1, [(0, 0)])), true);
+        for w in 0..W {
+            let mut out = vec![0.0; n];
+            systems[w].restoring_force(&q[w], &dummy, d[w], &mut out, &mut vec![0.0; n]);
+            let lane: Vec<f64> = out_lanes.iter().map(|v| v[w]).collect();
+            assert_eq!(bits(&lane), bits(&out), "{map:?}: lane {w}");
+        }
+        assert_ne!(out_lanes[n - 1][0].to_bits(), out_lanes[n - 1][3].to_bits());
+    }
+}

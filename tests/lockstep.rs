@@ -62,7 +62,7 @@ fn alone<S: System>(mut system: S, settings: &NewmarkSettings, mut observer: Bit
     (outcome, without_time(stats), observer)
 }
 
-fn batched<S: System>(
+fn batched<S: lockstep::LaneSystem<W>>(
     systems: [S; W],
     settings: &NewmarkSettings,
     observers: [Bits; W],

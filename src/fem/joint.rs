@@ -122,7 +122,11 @@ impl JointQuadratic {
 
     /// e and H z at the state q.
     pub fn at(&self, q: &[f64]) -> JointAt {
-        let z = self.vars(q);
+        self.at_vars(&self.vars(q))
+    }
+
+    /// e and H z at the variables z (`vars` of a state).
+    pub fn at_vars(&self, z: &[f64; MAX_JOINT_VARS]) -> JointAt {
         let mut at = JointAt {
             offset: [0.0; 6],
             jacobian: [[0.0; MAX_JOINT_VARS]; 6],
@@ -144,11 +148,19 @@ impl JointQuadratic {
 
     /// `out[cols] += (H z)ᵀ f` for a global node vector f.
     pub fn add_jacobian_transpose(&self, at: &JointAt, f: &[f64; 6], out: &mut [f64]) {
+        let terms = self.jacobian_transpose(at, f);
         for j in 0..self.n {
-            out[self.cols[j]] += (self.rows.0..self.rows.1)
-                .map(|r| at.jacobian[r][j] * f[r])
-                .sum::<f64>();
+            out[self.cols[j]] += terms[j];
         }
+    }
+
+    /// `(H z)ᵀ f` over the variables, for `out[cols[j]] += [j]` (lanes add it one by one).
+    pub fn jacobian_transpose(&self, at: &JointAt, f: &[f64; 6]) -> [f64; MAX_JOINT_VARS] {
+        std::array::from_fn(|j| {
+            (self.rows.0..self.rows.1)
+                .map(|r| at.jacobian[r][j] * f[r])
+                .sum::<f64>()
+        })
     }
 
     /// `H : f = Σ_r f_r H_r` over z (symmetric), for the node's net force f (global).

@@ -11,6 +11,7 @@ pub mod dofs;
 pub mod element;
 pub mod element_map;
 pub mod ends;
+pub mod force_lanes;
 pub mod frozen_element;
 pub mod interior;
 pub mod joint;

@@ -8,6 +8,7 @@
 //! [`crate::solve::row_llt::lanes`] (`benches/lanes.rs`, docs/PERFORMANCE.md).
 
 use super::element::{AXIAL_SELECTOR, GROUPS};
+use super::ends::{end_of, node_rows};
 use super::limb::FrozenLimb;
 use super::pass::{LocalNode, MAX_NODE_COLS};
 use crate::solve::lanes::Lanes;
@@ -35,6 +36,9 @@ enum NodeLanes<const W: usize> {
 struct ElementLanes<const W: usize> {
     k_b: [[Lanes<W>; 12]; 12],
     g: [[Lanes<W>; 12]; 12],
+    /// M_e and K_L, for the element's share of D (the restoring force).
+    mass: [[Lanes<W>; 12]; 12],
+    k_l: [[Lanes<W>; 12]; 12],
     length: Lanes<W>,
     axial_rigidity: Lanes<W>,
 }
@@ -48,67 +52,90 @@ pub struct LimbLanes<const W: usize> {
     elements: Vec<ElementLanes<W>>,
 }
 
-/// `lanes(|w| value of lane w)`.
-fn lanes<const W: usize>(f: impl Fn(usize) -> f64) -> Lanes<W> {
-    std::array::from_fn(f)
-}
-
 impl<const W: usize> LimbLanes<W> {
     /// The limbs `limbs[w]` as lanes; `None` when their shapes differ (element counts,
     /// node kinds or joint columns).
     pub fn of(limbs: [&FrozenLimb; W]) -> Option<Self> {
         let first = limbs[0];
+        let zero = [[0.0; W]; 12];
+        let mut lanes = LimbLanes {
+            frame: [[[0.0; W]; 3]; 3],
+            nodes: first
+                .nodes
+                .iter()
+                .map(|node| match node {
+                    LocalNode::Free { start } => NodeLanes::Free { start: *start },
+                    LocalNode::Joint { cols, n, .. } => NodeLanes::Joint {
+                        cols: *cols,
+                        n: *n,
+                        r: [[[0.0; W]; MAX_NODE_COLS]; 6],
+                    },
+                })
+                .collect(),
+            elements: vec![
+                ElementLanes {
+                    k_b: [zero; 12],
+                    g: [zero; 12],
+                    mass: [zero; 12],
+                    k_l: [zero; 12],
+                    length: [0.0; W],
+                    axial_rigidity: [0.0; W],
+                };
+                first.elements.len()
+            ],
+        };
+        lanes.refresh(limbs).then_some(lanes)
+    }
+
+    /// Writes the limbs `limbs[w]` into these lanes in place (a new time unit); false
+    /// when a limb's shape is not these lanes' (element count, node kinds, joint columns).
+    pub fn refresh(&mut self, limbs: [&FrozenLimb; W]) -> bool {
         let same = limbs.iter().all(|l| {
-            l.elements.len() == first.elements.len()
-                && l.nodes.iter().zip(&first.nodes).all(|pair| match pair {
-                    (LocalNode::Free { start: a }, LocalNode::Free { start: b }) => a == b,
+            l.elements.len() == self.elements.len()
+                && l.nodes.len() == self.nodes.len()
+                && l.nodes.iter().zip(&self.nodes).all(|pair| match pair {
+                    (LocalNode::Free { start: a }, NodeLanes::Free { start: b }) => a == b,
                     (
                         LocalNode::Joint { cols: a, n: m, .. },
-                        LocalNode::Joint { cols: b, n, .. },
+                        NodeLanes::Joint { cols: b, n, .. },
                     ) => a == b && m == n,
                     _ => false,
                 })
         });
         if !same {
-            return None;
+            return false;
         }
-        let nodes = (0..first.nodes.len())
-            .map(|i| match &first.nodes[i] {
-                LocalNode::Free { start } => NodeLanes::Free { start: *start },
-                LocalNode::Joint { cols, n, .. } => NodeLanes::Joint {
-                    cols: *cols,
-                    n: *n,
-                    r: std::array::from_fn(|row| {
-                        std::array::from_fn(|c| {
-                            lanes(|w| match &limbs[w].nodes[i] {
-                                LocalNode::Joint { r, .. } => r[row][c],
-                                LocalNode::Free { .. } => unreachable!("same shape"),
-                            })
-                        })
-                    }),
-                },
-            })
-            .collect();
-        let elements = (0..first.elements.len())
-            .map(|e| {
-                let m = |w: usize| &limbs[w].elements[e].matrices;
-                ElementLanes {
-                    k_b: std::array::from_fn(|i| {
-                        std::array::from_fn(|j| lanes(|w| m(w).k_b[i][j]))
-                    }),
-                    g: std::array::from_fn(|i| std::array::from_fn(|j| lanes(|w| m(w).g[i][j]))),
-                    length: lanes(|w| m(w).element.length),
-                    axial_rigidity: lanes(|w| m(w).element.axial_rigidity()),
+        for (w, limb) in limbs.iter().enumerate() {
+            for row in 0..3 {
+                for k in 0..3 {
+                    self.frame[row][k][w] = limb.frame[row][k];
                 }
-            })
-            .collect();
-        Some(LimbLanes {
-            frame: std::array::from_fn(|row| {
-                std::array::from_fn(|k| lanes(|w| limbs[w].frame[row][k]))
-            }),
-            nodes,
-            elements,
-        })
+            }
+            for (node, from) in self.nodes.iter_mut().zip(&limb.nodes) {
+                if let (NodeLanes::Joint { r, .. }, LocalNode::Joint { r: from, .. }) = (node, from)
+                {
+                    for row in 0..6 {
+                        for c in 0..MAX_NODE_COLS {
+                            r[row][c][w] = from[row][c];
+                        }
+                    }
+                }
+            }
+            for (e, from) in self.elements.iter_mut().zip(&limb.elements) {
+                let m = &from.matrices;
+                for i in 0..12 {
+                    for j in 0..12 {
+                        e.k_b[i][j][w] = m.k_b[i][j];
+                        e.g[i][j][w] = m.g[i][j];
+                        e.mass[i][j][w] = from.mass[i][j];
+                        e.k_l[i][j][w] = m.k_l[i][j];
+                    }
+                }
+                e.length[w] = m.element.length;
+                e.axial_rigidity[w] = m.element.axial_rigidity();
+            }
+        }
+        true
     }
 
     #[inline(always)]
@@ -208,6 +235,87 @@ impl<const W: usize> LimbLanes<W> {
             left = right;
         }
         self.scatter(&self.nodes[self.elements.len()], &carry, out);
+    }
+
+    /// `out += Σ_e A_eᵀ (f_int,e(δ_e) + (d_m M_e + d_k K_L) A_e q)` on every lane: the
+    /// element part of the restoring force ([`super::model::MechanismModel::
+    /// restoring_force`]), δ_e = A_e q plus `ends.offsets[j]` (limb frame) at the end
+    /// nodes under the second-order joint map; returns the end elements' local forces at
+    /// their end nodes before D is added (for f_net), when `ends` is given.
+    pub fn add_restoring_force(
+        &self,
+        q: &[Lanes<W>],
+        ends: Option<&[[Lanes<W>; 6]; 2]>,
+        d: (Lanes<W>, Lanes<W>),
+        out: &mut [Lanes<W>],
+    ) -> [[Lanes<W>; 6]; 2] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.add_restoring_force_avx2(q, ends, d, out) };
+        }
+        self.add_restoring_force_any(q, ends, d, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn add_restoring_force_avx2(
+        &self,
+        q: &[Lanes<W>],
+        ends: Option<&[[Lanes<W>; 6]; 2]>,
+        d: (Lanes<W>, Lanes<W>),
+        out: &mut [Lanes<W>],
+    ) -> [[Lanes<W>; 6]; 2] {
+        self.add_restoring_force_any(q, ends, d, out)
+    }
+
+    #[inline(always)]
+    fn add_restoring_force_any(
+        &self,
+        q: &[Lanes<W>],
+        ends: Option<&[[Lanes<W>; 6]; 2]>,
+        (d_m, d_k): (Lanes<W>, Lanes<W>),
+        out: &mut [Lanes<W>],
+    ) -> [[Lanes<W>; 6]; 2] {
+        let count = self.elements.len();
+        let mut end_forces = [[[0.0; W]; 6]; 2];
+        let mut left = self.gather(&self.nodes[0], q);
+        let mut carry = [[0.0; W]; 6];
+        for (e, element) in self.elements.iter().enumerate() {
+            let right = self.gather(&self.nodes[e + 1], q);
+            let mut linear = [[0.0; W]; 12];
+            linear[..6].copy_from_slice(&left);
+            linear[6..].copy_from_slice(&right);
+            let end = ends.and_then(|offsets| end_of(e, count).map(|j| (j, offsets)));
+            let mut f = match end {
+                Some((j, offsets)) => {
+                    let mut delta = linear;
+                    for (i, r) in node_rows(j).enumerate() {
+                        for w in 0..W {
+                            delta[r][w] += offsets[j][i][w];
+                        }
+                    }
+                    let f = element.internal_force(&delta);
+                    end_forces[j] = std::array::from_fn(|i| f[node_rows(j).start + i]);
+                    f
+                }
+                None => element.internal_force(&linear),
+            };
+            let m = group_mul(&element.mass, &GROUPS, &linear);
+            let k = group_mul(&element.k_l, &GROUPS, &linear);
+            for i in 0..12 {
+                for w in 0..W {
+                    f[i][w] += d_m[w] * m[i][w] + d_k[w] * k[i][w];
+                }
+            }
+            let node_force: [Lanes<W>; 6] =
+                std::array::from_fn(|i| std::array::from_fn(|w| carry[i][w] + f[i][w]));
+            self.scatter(&self.nodes[e], &node_force, out);
+            carry.copy_from_slice(&f[6..]);
+            left = right;
+        }
+        self.scatter(&self.nodes[count], &carry, out);
+        end_forces
     }
 }
 

@@ -69,6 +69,14 @@ impl MechanismSystem {
     }
 }
 
+impl MechanismSystem {
+    /// Each limb's load at its end nodes at the last load time (what the restoring force
+    /// of the second-order joint map subtracts).
+    pub fn joint_loads(&self) -> &JointLoads {
+        &self.loads
+    }
+}
+
 impl System for MechanismSystem {
     fn n_dof(&self) -> usize {
         self.model.n_dof()

@@ -242,6 +242,16 @@ pub(super) fn newton_residual<S: System>(
 ) -> Result<bool, Outcome> {
     let d = ws.coefficients;
     system.restoring_force(&ws.next.q, &ws.dynamic, d, &mut ws.force, &mut ws.work);
+    residual_test(ws, floor, solves, t)
+}
+
+/// [`newton_residual`] with the restoring force already in `ws.force`.
+pub(super) fn residual_test(
+    ws: &mut Workspace,
+    floor: f64,
+    solves: u32,
+    t: f64,
+) -> Result<bool, Outcome> {
     for ((r, e), f) in ws
         .residual
         .iter_mut()

@@ -20,6 +20,7 @@ use self::factor::LaneFactor;
 use self::products::UnitMatrices;
 use super::constants::NewmarkConstants;
 use super::lanes::LaneVec;
+use super::lanes::Lanes;
 use super::matrix::{Pattern, SymMatrix};
 use super::newmark::{
     assemble_unit_from_state, end_step, linear_finite, start, unit_due, unit_failed,
@@ -28,8 +29,35 @@ use super::outcome::{Observer, Outcome};
 use super::settings::NewmarkSettings;
 use super::stats::IntegrationStats;
 use super::step::{effective_load_and_predictor, linear_finish, linear_right_hand_side};
-use super::system::System;
+use super::system::{Dynamic, System};
 use super::workspace::Workspace;
+
+/// A system whose lockstep batches compute the Newton restoring force in lanes
+/// (the scalar `System::restoring_force` of each lane, bit for bit); a system without a
+/// lane kernel returns `None` from `unit_lanes` and each lane runs its own.
+pub trait LaneSystem<const W: usize>: System + Sized {
+    /// What the lane kernel needs of one time unit's frozen systems.
+    type UnitLanes;
+    /// After every lane's `begin_unit`: `slot` made to hold this unit's lane data (in
+    /// place where it can), or `None` when these systems have no lane kernel.
+    fn unit_lanes(slot: &mut Option<Self::UnitLanes>, systems: [&Self; W]);
+    /// `out` = lane l's `restoring_force(q[..][l], d[l])` for every lane.
+    fn restoring_force_lanes(
+        unit: &Self::UnitLanes,
+        systems: [&Self; W],
+        q: &[Lanes<W>],
+        d: [Dynamic; W],
+        out: &mut [Lanes<W>],
+    );
+}
+
+/// A unit's lane kernel data and its lane vectors.
+pub struct UnitForces<const W: usize, S: LaneSystem<W>> {
+    /// `None`: no lane kernel this unit (each lane its own restoring force).
+    lanes: Option<S::UnitLanes>,
+    q: LaneVec<W>,
+    out: LaneVec<W>,
+}
 
 /// What a batch of W cases shares besides their workspaces: the lane factorisation, the
 /// unit's M and C in lanes, and the lane vectors of the Step-5 product.
@@ -100,7 +128,7 @@ impl<const W: usize> Batch<W> {
 /// Integrates W cases from t = 0 over `settings.steps` steps in lockstep (`batch` from
 /// their workspaces); each case's outcome and statistics, as its run alone gives them
 /// (its wall time is the batch's divided by W).
-pub fn integrate<const W: usize, S: System, O: Observer<S>>(
+pub fn integrate<const W: usize, S: LaneSystem<W>, O: Observer<S>>(
     batch: &mut Batch<W>,
     settings: &NewmarkSettings,
     systems: [&mut S; W],
@@ -129,6 +157,12 @@ pub fn integrate<const W: usize, S: System, O: Observer<S>>(
         };
     }
     let nonlinear = systems[0].nonlinear();
+    let n = systems[0].n_dof();
+    let mut forces: UnitForces<W, S> = UnitForces {
+        lanes: None,
+        q: LaneVec::zeros(n),
+        out: LaneVec::zeros(n),
+    };
     for step in 0..settings.steps {
         let live: [bool; W] = std::array::from_fn(|l| ended[l].is_none());
         if !live.iter().any(|&b| b) {
@@ -152,6 +186,8 @@ pub fn integrate<const W: usize, S: System, O: Observer<S>>(
                 }
             }
             if nonlinear {
+                let by_lane: [&S; W] = std::array::from_fn(|l| &*systems[l]);
+                S::unit_lanes(&mut forces.lanes, by_lane);
                 let by_lane =
                     |f: fn(&Workspace) -> &SymMatrix| std::array::from_fn(|l| f(&lanes[l]));
                 products::interleave_values(by_lane(|ws| &ws.mass), &mut batch.unit.mass);
@@ -184,6 +220,7 @@ pub fn integrate<const W: usize, S: System, O: Observer<S>>(
                 &systems,
                 &mut lanes,
                 &mut batch.factor,
+                &mut forces,
                 live,
                 floors,
                 &mut stats,

@@ -6,18 +6,46 @@
 //! refactorises its own slot and solves there until the unit ends.
 
 use super::factor::LaneFactor;
+use super::{LaneSystem, UnitForces};
 use crate::solve::outcome::Outcome;
 use crate::solve::stats::IntegrationStats;
-use crate::solve::step::{newton_refactorisation, newton_residual, newton_update};
-use crate::solve::system::System;
+use crate::solve::step::{newton_refactorisation, newton_residual, newton_update, residual_test};
 use crate::solve::workspace::Workspace;
+
+/// The restoring force of the active lanes at their iterates `ws.next.q` into their
+/// `ws.force`, by the system's lane kernel.
+fn restoring_force_lanes<const W: usize, S: LaneSystem<W>>(
+    unit: &mut UnitForces<W, S>,
+    systems: &[&mut S; W],
+    lanes: &mut [&mut Workspace; W],
+    active: [bool; W],
+) {
+    for (l, ws) in lanes.iter().enumerate() {
+        for (x, q) in unit.q.iter_mut().zip(&ws.next.q) {
+            x[l] = *q;
+        }
+    }
+    let d = std::array::from_fn(|l| lanes[l].coefficients);
+    let by_lane: [&S; W] = std::array::from_fn(|l| &*systems[l]);
+    let data = unit.lanes.as_ref().expect("called with a lane kernel");
+    S::restoring_force_lanes(data, by_lane, &unit.q, d, &mut unit.out);
+    for (l, ws) in lanes.iter_mut().enumerate() {
+        if active[l] {
+            for (f, o) in ws.force.iter_mut().zip(unit.out.iter()) {
+                *f = o[l];
+            }
+        }
+    }
+}
 
 /// Newton from each live lane's predictor (`ws.next.q`) with its residual floor; per lane
 /// the solves taken or how the step failed (`None` for a lane not live).
-pub fn newton<const W: usize, S: System>(
+#[allow(clippy::too_many_arguments)]
+pub fn newton<const W: usize, S: LaneSystem<W>>(
     systems: &[&mut S; W],
     lanes: &mut [&mut Workspace; W],
     factor: &mut LaneFactor<W>,
+    forces: &mut UnitForces<W, S>,
     live: [bool; W],
     floors: [f64; W],
     stats: &mut [IntegrationStats; W],
@@ -27,12 +55,20 @@ pub fn newton<const W: usize, S: System>(
     let mut solves = [0u32; W];
     let mut active = live;
     loop {
+        let in_lanes = forces.lanes.is_some();
+        if in_lanes {
+            restoring_force_lanes(forces, systems, lanes, active);
+        }
         for l in 0..W {
             if !active[l] {
                 continue;
             }
             let (system, ws) = (&*systems[l], &mut *lanes[l]);
-            let done = match newton_residual(system, ws, floors[l], solves[l], t) {
+            let test = match in_lanes {
+                true => residual_test(ws, floors[l], solves[l], t),
+                false => newton_residual(system, ws, floors[l], solves[l], t),
+            };
+            let done = match test {
                 Ok(true) => Some(Ok(solves[l])),
                 Ok(false) => {
                     match newton_refactorisation(system, ws, solves[l], &mut stats[l], t) {

@@ -1,0 +1,100 @@
+//! Issue 18, part 2: the lockstep integrator against the scalar one on the same four
+//! cases (eq21, diameters 16 and 24 mm × platform masses 36.64 and 60 kg, 0.02 s = 200
+//! steps from rest, no riders), one core: the four cases in turn on one reused workspace
+//! (`scalar_in_turn`) against one batch of W = 4 (`lockstep`). Both give the same bits
+//! (tests/lockstep.rs). Per case-step = time / (4 × 200). `cargo bench --bench lockstep`.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use divan::Bencher;
+use kedsweep::fem::system::MechanismSystem;
+use kedsweep::solve::factor::LltSymbolicCache;
+use kedsweep::solve::lockstep::{self, Batch};
+use kedsweep::solve::newmark::{self, NoObserver, Workspace};
+use kedsweep::solve::settings::NewmarkSettings;
+use kedsweep::study::{LoadOptions, Study};
+
+const W: usize = 4;
+
+fn main() {
+    divan::main();
+}
+
+/// The four systems and their settings (`nonlinear` or the linear model).
+fn cases(nonlinear: bool) -> ([MechanismSystem; W], NewmarkSettings) {
+    let text = format!(
+        "name = \"bench\"\n[simulation]\nduration = 0.02\ninitial = \"rest\"\nnonlinear = {nonlinear}\n\
+         [[grid]]\ndiameter = [0.016, 0.024]\nplatform_mass = [36.64, 60.0]\n"
+    );
+    let study = Study::from_text(Path::new("bench.toml"), text, &LoadOptions::default()).unwrap();
+    let settings = NewmarkSettings::from_simulation(&study.cases[0].params.simulation);
+    let systems = std::array::from_fn(|l| {
+        let c = &study.cases[l];
+        MechanismSystem::new(&c.mechanism().unwrap(), &c.params.damping).unwrap()
+    });
+    (systems, settings)
+}
+
+const MODELS: [bool; 2] = [true, false];
+
+#[divan::bench(args = MODELS, sample_count = 10, sample_size = 1)]
+fn scalar_in_turn(bencher: Bencher, nonlinear: bool) {
+    let (mut systems, settings) = cases(nonlinear);
+    let cache = LltSymbolicCache::default();
+    let pattern = Arc::new(newmark::pattern_of(&systems[0]));
+    let mut ws = Workspace::new(pattern, settings.solver, &cache);
+    bencher.bench_local(|| {
+        for system in systems.iter_mut() {
+            newmark::integrate(system, &settings, &mut ws, &mut NoObserver);
+        }
+    });
+}
+
+#[divan::bench(args = MODELS, sample_count = 10, sample_size = 1)]
+fn lockstep(bencher: Bencher, nonlinear: bool) {
+    let (mut systems, settings) = cases(nonlinear);
+    let cache = LltSymbolicCache::default();
+    let mut lanes: [Workspace; W] = std::array::from_fn(|_| {
+        let pattern = Arc::new(newmark::pattern_of(&systems[0]));
+        Workspace::new(pattern, settings.solver, &cache)
+    });
+    let mut batch = Batch::<W>::for_workspaces(std::array::from_fn(|l| &lanes[l])).unwrap();
+    let mut observers = [NoObserver, NoObserver, NoObserver, NoObserver];
+    bencher.bench_local(|| {
+        lockstep::integrate(
+            &mut batch,
+            &settings,
+            systems.each_mut(),
+            lanes.each_mut(),
+            observers.each_mut(),
+        )
+    });
+}
+
+/// The same four cases as batches of V (1: the lockstep machinery alone; 2: half the
+/// working set of 4).
+#[divan::bench(consts = [1, 2], sample_count = 10, sample_size = 1)]
+fn lockstep_narrow<const V: usize>(bencher: Bencher) {
+    let (systems, settings) = cases(true);
+    let mut systems = Vec::from(systems);
+    let cache = LltSymbolicCache::default();
+    let mut lanes: [Workspace; V] = std::array::from_fn(|_| {
+        let pattern = Arc::new(newmark::pattern_of(&systems[0]));
+        Workspace::new(pattern, settings.solver, &cache)
+    });
+    let mut batch = Batch::<V>::for_workspaces(std::array::from_fn(|l| &lanes[l])).unwrap();
+    let mut observers: [NoObserver; V] = std::array::from_fn(|_| NoObserver);
+    bencher.bench_local(|| {
+        for group in systems.chunks_mut(V) {
+            let group: &mut [MechanismSystem; V] = group.try_into().unwrap();
+            lockstep::integrate(
+                &mut batch,
+                &settings,
+                group.each_mut(),
+                lanes.each_mut(),
+                observers.each_mut(),
+            );
+        }
+    });
+}

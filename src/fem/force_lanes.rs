@@ -1,0 +1,175 @@
+//! The restoring force f_int(q) − (Q(q) − Q) + D q of W mechanisms of one mesh at once,
+//! each value a lane: [`super::model::MechanismModel::restoring_force`] with the element passes on W
+//! lanes ([`LimbLanes::add_restoring_force`]) and the small per-end parts (the joint
+//! map's e(q), H q and (H q)ᵀ f_net, a handful of products per end) per lane in the scalar
+//! code itself. Every addition into the force happens in the scalar order, so lane l's
+//! force is bit for bit case l's own (issue 18's lockstep integrator, docs/LOCKSTEP.md).
+//! Built once per time unit from the frozen systems.
+
+use super::joint::{MAX_JOINT_VARS, to_global, to_local};
+use super::pass_lanes::LimbLanes;
+use super::system::MechanismSystem;
+use crate::mechanism::geometry::LIMBS;
+use crate::solve::lanes::Lanes;
+use crate::solve::lockstep::LaneSystem;
+use crate::solve::system::Dynamic;
+
+/// A unit's frozen mechanisms of one mesh as lanes.
+#[derive(Debug, Clone)]
+pub struct MechanismLanes<const W: usize> {
+    limbs: Vec<LimbLanes<W>>,
+    hidden_dofs: [[usize; 3]; LIMBS],
+    platform_start: usize,
+    hidden_mass: [Lanes<W>; LIMBS],
+    platform_mass: Lanes<W>,
+    platform_inertia: [[Lanes<W>; 3]; 3],
+}
+
+impl<const W: usize> MechanismLanes<W> {
+    /// `None` unless the W systems share one mesh and are nonlinear (the lane element
+    /// kernel is the nonlinear one).
+    pub fn of(systems: [&MechanismSystem; W]) -> Option<Self> {
+        let first = &systems[0];
+        let limbs = (0..LIMBS)
+            .map(|i| LimbLanes::of(systems.map(|s| &s.frozen.limbs[i])))
+            .collect::<Option<Vec<_>>>()?;
+        let mut lanes = MechanismLanes {
+            limbs,
+            hidden_dofs: std::array::from_fn(|i| first.frozen.limbs[i].hidden_dofs),
+            platform_start: first.model.layout.platform().start,
+            hidden_mass: [[0.0; W]; LIMBS],
+            platform_mass: [0.0; W],
+            platform_inertia: [[[0.0; W]; 3]; 3],
+        };
+        lanes.refresh(systems).then_some(lanes)
+    }
+
+    /// Writes a new unit's frozen systems into these lanes in place; false when they do
+    /// not share these lanes' mesh or are not nonlinear.
+    pub fn refresh(&mut self, systems: [&MechanismSystem; W]) -> bool {
+        let first = &systems[0].model;
+        let same = systems.iter().all(|s| {
+            s.model.nonlinear
+                && s.model.second_order() == first.second_order()
+                && s.model.layout.platform().start == self.platform_start
+                && (0..LIMBS).all(|i| s.frozen.limbs[i].hidden_dofs == self.hidden_dofs[i])
+        });
+        if !same {
+            return false;
+        }
+        for (i, limb) in self.limbs.iter_mut().enumerate() {
+            if !limb.refresh(systems.map(|s| &s.frozen.limbs[i])) {
+                return false;
+            }
+        }
+        for (w, s) in systems.iter().enumerate() {
+            for i in 0..LIMBS {
+                self.hidden_mass[i][w] = s.frozen.limbs[i].hidden_mass;
+            }
+            self.platform_mass[w] = s.model.platform_mass;
+            for k in 0..3 {
+                for m in 0..3 {
+                    self.platform_inertia[k][m][w] = s.frozen.platform_inertia[k][m];
+                }
+            }
+        }
+        true
+    }
+
+    /// `out = f_int(q) − (Q(q) − Q) + D q` per lane, lane l with system l's frozen unit,
+    /// end-node loads and `d[l]`.
+    pub fn restoring_force(
+        &self,
+        systems: [&MechanismSystem; W],
+        q: &[Lanes<W>],
+        d: [Dynamic; W],
+        out: &mut [Lanes<W>],
+    ) {
+        out.fill([0.0; W]);
+        let d_lanes = (d.map(|d| d.d_m), d.map(|d| d.d_k));
+        for (i, limb) in self.limbs.iter().enumerate() {
+            let joints = systems.map(|s| s.frozen.limbs[i].joints.as_ref());
+            let Some(first) = joints[0] else {
+                limb.add_restoring_force(q, None, d_lanes, out);
+                continue;
+            };
+            // Each lane's ends at q: e(z) and H z from its own quadratic parts.
+            let at = std::array::from_fn::<_, W, _>(|l| {
+                let ends = joints[l].expect("one joint map in a batch");
+                std::array::from_fn::<_, 2, _>(|j| {
+                    let z = std::array::from_fn(|v| {
+                        if v < ends[j].n {
+                            q[ends[j].cols[v]][l]
+                        } else {
+                            0.0
+                        }
+                    });
+                    ends[j].at_vars(&z)
+                })
+            });
+            let offsets: [[Lanes<W>; 6]; 2] = std::array::from_fn(|j| {
+                let local: [[f64; 6]; W] = std::array::from_fn(|l| {
+                    to_local(&systems[l].frozen.limbs[i].frame, &at[l][j].offset)
+                });
+                std::array::from_fn(|r| std::array::from_fn(|l| local[l][r]))
+            });
+            let end_forces = limb.add_restoring_force(q, Some(&offsets), d_lanes, out);
+            for j in 0..2 {
+                for l in 0..W {
+                    let s = systems[l];
+                    let local: [f64; 6] = std::array::from_fn(|r| end_forces[j][r][l]);
+                    let global = to_global(&s.frozen.limbs[i].frame, &local);
+                    let load = &s.joint_loads()[i][j];
+                    let f_net: [f64; 6] = std::array::from_fn(|r| global[r] - load[r]);
+                    let end = &joints[l].expect("one joint map in a batch")[j];
+                    let terms: [f64; MAX_JOINT_VARS] = end.jacobian_transpose(&at[l][j], &f_net);
+                    for v in 0..first[j].n {
+                        out[end.cols[v]][l] += terms[v];
+                    }
+                }
+            }
+        }
+        self.add_lumped_mass(d.map(|d| d.d_m), q, out);
+    }
+
+    /// `out += d_m M_lumped q` per lane (the scalar `lumped_mass_mul`'s order).
+    fn add_lumped_mass(&self, d_m: Lanes<W>, x: &[Lanes<W>], out: &mut [Lanes<W>]) {
+        for (i, dofs) in self.hidden_dofs.iter().enumerate() {
+            for &h in dofs {
+                for w in 0..W {
+                    out[h][w] += d_m[w] * self.hidden_mass[i][w] * x[h][w];
+                }
+            }
+        }
+        let p = self.platform_start;
+        for k in 0..3 {
+            let i = &self.platform_inertia[k];
+            for w in 0..W {
+                out[p + k][w] += d_m[w] * self.platform_mass[w] * x[p + k][w];
+                out[p + 3 + k][w] += d_m[w]
+                    * (i[0][w] * x[p + 3][w] + i[1][w] * x[p + 4][w] + i[2][w] * x[p + 5][w]);
+            }
+        }
+    }
+}
+
+impl<const W: usize> LaneSystem<W> for MechanismSystem {
+    type UnitLanes = MechanismLanes<W>;
+
+    fn unit_lanes(slot: &mut Option<MechanismLanes<W>>, systems: [&Self; W]) {
+        let refreshed = slot.as_mut().is_some_and(|lanes| lanes.refresh(systems));
+        if !refreshed {
+            *slot = MechanismLanes::of(systems);
+        }
+    }
+
+    fn restoring_force_lanes(
+        unit: &MechanismLanes<W>,
+        systems: [&Self; W],
+        q: &[Lanes<W>],
+        d: [Dynamic; W],
+        out: &mut [Lanes<W>],
+    ) {
+        unit.restoring_force(systems, q, d, out);
+    }
+}
