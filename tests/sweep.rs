@@ -640,3 +640,67 @@ fn the_manifest_status_and_every_part_file_carry_the_runs_provenance() {
     assert!(run["stopped_by"].is_null());
     assert_eq!(status["studies"].as_array().unwrap().len(), 1);
 }
+
+/// Six cases without the λ₁ riders: they run in lockstep batches (`--lanes`), and every
+/// value of every table is bit for bit the run of each case alone (`--lanes 1`), for any
+/// width, thread count and shard split (issue 18: lanes never mix).
+#[test]
+fn lockstep_batches_give_the_values_of_each_case_alone() {
+    let tmp = tempfile::tempdir().unwrap();
+    let body = format!("{SIX}[indicators]\nlyapunov = {{ enabled = false }}\n");
+    let study = write_study(tmp.path(), "six", &body);
+    let s = study.to_str().unwrap();
+    let run = |name: &str, extra: &[&str]| {
+        let out = tmp.path().join(name);
+        let mut args = vec!["run", s, "--out", out.to_str().unwrap(), "--quiet"];
+        args.extend_from_slice(extra);
+        let (code, _, err) = kedsweep(&args);
+        assert_eq!(code, 0, "{err}");
+        (out, err)
+    };
+    let (alone, err) = run("alone", &["--lanes", "1", "--threads", "1"]);
+    assert!(!err.contains("lockstep"), "{err}");
+    let reference = tables(&alone);
+    assert_eq!(reference["cases"].len(), 6);
+    for (name, extra, batched) in [
+        ("four", &["--lanes", "4", "--threads", "2"][..], 6),
+        ("two", &["--lanes", "2", "--threads", "1"][..], 6),
+        // Fewer than 8 of the key: a batch of 4 and one of 2.
+        ("eight", &["--lanes", "8"][..], 6),
+    ] {
+        let (out, err) = run(name, extra);
+        assert!(
+            err.contains(&format!("({batched} cases in lockstep batches)")),
+            "{name}: {err}"
+        );
+        assert_eq!(tables(&out), reference, "{extra:?}");
+    }
+    let sharded = tmp.path().join("sharded");
+    for i in 0..2 {
+        let shard = format!("{i}/2");
+        let out = sharded.to_str().unwrap();
+        let (code, _, err) = kedsweep(&[
+            "run", s, "--out", out, "--shard", &shard, "--resume", "--quiet",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert!(err.contains("(2 cases in lockstep batches)"), "{err}");
+    }
+    assert_eq!(
+        tables(&sharded),
+        reference,
+        "two shards of three: a batch of 2 and one alone"
+    );
+    let (code, _, err) = kedsweep(&[
+        "run",
+        s,
+        "--out",
+        tmp.path().join("x").to_str().unwrap(),
+        "--lanes",
+        "3",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("`3` is not a lockstep width; valid: 1, 2, 4, 8"),
+        "{err}"
+    );
+}

@@ -209,46 +209,73 @@ pub fn integrate_with<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
                 buckling_mode: None,
             }
         }
-        ModelKind::Mechanism => match setup.or_else(|| MechanismSetup::of(case)) {
-            None => CaseRun::failed(format!("case {} is not a 4-ups-upu case", case.label)),
-            Some(MechanismSetup {
-                rayleigh: Err(e), ..
-            }) => CaseRun::failed(e.to_string()),
-            Some(MechanismSetup {
-                model,
-                rayleigh: Ok(rayleigh),
-                ..
-            }) => {
-                let mut system = MechanismSystem::with_rayleigh(model, rayleigh);
-                let (a_m, a_k, n_dof) = (system.a_m, system.a_k, system.n_dof());
-                let table =
-                    shared
-                        .kinematics
-                        .get(&system.model.trajectory, settings.dt, settings.steps);
-                system.model.jets = Some(table);
-                let ws = workspace_for(&system, &settings, workspace, &shared.symbolic);
-                let (outcome, stats) = newmark::integrate_with_riders(
-                    &mut system,
-                    &settings,
-                    ws,
-                    observer,
-                    None,
-                    &mut riders.of(),
-                );
-                let buckling_mode = match &outcome {
-                    Outcome::Buckled { mode, .. } => Some(ModeSplit::of(&system.model, mode)),
-                    _ => None,
-                };
-                CaseRun {
-                    outcome,
-                    stats,
-                    n_dof,
-                    a_m,
-                    a_k,
-                    buckling_mode,
-                }
-            }
-        },
+        ModelKind::Mechanism => {
+            let mut system = match mechanism_system(case, setup, shared, &settings) {
+                Ok(system) => system,
+                Err(failed) => return failed,
+            };
+            let ws = workspace_for(&system, &settings, workspace, &shared.symbolic);
+            let (outcome, stats) = newmark::integrate_with_riders(
+                &mut system,
+                &settings,
+                ws,
+                observer,
+                None,
+                &mut riders.of(),
+            );
+            CaseRun::of(outcome, stats, &system)
+        }
+    }
+}
+
+/// A mechanism case's system, from its `setup` when already built (else built here),
+/// with the shared trajectory jets for its dt and steps; the case's failure when it has
+/// no 4-UPS-UPU model or its damping could not be set up.
+pub fn mechanism_system(
+    case: &ResolvedCase,
+    setup: Option<MechanismSetup>,
+    shared: &Shared,
+    settings: &NewmarkSettings,
+) -> Result<MechanismSystem, CaseRun> {
+    match setup.or_else(|| MechanismSetup::of(case)) {
+        None => Err(CaseRun::failed(format!(
+            "case {} is not a 4-ups-upu case",
+            case.label
+        ))),
+        Some(MechanismSetup {
+            rayleigh: Err(e), ..
+        }) => Err(CaseRun::failed(e.to_string())),
+        Some(MechanismSetup {
+            model,
+            rayleigh: Ok(rayleigh),
+            ..
+        }) => {
+            let mut system = MechanismSystem::with_rayleigh(model, rayleigh);
+            let table =
+                shared
+                    .kinematics
+                    .get(&system.model.trajectory, settings.dt, settings.steps);
+            system.model.jets = Some(table);
+            Ok(system)
+        }
+    }
+}
+
+impl CaseRun {
+    /// The run of a mechanism `system` integrated to `outcome`.
+    pub fn of(outcome: Outcome, stats: IntegrationStats, system: &MechanismSystem) -> Self {
+        let buckling_mode = match &outcome {
+            Outcome::Buckled { mode, .. } => Some(ModeSplit::of(&system.model, mode)),
+            _ => None,
+        };
+        CaseRun {
+            outcome,
+            stats,
+            n_dof: system.n_dof(),
+            a_m: system.a_m,
+            a_k: system.a_k,
+            buckling_mode,
+        }
     }
 }
 

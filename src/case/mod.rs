@@ -4,6 +4,7 @@
 //! and sections into a [`CaseResult`]. The sweep and the tests run cases through here; a
 //! panic inside becomes a failed row.
 
+pub mod batch;
 pub mod coordinates;
 pub mod integrate;
 pub mod lyapunov;
@@ -51,8 +52,69 @@ pub fn run(
     shared: &Shared,
 ) -> CaseResult {
     let started = Instant::now();
-    let lyapunov_settings = &asked.indicators.lyapunov;
     let attempt = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let mut ready = Ready::of(case, asked, started);
+        let run = integrate::integrate_with(
+            case,
+            ready.setup.take(),
+            workspace,
+            shared,
+            &mut ready.recorder,
+            integrate::Riders {
+                tangents: ready.tangents.as_mut(),
+                twin: ready.twin.as_mut(),
+            },
+        );
+        ready.integrated(run)
+    }));
+    match attempt {
+        Ok(integrated) => finish(case, asked, integrated, started),
+        Err(panic) => {
+            *workspace = None; // it may be half-updated
+            panicked(case, asked, panic, started)
+        }
+    }
+}
+
+/// The failed row of a case whose run panicked.
+fn panicked(
+    case: &ResolvedCase,
+    asked: Asked,
+    panic: Box<dyn std::any::Any + Send>,
+    started: Instant,
+) -> CaseResult {
+    let what = panic
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
+    CaseResult {
+        index: case.index,
+        status: Status::Failed,
+        message: format!("internal error: {}", what.unwrap_or_else(|| "panic".into())),
+        run: CaseRun::failed(String::new()),
+        frequencies_hz: None,
+        record: Recorder::new(asked.every),
+        wall_time_s: started.elapsed().as_secs_f64(),
+        lyapunov: None,
+        coordinates: Vec::new(),
+        sections: Vec::new(),
+    }
+}
+
+/// A case made ready to integrate: its model and damping (once), its modes at t = 0, its
+/// λ₁ transient, what rides along and its recorder.
+struct Ready {
+    setup: Option<integrate::MechanismSetup>,
+    frequencies_hz: Option<[f64; REPORTED_MODES]>,
+    transient_s: f64,
+    tangents: Option<crate::solve::tangent::Tangents>,
+    twin: Option<crate::solve::twin::Twin>,
+    recorder: Recorder,
+}
+
+impl Ready {
+    fn of(case: &ResolvedCase, asked: Asked, started: Instant) -> Self {
+        let lyapunov_settings = &asked.indicators.lyapunov;
         faer::set_global_parallelism(faer::Par::Seq);
         let setup = integrate::MechanismSetup::of(case);
         let frequencies_hz = setup.as_ref().and_then(|s| {
@@ -66,9 +128,9 @@ pub fn run(
             .and_then(|s| s.rayleigh.as_ref().ok().copied());
         let rate = integrate::decay_rate_at(case, rayleigh, f1_hz);
         let transient = integrate::transient_of(case, lyapunov_settings.transient, rate);
-        let mut tangents = lyapunov::tangents_for(case, lyapunov_settings, n_dof, transient);
-        let mut twin = lyapunov::twin_for(case, lyapunov_settings, n_dof, transient);
-        let mut recorder = Recorder::new(asked.every)
+        let tangents = lyapunov::tangents_for(case, lyapunov_settings, n_dof, transient);
+        let twin = lyapunov::twin_for(case, lyapunov_settings, n_dof, transient);
+        let recorder = Recorder::new(asked.every)
             .stopping_on_yield(case.params.simulation.stop_on_yield)
             .cancelled_by(asked.cancel)
             .limited_to(
@@ -76,48 +138,28 @@ pub fn run(
                     .time_limit_of(case)
                     .map(|s| started + std::time::Duration::from_secs_f64(s.min(1e9))),
             );
-        let run = integrate::integrate_with(
-            case,
+        Ready {
             setup,
-            workspace,
-            shared,
-            &mut recorder,
-            integrate::Riders {
-                tangents: tangents.as_mut(),
-                twin: twin.as_mut(),
-            },
-        );
-        let lyapunov = tangents
+            frequencies_hz,
+            transient_s: transient,
+            tangents,
+            twin,
+            recorder,
+        }
+    }
+
+    /// What the integration `run` gives the case's indicators.
+    fn integrated(self, run: CaseRun) -> Integrated {
+        let lyapunov = self
+            .tangents
             .as_ref()
-            .map(|t| lyapunov::lyapunov_of(t, twin.as_ref(), transient));
+            .map(|t| lyapunov::lyapunov_of(t, self.twin.as_ref(), self.transient_s));
         Integrated {
             run,
-            frequencies_hz,
-            record: recorder,
+            frequencies_hz: self.frequencies_hz,
+            record: self.recorder,
             lyapunov,
-            transient_s: transient,
-        }
-    }));
-    match attempt {
-        Ok(integrated) => finish(case, asked, integrated, started),
-        Err(panic) => {
-            *workspace = None; // it may be half-updated
-            let what = panic
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
-            CaseResult {
-                index: case.index,
-                status: Status::Failed,
-                message: format!("internal error: {}", what.unwrap_or_else(|| "panic".into())),
-                run: CaseRun::failed(String::new()),
-                frequencies_hz: None,
-                record: Recorder::new(asked.every),
-                wall_time_s: started.elapsed().as_secs_f64(),
-                lyapunov: None,
-                coordinates: Vec::new(),
-                sections: Vec::new(),
-            }
+            transient_s: self.transient_s,
         }
     }
 }

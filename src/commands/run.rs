@@ -59,6 +59,22 @@ pub struct RunFlags {
     /// failed, diverged, timeout, buckled), replacing their rows; implies --resume.
     #[arg(long, value_name = "STATUSES", value_delimiter = ',', value_parser = retry_status, conflicts_with = "overwrite")]
     retry: Vec<String>,
+    /// Cases per core in lockstep: cases of one mesh, dt, time unit and duration without
+    /// the λ₁ riders run N at a time, each value a SIMD lane (1, 2, 4 or 8; 1 runs every
+    /// case alone). Every case's numbers are the same for any N.
+    #[arg(long, value_name = "N", default_value_t = 4, value_parser = lane_width)]
+    lanes: usize,
+}
+
+fn lane_width(text: &str) -> Result<usize, String> {
+    let widths = crate::sweep::work::LANE_WIDTHS;
+    match text.trim().parse::<usize>() {
+        Ok(n) if widths.contains(&n) => Ok(n),
+        _ => Err(format!(
+            "`{text}` is not a lockstep width; valid: {}",
+            widths.map(|w| w.to_string()).join(", ")
+        )),
+    }
 }
 
 /// The statuses `--retry` takes.
@@ -143,6 +159,7 @@ fn run_study(study: &Study, flags: RunFlags) -> Outcome {
         batch_interval: std::time::Duration::from_secs(10),
         case_timeout: flags.case_timeout,
         retry: flags.retry,
+        lanes: flags.lanes,
     };
     sweep::stop::install();
     let summary = sweep::run(study, &options)?;
@@ -182,7 +199,7 @@ fn run_study(study: &Study, flags: RunFlags) -> Outcome {
 /// `kedsweep: 16 ok, 2 buckled at their static start, 0 diverged, 0 failed in 8.1 s → OUT`.
 fn summary_line(summary: &Summary, out: &std::path::Path) -> String {
     format!(
-        "kedsweep: {} ok, {}{} diverged, {} failed{}{} in {:.1} s → {}",
+        "kedsweep: {} ok, {}{} diverged, {} failed{}{} in {:.1} s{} → {}",
         summary.ok,
         if summary.buckled > 0 {
             format!("{} buckled at their static start, ", summary.buckled)
@@ -202,6 +219,10 @@ fn summary_line(summary: &Summary, out: &std::path::Path) -> String {
             (done, retried) => format!(" ({done} already done, {retried} retried)"),
         },
         summary.wall_time_s,
+        match summary.in_lockstep {
+            0 => String::new(),
+            n => format!(" ({n} cases in lockstep batches)"),
+        },
         out.display()
     )
 }

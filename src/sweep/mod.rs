@@ -6,6 +6,7 @@
 pub mod cost;
 pub mod progress;
 pub mod stop;
+pub mod work;
 
 use std::collections::HashSet;
 use std::path::PathBuf;
@@ -14,8 +15,10 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
+use crate::case::batch::LaneWorkspaces;
+
 use crate::case::result::{CaseResult, Status};
-use crate::case::{self, Asked, Shared};
+use crate::case::{Asked, Shared};
 use crate::output::layout::{LayoutError, OutDir};
 use crate::output::provenance::{Provenance, RunRecord};
 use crate::output::schema::table;
@@ -42,6 +45,8 @@ pub struct RunOptions {
     pub case_timeout: Option<f64>,
     /// Statuses whose cases run again, their rows replaced (`--retry failed,diverged`).
     pub retry: Vec<String>,
+    /// Cases per core in lockstep (`--lanes`: 1, 2, 4 or 8; 1 runs every case alone).
+    pub lanes: usize,
 }
 
 /// What a run did.
@@ -67,6 +72,8 @@ pub struct Summary {
     /// The first cases of this run that diverged, failed or timed out: (index, label, status,
     /// message), in the order they ended.
     pub not_ok: Vec<(usize, String, &'static str, String)>,
+    /// Cases given to lockstep batches (`--lanes`), of those run.
+    pub in_lockstep: usize,
     pub wall_time_s: f64,
 }
 
@@ -283,17 +290,20 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
         let part = (options.shard, run_id.as_str(), seq);
         flush(&out, study, &provenance, part, &retried, batch)
     };
+    let work = work::group(&todo, &asked, options.lanes);
+    summary.in_lockstep = work.iter().map(work::Work::in_lockstep).sum();
     let written = std::thread::scope(|scope| -> Result<(), RunError> {
         scope.spawn(|| {
             pool.install(|| {
-                todo.par_iter().for_each_init(
-                    || None::<Workspace>,
-                    |workspace, case| {
+                work.par_iter().for_each_init(
+                    || (None::<Workspace>, LaneWorkspaces::default()),
+                    |(workspace, lanes), item| {
                         if stop::requested().is_some() {
                             return; // a clean stop: start no further case
                         }
-                        let result = case::run(case, asked, workspace, &shared);
-                        let _ = tx.send(result);
+                        for result in work::run(item, asked, workspace, lanes, &shared) {
+                            let _ = tx.send(result);
+                        }
                     },
                 );
             });

@@ -94,6 +94,7 @@ pub fn check(study: &Study, options: &CheckOptions) -> Result<CheckReport, Check
         batch_interval: Duration::from_secs(10),
         case_timeout: None,
         retry: Vec::new(),
+        lanes: 4,
     };
     crate::sweep::run(study, &run_options)?;
     let run = Run::open(&out)?;
