@@ -675,6 +675,11 @@ fn lockstep_batches_give_the_values_of_each_case_alone() {
         );
         assert_eq!(tables(&out), reference, "{extra:?}");
     }
+    // A wall-clock limit keeps its meaning: such cases run alone (a batch's clock runs
+    // for all its cases), with the same numbers.
+    let (out, err) = run("limited", &["--case-timeout", "600"]);
+    assert!(!err.contains("lockstep"), "{err}");
+    assert_eq!(tables(&out), reference, "--case-timeout");
     let sharded = tmp.path().join("sharded");
     for i in 0..2 {
         let shard = format!("{i}/2");

@@ -2,7 +2,8 @@
 //! cases may share a batch (their batch key), and a batch from its cases to their results.
 //! A case's numbers are bit for bit its run alone (tests/lockstep.rs, tests/sweep.rs), so
 //! the grouping changes only the time. Cases with riders (the tangent λ₁, the twin) do
-//! not batch yet, nor do Duffing cases (one DOF: nothing to share) or the dense solver.
+//! not batch yet, nor do Duffing cases (one DOF: nothing to share), the dense solver or
+//! cases with a wall-clock limit (`simulation.max_wall_time`, `run --case-timeout`).
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -21,9 +22,11 @@ use crate::study::{ModelKind, ResolvedCase};
 /// so they can run in one batch. `None`: the case runs alone.
 pub fn batch_key(case: &ResolvedCase, asked: &Asked) -> Option<String> {
     let sim = &case.params.simulation;
+    // A wall-clock limit runs alone: in a batch the case's clock would run for W cases.
     let alone = case.params.model != ModelKind::Mechanism
         || asked.indicators.lyapunov.enabled
-        || sim.solver != Solver::Sparse;
+        || sim.solver != Solver::Sparse
+        || asked.time_limit_of(case).is_some();
     if alone {
         return None;
     }
