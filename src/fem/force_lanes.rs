@@ -6,7 +6,7 @@
 //! force is bit for bit case l's own (issue 18's lockstep integrator, docs/LOCKSTEP.md).
 //! Built once per time unit from the frozen systems.
 
-use super::joint::{MAX_JOINT_VARS, to_global, to_local};
+use super::joint::{JointAt, MAX_JOINT_VARS, to_global, to_local};
 use super::pass_lanes::LimbLanes;
 use super::system::MechanismSystem;
 use crate::mechanism::geometry::LIMBS;
@@ -93,26 +93,24 @@ impl<const W: usize> MechanismLanes<W> {
                 limb.add_restoring_force(q, None, d_lanes, out);
                 continue;
             };
-            // Each lane's ends at q: e(z) and H z from its own quadratic parts.
-            let at = std::array::from_fn::<_, W, _>(|l| {
+            // Each lane's ends at q: e(z) and H z from its own quadratic parts, written in
+            // place (nested array builders moved these 288-byte states several times).
+            let mut at = [[JointAt::ZERO; 2]; W];
+            let mut offsets = [[[0.0; W]; 6]; 2];
+            for (l, at) in at.iter_mut().enumerate() {
                 let ends = joints[l].expect("one joint map in a batch");
-                std::array::from_fn::<_, 2, _>(|j| {
-                    let z = std::array::from_fn(|v| {
-                        if v < ends[j].n {
-                            q[ends[j].cols[v]][l]
-                        } else {
-                            0.0
-                        }
-                    });
-                    ends[j].at_vars(&z)
-                })
-            });
-            let offsets: [[Lanes<W>; 6]; 2] = std::array::from_fn(|j| {
-                let local: [[f64; 6]; W] = std::array::from_fn(|l| {
-                    to_local(&systems[l].frozen.limbs[i].frame, &at[l][j].offset)
-                });
-                std::array::from_fn(|r| std::array::from_fn(|l| local[l][r]))
-            });
+                for (j, (end, at)) in ends.iter().zip(at.iter_mut()).enumerate() {
+                    let mut z = [0.0; MAX_JOINT_VARS];
+                    for (z, &c) in z.iter_mut().zip(&end.cols[..end.n]) {
+                        *z = q[c][l];
+                    }
+                    end.write_at_vars(&z, at);
+                    let local = to_local(&systems[l].frozen.limbs[i].frame, &at.offset);
+                    for (o, x) in offsets[j].iter_mut().zip(local) {
+                        o[l] = x;
+                    }
+                }
+            }
             let end_forces = limb.add_restoring_force(q, Some(&offsets), d_lanes, out);
             for j in 0..2 {
                 for l in 0..W {

@@ -40,6 +40,14 @@ pub struct JointAt {
     pub jacobian: [[f64; MAX_JOINT_VARS]; 6],
 }
 
+impl JointAt {
+    /// Zero offset and Jacobian (what an end without variables gives).
+    pub const ZERO: JointAt = JointAt {
+        offset: [0.0; 6],
+        jacobian: [[0.0; MAX_JOINT_VARS]; 6],
+    };
+}
+
 impl JointQuadratic {
     /// From the quadratic `e` on z = (z_0 … z_{n−1}) by polarisation:
     /// `H_jk = e(u_j + u_k) − e(u_j) − e(u_k)`, `H_jj = 2 e(u_j)`.
@@ -127,17 +135,20 @@ impl JointQuadratic {
 
     /// e and H z at the variables z (`vars` of a state).
     pub fn at_vars(&self, z: &[f64; MAX_JOINT_VARS]) -> JointAt {
-        let mut at = JointAt {
-            offset: [0.0; 6],
-            jacobian: [[0.0; MAX_JOINT_VARS]; 6],
-        };
+        let mut at = JointAt::ZERO;
+        self.write_at_vars(z, &mut at);
+        at
+    }
+
+    /// [`Self::at_vars`] written into `at` (the lane kernels' in-place form: no copies).
+    pub fn write_at_vars(&self, z: &[f64; MAX_JOINT_VARS], at: &mut JointAt) {
+        *at = JointAt::ZERO;
         for r in self.rows.0..self.rows.1 {
             for j in 0..self.n {
                 at.jacobian[r][j] = (0..self.n).map(|k| self.h[r][j][k] * z[k]).sum();
             }
             at.offset[r] = 0.5 * (0..self.n).map(|j| z[j] * at.jacobian[r][j]).sum::<f64>();
         }
-        at
     }
 
     /// `(H z) x`: the quadratic part's share of J x for a direction x (system vector).
