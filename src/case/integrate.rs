@@ -212,7 +212,7 @@ pub fn integrate_with<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
         ModelKind::Mechanism => {
             let mut system = match mechanism_system(case, setup, shared, &settings) {
                 Ok(system) => system,
-                Err(failed) => return failed,
+                Err(message) => return CaseRun::failed(message),
             };
             let ws = workspace_for(&system, &settings, workspace, &shared.symbolic);
             let (outcome, stats) = newmark::integrate_with_riders(
@@ -229,22 +229,19 @@ pub fn integrate_with<O: Observer<MechanismSystem> + Observer<DuffingSystem>>(
 }
 
 /// A mechanism case's system, from its `setup` when already built (else built here),
-/// with the shared trajectory jets for its dt and steps; the case's failure when it has
+/// with the shared trajectory jets for its dt and steps; why the case fails when it has
 /// no 4-UPS-UPU model or its damping could not be set up.
 pub fn mechanism_system(
     case: &ResolvedCase,
     setup: Option<MechanismSetup>,
     shared: &Shared,
     settings: &NewmarkSettings,
-) -> Result<MechanismSystem, CaseRun> {
+) -> Result<MechanismSystem, String> {
     match setup.or_else(|| MechanismSetup::of(case)) {
-        None => Err(CaseRun::failed(format!(
-            "case {} is not a 4-ups-upu case",
-            case.label
-        ))),
+        None => Err(format!("case {} is not a 4-ups-upu case", case.label)),
         Some(MechanismSetup {
             rayleigh: Err(e), ..
-        }) => Err(CaseRun::failed(e.to_string())),
+        }) => Err(e.to_string()),
         Some(MechanismSetup {
             model,
             rayleigh: Ok(rayleigh),

@@ -189,7 +189,7 @@ pub fn integrate<const W: usize, S: LaneSystem<W>, O: Observer<S>>(
                 let by_lane: [&S; W] = std::array::from_fn(|l| &*systems[l]);
                 S::unit_lanes(&mut forces.lanes, by_lane);
                 let by_lane =
-                    |f: fn(&Workspace) -> &SymMatrix| std::array::from_fn(|l| f(&lanes[l]));
+                    |f: fn(&Workspace) -> &SymMatrix| std::array::from_fn(|l| f(lanes[l]));
                 products::interleave_values(by_lane(|ws| &ws.mass), &mut batch.unit.mass);
                 products::interleave_values(by_lane(|ws| &ws.damping), &mut batch.unit.damping);
             }
