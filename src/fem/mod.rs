@@ -16,6 +16,7 @@ pub mod frozen_element;
 pub mod interior;
 pub mod joint;
 pub mod limb;
+pub mod load;
 pub mod modal;
 pub mod model;
 pub mod pass;

@@ -1,7 +1,7 @@
 //! The 4-UPS-UPU kineto-elastodynamic model of one case (MODEL.md §3–§6): the constant
 //! data (geometry, DOF layout, sections, platform), the configuration frozen at a time
-//! unit's start ([`Frozen`]), and the assembly of M, K_L, K_T, f_int and the rigid
-//! inertia and gravity load Q onto the system DOFs.
+//! unit's start ([`Frozen`]), and the assembly of M, K_L, K_T and f_int onto the system
+//! DOFs (the load Q: [`super::load`]).
 //!
 //! Nonlinear cases use the second-order joint map `d_i = R_i q + e_i(q)` (MODEL.md §5):
 //! the interior elements run through the linear passes, the two end elements of each
@@ -13,18 +13,16 @@
 use std::sync::Arc;
 
 use super::dofs::DofLayout;
-use super::element::{GROUPS, Section, Vec12, group_mul};
-use super::ends::{JointLoads, at_end, end_of};
-use super::joint::to_global;
-use super::limb::{self, Accumulate, FrozenElement, FrozenLimb, LimbSections, Part};
+use super::element::Section;
+use super::ends::{JointLoads, end_of};
+use super::limb::{self, Accumulate, FrozenLimb, LimbSections};
 use crate::mechanism::geometry::{Geometry, LIMBS};
-use crate::mechanism::kinematics::LimbMotion;
 use crate::mechanism::kinematics::{self, Pose};
 use crate::mechanism::params::MechanismParams;
 use crate::mechanism::presets::Material;
 use crate::mechanism::trajectory::{JetTable, Trajectory};
 use crate::solve::system::Dynamic;
-use crate::vec3::{self, M3, V3, cross, mat_vec, sub};
+use crate::vec3::{self, M3, V3};
 
 /// The model of one mechanism case: everything that does not change in time.
 #[derive(Debug, Clone)]
@@ -314,71 +312,6 @@ impl MechanismModel {
             })
             .collect()
     }
-
-    /// `out = Q`: rigid inertia and gravity (MODEL.md §6) with the frozen matrices and
-    /// the rigid accelerations of `pose` (a step time within the unit).
-    /// Returns each limb's own load at its end nodes (the second-order joint map's
-    /// [`JointLoads`], zeros for limbs without it), taken from the same pass.
-    pub fn load(&self, frozen: &Frozen, pose: &Pose, out: &mut [f64]) -> JointLoads {
-        out.fill(0.0);
-        let g = self.gravity;
-        let mut loads = [[[0.0; 6]; 2]; LIMBS];
-        for ((limb, motion), ends) in frozen.limbs.iter().zip(&pose.limbs).zip(&mut loads) {
-            let (count, second_order) = (limb.elements.len(), limb.joints.is_some());
-            let mut k = 0;
-            limb.element_pass([], out, |e, []| {
-                let f = element_load(limb, e, motion, g);
-                if let (true, Some(j)) = (second_order, end_of(k, count)) {
-                    ends[j] = to_global(&limb.frame, &at_end(&f, j));
-                }
-                k += 1;
-                f
-            });
-            let a = motion.piston_acceleration(limb.hidden_position);
-            for (k, &d) in limb.hidden_dofs.iter().enumerate() {
-                out[d] += limb.hidden_mass * (g[k] - a[k]);
-            }
-        }
-        let p = self.layout.platform().start;
-        let pm = &pose.platform;
-        let i_a = &frozen.platform_inertia;
-        let moment = vec3::add(
-            mat_vec(i_a, pm.angular_acceleration),
-            cross(pm.angular_velocity, mat_vec(i_a, pm.angular_velocity)),
-        );
-        for k in 0..3 {
-            out[p + k] += self.platform_mass * (g[k] - pm.acceleration[k]);
-            out[p + 3 + k] -= moment[k];
-        }
-        loads
-    }
-}
-
-impl MechanismModel {
-    /// Each limb's own load Q_i at its node 0 and node N, global (u, θ): what the
-    /// second-order joint map needs of the load at `pose` (zeros when the limbs have no
-    /// second-order map).
-    pub fn joint_loads(&self, frozen: &Frozen, pose: &Pose) -> JointLoads {
-        self.load(frozen, pose, &mut vec![0.0; self.n_dof()])
-    }
-}
-
-/// An element's rigid-inertia and gravity load `M_e (g_e − δ̈_r,e)` in the limb frame
-/// (MODEL.md §6).
-fn element_load(limb: &FrozenLimb, e: &FrozenElement, motion: &LimbMotion, g: V3) -> Vec12 {
-    let [x, y, z] = limb.frame;
-    let local = |v: V3| [vec3::dot(x, v), vec3::dot(y, v), vec3::dot(z, v)];
-    let alpha = local(vec3::scale(-1.0, motion.angular_acceleration));
-    let mut w = [0.0; 12];
-    for (node, &s) in e.node_positions.iter().enumerate() {
-        let a = match e.part {
-            Part::Cylinder => motion.cylinder_acceleration(s),
-            Part::Piston => motion.piston_acceleration(s),
-        };
-        w[6 * node..6 * node + 3].copy_from_slice(&local(sub(g, a)));
-        w[6 * node + 3..6 * node + 6].copy_from_slice(&alpha);
-    }
-    group_mul(&e.mass, &GROUPS, &w)
 }
 
 /// The configuration of one time unit: frozen limbs and the platform inertia I_A = R I_B Rᵀ.
