@@ -123,12 +123,16 @@ impl<const W: usize> LimbLanes<W> {
             }
             for (e, from) in self.elements.iter_mut().zip(&limb.elements) {
                 let m = &from.matrices;
-                for i in 0..12 {
-                    for j in 0..12 {
-                        e.k_b[i][j][w] = m.k_b[i][j];
-                        e.g[i][j][w] = m.g[i][j];
-                        e.mass[i][j][w] = from.mass[i][j];
-                        e.k_l[i][j][w] = m.k_l[i][j];
+                // Only the entries within a DOF group: the lane kernels read no others
+                // (`group_mul`), and they are 40 of 144 (the rest stay zero).
+                for group in GROUPS {
+                    for &i in group {
+                        for &j in group {
+                            e.k_b[i][j][w] = m.k_b[i][j];
+                            e.g[i][j][w] = m.g[i][j];
+                            e.mass[i][j][w] = from.mass[i][j];
+                            e.k_l[i][j][w] = m.k_l[i][j];
+                        }
                     }
                 }
                 e.length[w] = m.element.length;
