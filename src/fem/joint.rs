@@ -130,17 +130,13 @@ impl JointQuadratic {
 
     /// e and H z at the state q.
     pub fn at(&self, q: &[f64]) -> JointAt {
-        self.at_vars(&self.vars(q))
-    }
-
-    /// e and H z at the variables z (`vars` of a state).
-    pub fn at_vars(&self, z: &[f64; MAX_JOINT_VARS]) -> JointAt {
         let mut at = JointAt::ZERO;
-        self.write_at_vars(z, &mut at);
+        self.write_at_vars(&self.vars(q), &mut at);
         at
     }
 
-    /// [`Self::at_vars`] written into `at` (the lane kernels' in-place form: no copies).
+    /// e and H z at the variables z (`vars` of a state) into `at` (in place: the lane
+    /// kernels keep W × 2 of them, which returned values would copy).
     pub fn write_at_vars(&self, z: &[f64; MAX_JOINT_VARS], at: &mut JointAt) {
         *at = JointAt::ZERO;
         for r in self.rows.0..self.rows.1 {

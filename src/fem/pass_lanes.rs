@@ -222,6 +222,9 @@ impl<const W: usize> LimbLanes<W> {
         self.add_internal_force_any(q, out)
     }
 
+    // This loop and `add_restoring_force_any`'s are the scalar `element_pass` written out
+    // twice: one lane `element_pass` over a kernel closure (tried) made the batched step
+    // 17.5 → 18.5 ms, the closure not compiled with the AVX2 body.
     #[inline(always)]
     fn add_internal_force_any(&self, q: &[Lanes<W>], out: &mut [Lanes<W>]) {
         let mut left = self.gather(&self.nodes[0], q);
