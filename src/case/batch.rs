@@ -5,16 +5,14 @@
 //! not batch yet, nor do Duffing cases (one DOF: nothing to share), the dense solver or
 //! cases with a wall-clock limit (`simulation.max_wall_time`, `run --case-timeout`).
 
-use std::sync::Arc;
 use std::time::Instant;
 
 use super::integrate::{self, CaseRun, Shared};
 use super::result::CaseResult;
 use super::{Asked, Ready, finish, run};
 use crate::fem::system::MechanismSystem;
-use crate::solve::factor::LltSymbolicCache;
 use crate::solve::lockstep::{self, Batch};
-use crate::solve::newmark::{self, Workspace};
+use crate::solve::newmark::Workspace;
 use crate::solve::settings::{NewmarkSettings, Solver};
 use crate::study::{ModelKind, ResolvedCase};
 
@@ -118,14 +116,7 @@ fn integrate_batch<const W: usize>(
     lanes.workspaces.resize_with(W, || None);
     let slots: &mut [Option<Workspace>; W] = (&mut lanes.workspaces[..W]).try_into().ok()?;
     for (ws, system) in slots.iter_mut().zip(&systems) {
-        let pattern = newmark::pattern_of(system);
-        if !ws
-            .as_ref()
-            .is_some_and(|w| w.fits(&pattern, settings.solver))
-        {
-            let cache: &LltSymbolicCache = &shared.symbolic;
-            *ws = Some(Workspace::new(Arc::new(pattern), settings.solver, cache));
-        }
+        integrate::workspace_for(system, &settings, ws, &shared.symbolic);
     }
     let mut workspaces = slots
         .each_mut()

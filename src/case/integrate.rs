@@ -36,7 +36,7 @@ pub struct CaseRun {
 }
 
 /// The workspace for `system`'s structure: `workspace` itself when it fits, else a new one.
-fn workspace_for<'w, S: System>(
+pub(super) fn workspace_for<'w, S: System>(
     system: &S,
     settings: &NewmarkSettings,
     workspace: &'w mut Option<Workspace>,

@@ -158,6 +158,12 @@ pub fn integrate<const W: usize, S: LaneSystem<W>, O: Observer<S>>(
     }
     let nonlinear = systems[0].nonlinear();
     let n = systems[0].n_dof();
+    assert!(
+        systems
+            .iter()
+            .all(|s| s.nonlinear() == nonlinear && s.n_dof() == n),
+        "a batch's systems share their DOFs and their model (linear or nonlinear)"
+    );
     let mut forces: UnitForces<W, S> = UnitForces {
         lanes: None,
         q: LaneVec::zeros(n),
