@@ -28,6 +28,21 @@ fn models() -> [MechanismModel; W] {
     std::array::from_fn(|w| MechanismModel::new(&study.cases[w].mechanism().expect("a mechanism")))
 }
 
+/// W displacement vectors of n DOFs, uniform in ±`scale` (each case its own), and the
+/// same as lanes.
+fn displacements(n: usize, seed: u64, scale: f64) -> (Vec<Vec<f64>>, Vec<[f64; W]>) {
+    let mut rng = SplitMix64::new(seed);
+    let q: Vec<Vec<f64>> = (0..W)
+        .map(|_| {
+            (0..n)
+                .map(|_| scale * (2.0 * rng.next_f64() - 1.0))
+                .collect()
+        })
+        .collect();
+    let lanes = (0..n).map(|i| std::array::from_fn(|w| q[w][i])).collect();
+    (q, lanes)
+}
+
 fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
@@ -37,16 +52,8 @@ fn the_lane_pass_gives_each_case_its_own_internal_force_bit_for_bit() {
     let models = models();
     let frozen: Vec<_> = models.iter().map(|m| m.freeze(&m.pose(0.37))).collect();
     let n = models[0].n_dof();
-    let mut rng = SplitMix64::new(7);
     // Displacements of the size the limbs see (1e−4 m), different per case.
-    let q: Vec<Vec<f64>> = (0..W)
-        .map(|_| {
-            (0..n)
-                .map(|_| 1e-4 * (2.0 * rng.next_f64() - 1.0))
-                .collect()
-        })
-        .collect();
-    let q_lanes: Vec<[f64; W]> = (0..n).map(|i| std::array::from_fn(|w| q[w][i])).collect();
+    let (q, q_lanes) = displacements(n, 7, 1e-4);
     let mut out_lanes = vec![[0.0; W]; n];
     let mut checked = 0;
     for limb in 0..5 {
@@ -154,17 +161,9 @@ fn the_lane_restoring_force_gives_each_case_its_own_bits_with_either_joint_map()
             s.begin_unit(0.37);
             s.load(0.3705, &mut load);
         }
-        let mut rng = SplitMix64::new(11);
-        let q: Vec<Vec<f64>> = (0..W)
-            .map(|_| {
-                (0..n)
-                    .map(|_| 1e-3 * (2.0 * rng.next_f64() - 1.0))
-                    .collect()
-            })
-            .collect();
+        let (q, q_lanes) = displacements(n, 11, 1e-3);
         let d: [Dynamic; W] =
             std::array::from_fn(|w| Dynamic::new(4e8, 2e4 + w as f64, (0.5, 1e-5)));
-        let q_lanes: Vec<[f64; W]> = (0..n).map(|i| std::array::from_fn(|w| q[w][i])).collect();
         let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
         let lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
         let mut out_lanes = vec![[0.0; W]; n];
