@@ -6,8 +6,10 @@ use std::sync::Arc;
 use kedsweep::chaos::convergence::{LleStatus, batch_means, status};
 use kedsweep::duffing::DuffingParams;
 use kedsweep::duffing::DuffingSystem;
+use kedsweep::rng::SplitMix64;
+use kedsweep::solve::constants::NewmarkConstants;
 use kedsweep::solve::factor::LltSymbolicCache;
-use kedsweep::solve::newmark::{self, NoObserver, Outcome, Workspace};
+use kedsweep::solve::newmark::{self, NoObserver, Observer, Outcome, State, Workspace};
 use kedsweep::solve::settings::NewmarkSettings;
 use kedsweep::solve::settings::{Initial, Solver};
 use kedsweep::solve::system::System;
@@ -458,4 +460,129 @@ fn a_short_window_has_a_wide_error_bar_and_is_never_converged() {
         ),
         LleStatus::Converged
     );
+}
+
+/// Every displacement of a run (the initial one first).
+struct Displacements(Vec<f64>);
+
+impl<S: ?Sized> Observer<S> for Displacements {
+    fn initial(&mut self, s: &State, _: &S) {
+        self.0.push(s.q[0]);
+    }
+    fn step(&mut self, _: u64, _: f64, s: &State, _: &S) {
+        self.0.push(s.q[0]);
+    }
+}
+
+/// The growth logs of a Duffing tangent vector by the closed form of the one-DOF
+/// linearised step along the run's own displacements `q`:
+/// δq' = rhs / (k1 + 3 k3 q'² + a0 m + a1 c), Step 7, renormalised every `renorm` steps in κ δq² + m δv² (MODEL.md §9), from
+/// the seeded start `Tangents::new` draws (δq, δv uniform in [−1, 1], δa consistent); the
+/// first renormalisation starts the window.
+fn closed_form_growth_logs(
+    p: &DuffingParams,
+    q: &[f64],
+    h: f64,
+    renorm: usize,
+    seed: u64,
+) -> Vec<f64> {
+    let k = NewmarkConstants::new(h, 0.5, 0.25);
+    let a = k.a;
+    let mut rng = SplitMix64::new(seed);
+    let (mut dq, mut dv) = (2.0 * rng.next_f64() - 1.0, 2.0 * rng.next_f64() - 1.0);
+    let k_t = |x: f64| p.linear_stiffness + 3.0 * p.cubic_stiffness * x * x;
+    let (m, c, kappa) = (p.mass, p.damping, p.linear_stiffness.abs());
+    let mut da = -(c * dv + k_t(q[0]) * dq) / m;
+    let mut logs = Vec::new();
+    let normalise = |dq: &mut f64, dv: &mut f64, da: &mut f64| {
+        let r = (kappa * *dq * *dq + m * *dv * *dv).sqrt();
+        (*dq, *dv, *da) = (*dq / r, *dv / r, *da / r);
+        r.ln()
+    };
+    normalise(&mut dq, &mut dv, &mut da);
+    for n in 0..q.len() - 1 {
+        let rhs = m * (a[0] * dq + a[2] * dv + a[3] * da) + c * (a[1] * dq + a[4] * dv + a[5] * da);
+        let dq_next = rhs / (k_t(q[n + 1]) + a[0] * m + a[1] * c);
+        (dv, da) = k.step7(dq, dv, da, dq_next);
+        dq = dq_next;
+        if (n + 1) % renorm == 0 {
+            logs.push(normalise(&mut dq, &mut dv, &mut da));
+        }
+    }
+    logs.remove(0); // the window starts at the first renormalisation
+    logs
+}
+
+/// The tangent's refinement solves the exact linearised step (MODEL.md §9) whatever the
+/// factorisation it refines on: a forced Duffing with fresh units (K* each step), stale
+/// 50-step units (|ΔK| ≈ 1e−3 of K*: 3–9 corrections a step, so a wrong sign on a later
+/// correction shows) and a stiffer one whose stale units turn to full Newton (the tangent
+/// then solved on the refactorised K*), each against the closed form along its own
+/// trajectory. Tolerance 1e−8 on each growth log: the refinement stops at 1e−12 relative
+/// per step, and 120 steps of a 2-D map with |λ| dt ≈ 0.01 grow that at most ≈ 100× (seen:
+/// ≤ 1e−9); the errors found were 4e−7 relative per step (the sign) and O(1) (full Newton).
+#[test]
+fn the_tangent_of_a_duffing_step_is_its_closed_form_linearisation() {
+    for (k3, f, steps_per_unit, full_newton) in [
+        (5.0, 2.0, 1, false),
+        (5.0, 2.0, 50, false),
+        (50.0, 40.0, 50, true),
+    ] {
+        let params = DuffingParams {
+            cubic_stiffness: k3,
+            linear_stiffness: -1.0,
+            forcing_amplitude: f,
+            initial_displacement: 1.5,
+            ..DuffingParams::default()
+        };
+        let mut system = DuffingSystem {
+            params: params.clone(),
+            nonlinear: true,
+        };
+        let h = 0.05;
+        let (mut settings, mut ws) = one_step_units(&system, h, 120);
+        settings.steps_per_unit = steps_per_unit;
+        let mut tangents = Tangents::new(
+            1,
+            1,
+            TangentSettings {
+                renorm_steps: 5,
+                transient: 0.0,
+                seed: 3,
+            },
+        );
+        let mut displacements = Displacements(Vec::new());
+        let (outcome, stats) = newmark::integrate_with_tangents(
+            &mut system,
+            &settings,
+            &mut ws,
+            &mut displacements,
+            Some((&[1.5], &[0.0])),
+            &mut tangents,
+        );
+        assert_eq!(outcome, Outcome::Completed);
+        let what = format!("k3 = {k3}, F = {f}, {steps_per_unit}-step units");
+        assert_eq!(
+            stats.full_newton_steps > 0,
+            full_newton,
+            "{what}: {stats:?}"
+        );
+        assert!(
+            tangents.max_refinements >= 2 || steps_per_unit == 1,
+            "{what}: corrections"
+        );
+        let expected = closed_form_growth_logs(&params, &displacements.0, h, 5, 3);
+        assert_eq!(tangents.growth_logs.len(), expected.len(), "{what}");
+        let worst = tangents
+            .growth_logs
+            .iter()
+            .zip(&expected)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "{what}: {} growth logs, worst difference {worst:.1e}",
+            expected.len()
+        );
+        assert!(worst < 1e-8, "{what}: growth logs differ by {worst:e}");
+    }
 }

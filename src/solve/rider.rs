@@ -63,4 +63,14 @@ impl Pending<'_> {
         debug_assert_eq!(*self.state, Prepared::RightHandSide);
         *self.state = Prepared::Solved;
     }
+
+    /// After a refactorisation that came after its solve (full Newton): `x` back to a copy
+    /// of rhs, to be solved on the factorisation the step ends with — the refinement takes
+    /// x = F⁻¹ rhs for the F it refines on.
+    pub fn unsolve(&mut self) {
+        if *self.state == Prepared::Solved {
+            self.x.copy_from_slice(self.rhs);
+            *self.state = Prepared::RightHandSide;
+        }
+    }
 }

@@ -201,7 +201,8 @@ pub(super) fn update_kinematics(ws: &mut Workspace, k: &NewmarkConstants) {
 /// r(q') = Q − M q̈' − C q̇' − f_int(q'), evaluated in the equal Step-5/6 form
 /// r = Q* − D q' − f_int(q') (one product per iteration). The floor of the residual test
 /// is `floor` = max(‖Q‖, ‖a0 M q‖, 1 N), computed once per step. The tangent's `pending`
-/// right-hand side, if any, is solved together with the first Newton solve.
+/// right-hand side, if any, is solved together with the first Newton solve (and again
+/// after the step, when full Newton refactorised K* since).
 fn newton<S: System>(
     system: &S,
     ws: &mut Workspace,
@@ -215,13 +216,18 @@ fn newton<S: System>(
         if newton_residual(system, ws, floor, solves, t)? {
             return Ok(solves);
         }
-        newton_refactorisation(system, ws, solves, stats, t)?;
-        match pending.take() {
-            Some(tangent) => {
+        if newton_refactorisation(system, ws, solves, stats, t)? {
+            // The tangent's first solve was on the factorisation replaced here.
+            if let Some(tangent) = pending.as_deref_mut() {
+                tangent.unsolve();
+            }
+        }
+        match pending.as_deref_mut() {
+            Some(tangent) if solves == 0 => {
                 ws.factor.solve_two(&mut ws.residual, tangent.x);
                 tangent.solved();
             }
-            None => ws.factor.solve(&mut ws.residual),
+            _ => ws.factor.solve(&mut ws.residual),
         }
         solves += 1;
         if newton_update(ws) {

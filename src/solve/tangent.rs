@@ -172,7 +172,7 @@ impl Tangents {
     /// and the unit's M and C), for the integrator to form its right-hand side
     /// rhs = M u + C w with the step's own Q* product and to solve it with the step's
     /// first solve ([`Pending`]). What the integrator leaves undone, `step` does.
-    fn prepare_first(&mut self, k: &NewmarkConstants) -> Pending<'_> {
+    pub(super) fn prepare_first(&mut self, k: &NewmarkConstants) -> Pending<'_> {
         k.step5(
             &self.dq[0],
             &self.dv[0],
@@ -223,39 +223,69 @@ impl Tangents {
         step: u64,
         t: f64,
     ) {
-        for v in 0..self.dq.len() {
-            let prepared = match v {
-                0 => std::mem::replace(&mut self.prepared, Prepared::Nothing),
-                _ => Prepared::Nothing,
-            };
-            if matches!(prepared, Prepared::Nothing | Prepared::Combinations) {
-                self.right_hand_side(ws, k, v, prepared == Prepared::Combinations);
-                self.x.copy_from_slice(&self.rhs);
-            }
-            if prepared != Prepared::Solved {
+        for v in 0..self.vectors() {
+            if self.right_hand_side_of(ws, k, v) {
                 ws.factor.solve(&mut self.x);
             }
             self.propagate(system, ws, k, v);
         }
-        if step % self.settings.renorm_steps == 0 {
-            let logs = self.orthonormalise(system, ws);
-            if t >= self.settings.transient {
-                if self.counting {
-                    self.counted_time += self.settings.renorm_steps as f64 * (t / step as f64);
-                    for (sum, l) in self.log_sums.iter_mut().zip(&logs) {
-                        *sum += l;
-                    }
-                    self.growth_logs.push(logs[0]);
-                    self.running.push((t, self.log_sums[0] / self.counted_time));
-                    if self.log_sums.len() > 1 {
-                        let window = self.counted_time;
-                        self.running_spectrum
-                            .push(self.log_sums.iter().map(|s| s / window).collect());
-                    }
-                } else {
-                    self.counting = true; // the window starts at this renormalisation
-                }
-            }
+        self.renormalise_when_due(system, ws, step, t);
+    }
+
+    /// The number of vectors, k.
+    pub(super) fn vectors(&self) -> usize {
+        self.dq.len()
+    }
+
+    /// Vector v's right-hand side in `rhs` where the integrator did not form it; whether
+    /// `x` (then a copy of rhs) is still to be solved in place.
+    pub(super) fn right_hand_side_of(
+        &mut self,
+        ws: &Workspace,
+        k: &NewmarkConstants,
+        v: usize,
+    ) -> bool {
+        let prepared = match v {
+            0 => std::mem::replace(&mut self.prepared, Prepared::Nothing),
+            _ => Prepared::Nothing,
+        };
+        if matches!(prepared, Prepared::Nothing | Prepared::Combinations) {
+            self.right_hand_side(ws, k, v, prepared == Prepared::Combinations);
+            self.x.copy_from_slice(&self.rhs);
+        }
+        prepared != Prepared::Solved
+    }
+
+    /// After the vectors' step `step` (at time t): every `renorm_steps` steps the vectors
+    /// orthonormalised and, after the transient, their logarithms counted.
+    pub(super) fn renormalise_when_due<S: System>(
+        &mut self,
+        system: &S,
+        ws: &Workspace,
+        step: u64,
+        t: f64,
+    ) {
+        if step % self.settings.renorm_steps != 0 {
+            return;
+        }
+        let logs = self.orthonormalise(system, ws);
+        if t < self.settings.transient {
+            return;
+        }
+        if !self.counting {
+            self.counting = true; // the window starts at this renormalisation
+            return;
+        }
+        self.counted_time += self.settings.renorm_steps as f64 * (t / step as f64);
+        for (sum, l) in self.log_sums.iter_mut().zip(&logs) {
+            *sum += l;
+        }
+        self.growth_logs.push(logs[0]);
+        self.running.push((t, self.log_sums[0] / self.counted_time));
+        if self.log_sums.len() > 1 {
+            let window = self.counted_time;
+            self.running_spectrum
+                .push(self.log_sums.iter().map(|s| s / window).collect());
         }
     }
 
@@ -268,28 +298,63 @@ impl Tangents {
         k: &NewmarkConstants,
         v: usize,
     ) {
-        let n = self.rhs.len();
-        // (K_T(q') + D) x = rhs is (F + ΔK) x = rhs with F = K_T(q_F) + D the unit's
-        // factorisation and ΔK = K_T(q') − K_T(q_F). Refinement x ← x + F⁻¹ r: with x
-        // = F⁻¹ rhs the residual r = rhs − (F + ΔK) x is −ΔK x, and after a correction
-        // c = F⁻¹ r it is −ΔK c (F c = r; D and K_b cancel, so only ΔK is applied).
-        // `self.r` holds ΔK y = −r: the norm is the same, F⁻¹(−r) = −c exactly (a
-        // triangular solve commutes with negation), so x − F⁻¹(ΔK y) is x + c bit for bit.
+        let target = self.first_residual(system, ws);
+        let mut refinements = 0;
+        while self.needs_correction(target, refinements) {
+            ws.factor.solve(&mut self.r);
+            self.correct(system, ws, refinements);
+            refinements += 1;
+        }
+        self.finish_vector(k, v, refinements);
+    }
+
+    // (K_T(q') + D) x = rhs is (F + ΔK) x = rhs with F = K_T(q_F) + D the unit's
+    // factorisation and ΔK = K_T(q') − K_T(q_F). Refinement x ← x + F⁻¹ r: with x
+    // = F⁻¹ rhs the residual r = rhs − (F + ΔK) x is −ΔK x, and after a correction
+    // c = F⁻¹ r it is −ΔK c (F c = r; D and K_b cancel, so only ΔK is applied).
+    // No pass negates: `self.r` holds ΔK x = −r₀ at first, and a triangular solve
+    // commutes with negation, so F⁻¹ of it is −c₀ exactly and x − F⁻¹(ΔK x) is x + c₀ bit
+    // for bit; the next product ΔK(−c₀) is +r₁, so the next correction adds, and the sign
+    // alternates from there (`correct`'s `refinements`).
+    // The steps below are the refinement's parts; the lockstep integrator runs them lane
+    // by lane with its solves in lanes (`solve::lockstep::tangents`).
+
+    /// The refinement's start from the first solve in `x`: ΔK x into `r`; returns the
+    /// target 1e−12 ‖rhs‖.
+    pub(super) fn first_residual<S: System>(&mut self, system: &S, ws: &Workspace) -> f64 {
         let target = REFINEMENT_TOLERANCE * norm(&self.rhs);
         let (q, q_f) = (&ws.next.q, &ws.factored_at);
         system.tangent_change_mul(q, q_f, &self.x, &mut self.r, &mut self.work);
-        let mut refinements = 0;
-        while refinements < MAX_REFINEMENTS && norm(&self.r) > target {
-            ws.factor.solve(&mut self.r);
-            for (x, c) in self.x.iter_mut().zip(&self.r) {
+        target
+    }
+
+    /// Whether `r` is still above `target` after `refinements` corrections (and the
+    /// limit not reached): then `r` is to be solved in place and [`Self::correct`] called.
+    pub(super) fn needs_correction(&self, target: f64, refinements: u32) -> bool {
+        refinements < MAX_REFINEMENTS && norm(&self.r) > target
+    }
+
+    /// After `r` (∓ the residual after `refinements` corrections) was solved in place:
+    /// the correction ±F⁻¹ r added to x, and ΔK of what was solved into `r` (± the next
+    /// residual, the sign turned).
+    pub(super) fn correct<S: System>(&mut self, system: &S, ws: &Workspace, refinements: u32) {
+        let negated = refinements % 2 == 0; // r held −residual
+        for (x, c) in self.x.iter_mut().zip(&self.r) {
+            if negated {
                 *x -= c;
+            } else {
+                *x += c;
             }
-            // −c into `work2`, ΔK(−c) = −(−ΔK c) into `r`.
-            std::mem::swap(&mut self.r, &mut self.work2);
-            system.tangent_change_mul(q, q_f, &self.work2, &mut self.r, &mut self.work);
-            refinements += 1;
         }
+        std::mem::swap(&mut self.r, &mut self.work2);
+        let (q, q_f) = (&ws.next.q, &ws.factored_at);
+        system.tangent_change_mul(q, q_f, &self.work2, &mut self.r, &mut self.work);
+    }
+
+    /// Vector v's Step 7 from its refined δq' in `x`.
+    pub(super) fn finish_vector(&mut self, k: &NewmarkConstants, v: usize, refinements: u32) {
         self.max_refinements = self.max_refinements.max(refinements);
+        let n = self.rhs.len();
         let (dq, dv, da) = (&mut self.dq[v], &mut self.dv[v], &mut self.da[v]);
         let (dq, dv, da, x) = (&mut dq[..n], &mut dv[..n], &mut da[..n], &self.x[..n]);
         for i in 0..n {
