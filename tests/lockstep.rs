@@ -11,6 +11,7 @@ use kedsweep::solve::newmark::{self, Observer, Outcome, State, Workspace};
 use kedsweep::solve::settings::{Initial, NewmarkSettings, Solver};
 use kedsweep::solve::stats::IntegrationStats;
 use kedsweep::solve::system::System;
+use kedsweep::solve::tangent::{TangentSettings, Tangents};
 use kedsweep::study::{LoadOptions, Study};
 use std::path::Path;
 use std::sync::Arc;
@@ -232,4 +233,169 @@ fn lanes_that_turn_to_full_newton_or_need_the_ldlt_fallback_do_so_alone() {
         runs[2].1
     );
     assert_eq!(runs[0].1.full_newton_steps + runs[0].1.ldlt_fallbacks, 0);
+}
+
+/// A tangent vector's bits: its accumulated growth logs, running estimate and
+/// refinement count.
+type TangentBits = (Vec<u64>, Vec<(u64, u64)>, u32, Option<u64>);
+
+fn tangent_bits(t: &Tangents) -> TangentBits {
+    (
+        t.growth_logs.iter().map(|x| x.to_bits()).collect(),
+        t.running
+            .iter()
+            .map(|(a, b)| (a.to_bits(), b.to_bits()))
+            .collect(),
+        t.max_refinements,
+        t.estimate().map(f64::to_bits),
+    )
+}
+
+fn tangents_for(n: usize, seed: u64) -> Tangents {
+    let settings = TangentSettings {
+        renorm_steps: 5,
+        transient: 0.0,
+        seed,
+    };
+    Tangents::new(n, 1, settings)
+}
+
+fn alone_with_tangent<S: System>(
+    mut system: S,
+    settings: &NewmarkSettings,
+    seed: u64,
+) -> (Run, Tangents) {
+    let cache = LltSymbolicCache::default();
+    let pattern = Arc::new(newmark::pattern_of(&system));
+    let mut ws = Workspace::new(pattern, settings.solver, &cache);
+    let mut tangent = tangents_for(system.n_dof(), seed);
+    let mut observer = Bits::default();
+    let (outcome, stats) = newmark::integrate_with_tangents(
+        &mut system,
+        settings,
+        &mut ws,
+        &mut observer,
+        None,
+        &mut tangent,
+    );
+    ((outcome, without_time(stats), observer), tangent)
+}
+
+/// Lanes `with` carry a tangent vector seeded `seed + lane`.
+fn batched_with_tangents<S: lockstep::LaneSystem<W>>(
+    mut systems: [S; W],
+    settings: &NewmarkSettings,
+    with: [bool; W],
+    seed: u64,
+) -> [(Run, Option<Tangents>); W] {
+    let cache = LltSymbolicCache::default();
+    let mut observers: [Bits; W] = Default::default();
+    let mut tangents: [Option<Tangents>; W] =
+        std::array::from_fn(|l| with[l].then(|| tangents_for(systems[l].n_dof(), seed + l as u64)));
+    let mut lanes: [Workspace; W] = std::array::from_fn(|l| {
+        let pattern = Arc::new(newmark::pattern_of(&systems[l]));
+        Workspace::new(pattern, settings.solver, &cache)
+    });
+    let mut batch =
+        Batch::<W>::for_workspaces(std::array::from_fn(|l| &lanes[l])).expect("one structure");
+    let results = lockstep::integrate_with_tangents(
+        &mut batch,
+        settings,
+        systems.each_mut(),
+        lanes.each_mut(),
+        observers.each_mut(),
+        tangents.each_mut().map(Option::as_mut),
+    );
+    let mut observers = observers.into_iter();
+    let mut tangents = tangents.into_iter();
+    results.map(|(o, s)| {
+        let run = (o, without_time(s), observers.next().unwrap());
+        (run, tangents.next().unwrap())
+    })
+}
+
+/// The tangent λ₁ rides a batch: its growth logs, running estimate and refinement counts
+/// are bit for bit the case's alone (and so is the case's own motion), with partners with
+/// and without tangents, nonlinear and linear.
+#[test]
+fn a_tangent_vector_in_a_batch_has_its_own_bits() {
+    for extra in [
+        "initial = \"rest\"",
+        "initial = \"rest\"\nnonlinear = false",
+    ] {
+        let (systems, settings) = mechanism_cases(extra);
+        for (picks, with) in [
+            ([0, 1, 2, 3], [true, true, true, true]),
+            ([5, 0, 6, 1], [true, true, false, true]),
+        ] {
+            let runs = batched_with_tangents(take(&systems, picks), &settings, with, 7);
+            for (l, ((run, tangent), &i)) in runs.iter().zip(&picks).enumerate() {
+                let system = take(&systems, [i]).into_iter().next().unwrap();
+                let what = format!("{extra}: case {i} in lane {l} of {picks:?}");
+                if !with[l] {
+                    assert_same(run, &alone(system, &settings, Bits::default()), &what);
+                    continue;
+                }
+                let (single, single_tangent) = alone_with_tangent(system, &settings, 7 + l as u64);
+                assert_same(run, &single, &what);
+                let tangent = tangent.as_ref().expect("a tangent");
+                assert!(
+                    !single_tangent.growth_logs.is_empty(),
+                    "{what}: logs counted"
+                );
+                assert!(
+                    tangent_bits(tangent) == tangent_bits(&single_tangent),
+                    "{what}: tangent bits"
+                );
+            }
+        }
+    }
+}
+
+/// A lane that turns to full Newton re-solves its tangent on its own refactorised slot
+/// (its first solve was on the unit's factorisation), as alone; the LDLᵀ lane likewise.
+#[test]
+fn a_tangent_in_a_lane_with_full_newton_or_the_ldlt_fallback_has_its_own_bits() {
+    let settings = NewmarkSettings {
+        dt: 0.05,
+        steps: 400,
+        steps_per_unit: 50,
+        gamma: 0.5,
+        beta: 0.25,
+        initial: Initial::Rest,
+        solver: Solver::Sparse,
+    };
+    let duffing = |k3: f64, k1: f64, f: f64| DuffingSystem {
+        params: DuffingParams {
+            cubic_stiffness: k3,
+            linear_stiffness: k1,
+            forcing_amplitude: f,
+            initial_displacement: 1.5,
+            ..DuffingParams::default()
+        },
+        nonlinear: true,
+    };
+    let systems = || {
+        [
+            duffing(1.0, -1.0, 0.3),
+            duffing(400.0, -1.0, 40.0),
+            duffing(1.0, -3000.0, 0.3),
+            duffing(5.0, 1.0, 2.0),
+        ]
+    };
+    let runs = batched_with_tangents(systems(), &settings, [true; W], 11);
+    assert!(
+        runs[1].0.1.full_newton_steps > 0,
+        "lane 1 needs full Newton"
+    );
+    assert!(runs[2].0.1.ldlt_fallbacks > 0, "lane 2's K* is indefinite");
+    for (l, (system, (run, tangent))) in systems().into_iter().zip(&runs).enumerate() {
+        let (single, single_tangent) = alone_with_tangent(system, &settings, 11 + l as u64);
+        assert_same(run, &single, &format!("Duffing lane {l}"));
+        let tangent = tangent.as_ref().expect("a tangent");
+        assert!(
+            tangent_bits(tangent) == tangent_bits(&single_tangent),
+            "Duffing lane {l}: tangent bits"
+        );
+    }
 }

@@ -641,13 +641,41 @@ fn the_manifest_status_and_every_part_file_carry_the_runs_provenance() {
     assert_eq!(status["studies"].as_array().unwrap().len(), 1);
 }
 
-/// Six cases without the λ₁ riders: they run in lockstep batches (`--lanes`), and every
-/// value of every table is bit for bit the run of each case alone (`--lanes 1`), for any
-/// width, thread count and shard split (issue 18: lanes never mix).
+/// Six cases, with the tangent λ₁ (the default) and without: they run in lockstep
+/// batches (`--lanes`), and every value of every table — λ₁, its error and running
+/// estimate included — is bit for bit the run of each case alone (`--lanes 1`), for any
+/// width, thread count and shard split (issue 18: lanes never mix). With the twin, cases
+/// run alone.
 #[test]
 fn lockstep_batches_give_the_values_of_each_case_alone() {
+    for (name, indicators) in [
+        ("tangent", ""),
+        ("plain", "[indicators]\nlyapunov = { enabled = false }\n"),
+    ] {
+        lockstep_matches_alone(name, indicators);
+    }
     let tmp = tempfile::tempdir().unwrap();
-    let body = format!("{SIX}[indicators]\nlyapunov = {{ enabled = false }}\n");
+    let body = format!("{SIX}[indicators]\nlyapunov = {{ twin = true }}\n");
+    let study = write_study(tmp.path(), "twin", &body);
+    let out = tmp.path().join("out");
+    let (code, _, err) = kedsweep(&[
+        "run",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--lanes",
+        "4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        !err.contains("lockstep"),
+        "the twin does not ride a batch: {err}"
+    );
+}
+
+fn lockstep_matches_alone(what: &str, indicators: &str) {
+    let tmp = tempfile::tempdir().unwrap();
+    let body = format!("{SIX}{indicators}");
     let study = write_study(tmp.path(), "six", &body);
     let s = study.to_str().unwrap();
     let run = |name: &str, extra: &[&str]| {
@@ -662,6 +690,15 @@ fn lockstep_batches_give_the_values_of_each_case_alone() {
     assert!(!err.contains("lockstep"), "{err}");
     let reference = tables(&alone);
     assert_eq!(reference["cases"].len(), 6);
+    let estimates: usize = batches(&alone.join("cases"))
+        .iter()
+        .map(|b| {
+            let column = b.column_by_name("lle_per_s").expect("an lle_per_s column");
+            column.len() - column.null_count()
+        })
+        .sum();
+    let expected = if indicators.is_empty() { 6 } else { 0 };
+    assert_eq!(estimates, expected, "{what}: cases with a tangent λ₁");
     for (name, extra, batched) in [
         ("four", &["--lanes", "4", "--threads", "2"][..], 6),
         ("two", &["--lanes", "2", "--threads", "1"][..], 6),
@@ -673,7 +710,7 @@ fn lockstep_batches_give_the_values_of_each_case_alone() {
             err.contains(&format!("({batched} cases in lockstep batches)")),
             "{name}: {err}"
         );
-        assert_eq!(tables(&out), reference, "{extra:?}");
+        assert_eq!(tables(&out), reference, "{what}: {extra:?}");
     }
     // A wall-clock limit keeps its meaning: such cases run alone (a batch's clock runs
     // for all its cases), with the same numbers.

@@ -1,8 +1,8 @@
 //! Cases run W at a time in lockstep ([`crate::solve::lockstep`], issue 18 part 2): which
 //! cases may share a batch (their batch key), and a batch from its cases to their results.
 //! A case's numbers are bit for bit its run alone (tests/lockstep.rs, tests/sweep.rs), so
-//! the grouping changes only the time. Cases with riders (the tangent λ₁, the twin) do
-//! not batch yet, nor do Duffing cases (one DOF: nothing to share), the dense solver or
+//! the grouping changes only the time. The tangent λ₁ rides a batch; cases with the twin
+//! do not batch yet, nor do Duffing cases (one DOF: nothing to share), the dense solver or
 //! cases with a wall-clock limit (`simulation.max_wall_time`, `run --case-timeout`).
 
 use std::time::Instant;
@@ -22,7 +22,7 @@ pub fn batch_key(case: &ResolvedCase, asked: &Asked) -> Option<String> {
     let sim = &case.params.simulation;
     // A wall-clock limit runs alone: in a batch the case's clock would run for W cases.
     let alone = case.params.model != ModelKind::Mechanism
-        || asked.indicators.lyapunov.enabled
+        || (asked.indicators.lyapunov.enabled && asked.indicators.lyapunov.twin)
         || sim.solver != Solver::Sparse
         || asked.time_limit_of(case).is_some();
     if alone {
@@ -122,12 +122,18 @@ fn integrate_batch<const W: usize>(
         .each_mut()
         .map(|w| w.as_mut().expect("set just above"));
     let mut batch = Batch::<W>::for_workspaces(workspaces.each_ref().map(|w| &**w))?;
-    let results = lockstep::integrate(
+    let (mut recorders, mut tangents) = (Vec::with_capacity(W), Vec::with_capacity(W));
+    for r in ready.iter_mut() {
+        recorders.push(&mut r.recorder);
+        tangents.push(r.tangents.as_mut());
+    }
+    let results = lockstep::integrate_with_tangents(
         &mut batch,
         &settings,
         systems.each_mut(),
         workspaces.each_mut().map(|w| &mut **w),
-        ready.each_mut().map(|r| &mut r.recorder),
+        recorders.try_into().ok()?,
+        tangents.try_into().ok()?,
     );
     let runs = results
         .into_iter()

@@ -256,6 +256,11 @@ impl Tangents {
         prepared != Prepared::Solved
     }
 
+    /// The vector a lane solve takes in place: the first solve's `x`, or a correction's `r`.
+    pub(super) fn solve_target(&mut self, first: bool) -> &mut [f64] {
+        if first { &mut self.x } else { &mut self.r }
+    }
+
     /// After the vectors' step `step` (at time t): every `renorm_steps` steps the vectors
     /// orthonormalised and, after the transient, their logarithms counted.
     pub(super) fn renormalise_when_due<S: System>(

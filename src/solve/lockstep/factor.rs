@@ -78,31 +78,72 @@ impl<const W: usize> LaneFactor<W> {
         which: [bool; W],
         vector: impl Fn(&mut Workspace) -> &mut Vec<f64>,
     ) {
-        let in_lanes: [bool; W] = std::array::from_fn(|l| which[l] && !self.own[l]);
-        if in_lanes.iter().any(|&b| b) {
-            for (l, ws) in lanes.iter_mut().enumerate() {
-                if in_lanes[l] {
-                    for (r, b) in self.rhs.iter_mut().zip(vector(ws).iter()) {
-                        r[l] = *b;
-                    }
-                } else {
-                    self.rhs.iter_mut().for_each(|r| r[l] = 0.0);
-                }
-            }
-            self.factor.solve(&self.symbolic.rows, &mut self.rhs);
-            for (l, ws) in lanes.iter_mut().enumerate() {
-                if in_lanes[l] {
-                    for (b, r) in vector(ws).iter_mut().zip(self.rhs.iter()) {
-                        *b = r[l];
-                    }
-                }
-            }
-        }
+        let own = self.own;
+        let mut l = 0;
+        let vectors = lanes.each_mut().map(|ws| {
+            let this = l;
+            l += 1;
+            (which[this] && !own[this]).then(|| &mut vector(ws)[..])
+        });
+        self.solve_in_lanes(vectors);
         for (l, ws) in lanes.iter_mut().enumerate() {
             if which[l] && self.own[l] {
                 let mut v = std::mem::take(vector(ws));
                 ws.factor.solve(&mut v);
                 *vector(ws) = v;
+            }
+        }
+    }
+
+    /// Solves K*_l x = b_l in place for each lane l with `b_l = vectors[l]` given (vectors
+    /// outside the workspaces: the tangent vectors'), in lanes or by the lane's own slot.
+    pub fn solve_each(
+        &mut self,
+        lanes: &mut [&mut Workspace; W],
+        vectors: [Option<&mut [f64]>; W],
+    ) {
+        let mut own: [Option<&mut [f64]>; W] = [const { None }; W];
+        let mut l = 0;
+        let in_lanes = vectors.map(|v| {
+            let this = l;
+            l += 1;
+            match self.own[this] {
+                true => {
+                    own[this] = v;
+                    None
+                }
+                false => v,
+            }
+        });
+        self.solve_in_lanes(in_lanes);
+        for (ws, v) in lanes.iter_mut().zip(own) {
+            if let Some(v) = v {
+                ws.factor.solve(v);
+            }
+        }
+    }
+
+    /// The lane solve of every given vector (lanes not given solve zeros, unread).
+    fn solve_in_lanes(&mut self, mut vectors: [Option<&mut [f64]>; W]) {
+        if vectors.iter().all(Option::is_none) {
+            return;
+        }
+        for (l, v) in vectors.iter().enumerate() {
+            match v {
+                Some(b) => self
+                    .rhs
+                    .iter_mut()
+                    .zip(b.iter())
+                    .for_each(|(r, b)| r[l] = *b),
+                None => self.rhs.iter_mut().for_each(|r| r[l] = 0.0),
+            }
+        }
+        self.factor.solve(&self.symbolic.rows, &mut self.rhs);
+        for (l, v) in vectors.iter_mut().enumerate() {
+            if let Some(b) = v {
+                b.iter_mut()
+                    .zip(self.rhs.iter())
+                    .for_each(|(b, r)| *b = r[l]);
             }
         }
     }

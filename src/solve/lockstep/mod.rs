@@ -7,17 +7,20 @@
 //! never mix and follow the scalar operation order, so a case's numbers are bit for bit
 //! those of its run alone, in any batch position and with any partners.
 //!
-//! Riders (tangent vectors, twins) do not ride a batch yet: their cases run alone.
+//! The tangent vectors of λ₁ ride a batch (`tangents`: their solves in lanes); a twin
+//! does not yet, and its cases run alone.
 
 pub mod factor;
 pub mod newton;
 pub mod products;
+pub mod tangents;
 
 use std::sync::Arc;
 use std::time::Instant;
 
 use self::factor::LaneFactor;
 use self::products::UnitMatrices;
+pub use self::tangents::LaneTangents;
 use super::constants::NewmarkConstants;
 use super::lanes::LaneVec;
 use super::lanes::Lanes;
@@ -132,25 +135,53 @@ pub fn integrate<const W: usize, S: LaneSystem<W>, O: Observer<S>>(
     batch: &mut Batch<W>,
     settings: &NewmarkSettings,
     systems: [&mut S; W],
+    lanes: [&mut Workspace; W],
+    observers: [&mut O; W],
+) -> [(Outcome, IntegrationStats); W] {
+    let tangents = [const { None }; W];
+    integrate_with_tangents(batch, settings, systems, lanes, observers, tangents)
+}
+
+/// [`integrate`] with each lane's tangent vectors (MODEL.md §9) where given, as
+/// `newmark::integrate_with_tangents` propagates them for the case alone.
+pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>(
+    batch: &mut Batch<W>,
+    settings: &NewmarkSettings,
+    systems: [&mut S; W],
     mut lanes: [&mut Workspace; W],
     observers: [&mut O; W],
+    mut tangents: LaneTangents<W>,
 ) -> [(Outcome, IntegrationStats); W] {
     let started = Instant::now();
     let k = NewmarkConstants::new(settings.dt, settings.gamma, settings.beta);
     let mut stats: [IntegrationStats; W] = std::array::from_fn(|_| IntegrationStats::default());
     let mut ended: [Option<Outcome>; W] = [const { None }; W];
+    let riding = tangents.iter().any(Option::is_some);
     for l in 0..W {
         let (system, ws, observer) = (&mut *systems[l], &mut *lanes[l], &mut *observers[l]);
-        ended[l] = match start(
-            system,
-            settings,
-            ws,
-            observer,
-            &mut stats[l],
-            None,
-            &mut [],
-            &k,
-        ) {
+        let started = match tangents[l].as_deref_mut() {
+            Some(t) => start(
+                system,
+                settings,
+                ws,
+                observer,
+                &mut stats[l],
+                None,
+                &mut [t],
+                &k,
+            ),
+            None => start(
+                system,
+                settings,
+                ws,
+                observer,
+                &mut stats[l],
+                None,
+                &mut [],
+                &k,
+            ),
+        };
+        ended[l] = match started {
             Err(outcome) => Some(outcome),
             Ok(true) => Some(Outcome::Completed),
             Ok(false) => None,
@@ -194,6 +225,8 @@ pub fn integrate<const W: usize, S: LaneSystem<W>, O: Observer<S>>(
             if nonlinear {
                 let by_lane: [&S; W] = std::array::from_fn(|l| &*systems[l]);
                 S::unit_lanes(&mut forces.lanes, by_lane);
+            }
+            if nonlinear || riding {
                 let by_lane =
                     |f: fn(&Workspace) -> &SymMatrix| std::array::from_fn(|l| f(lanes[l]));
                 products::interleave_values(by_lane(|ws| &ws.mass), &mut batch.unit.mass);
@@ -203,6 +236,9 @@ pub fn integrate<const W: usize, S: LaneSystem<W>, O: Observer<S>>(
         let live: [bool; W] = std::array::from_fn(|l| ended[l].is_none());
         for l in (0..W).filter(|&l| live[l]) {
             systems[l].load(t_next, &mut lanes[l].load);
+        }
+        if riding {
+            batch.tangent_right_hand_sides(&mut tangents, &k, live);
         }
         let mut solves = [1u32; W];
         if nonlinear {
@@ -254,6 +290,19 @@ pub fn integrate<const W: usize, S: LaneSystem<W>, O: Observer<S>>(
                     ended[l] = Some(outcome);
                 }
             }
+        }
+        if riding {
+            let converged: [bool; W] = std::array::from_fn(|l| ended[l].is_none());
+            let by_lane: [&S; W] = std::array::from_fn(|l| &*systems[l]);
+            batch.step_tangents(
+                by_lane,
+                &mut lanes,
+                &mut tangents,
+                &k,
+                converged,
+                step,
+                t_next,
+            );
         }
         for l in 0..W {
             if ended[l].is_some() {
