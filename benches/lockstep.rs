@@ -1,8 +1,10 @@
 //! Issue 18, part 2: the lockstep integrator against the scalar one on the same four
 //! cases (eq21, diameters 16 and 24 mm × platform masses 36.64 and 60 kg, 0.02 s = 200
-//! steps from rest, no riders), one core: the four cases in turn on one reused workspace
-//! (`scalar_in_turn`) against one batch of W = 4 (`lockstep`). Both give the same bits
-//! (tests/lockstep.rs). Per case-step = time / (4 × 200). `cargo bench --bench lockstep`.
+//! steps from rest), one core: the four cases in turn on one reused workspace
+//! (`scalar_in_turn`) against one batch of W = 4 (`lockstep`), without riders and with the
+//! tangent λ₁ (`*_tangent`: one vector, renormalised every 10 steps, as a study's default).
+//! Both give the same bits (tests/lockstep.rs). Per case-step = time / (4 × 200).
+//! `cargo bench --bench lockstep`.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -13,6 +15,8 @@ use kedsweep::solve::factor::LltSymbolicCache;
 use kedsweep::solve::lockstep::{self, Batch};
 use kedsweep::solve::newmark::{self, NoObserver, Workspace};
 use kedsweep::solve::settings::NewmarkSettings;
+use kedsweep::solve::system::System;
+use kedsweep::solve::tangent::{TangentSettings, Tangents};
 use kedsweep::study::{LoadOptions, Study};
 
 const W: usize = 4;
@@ -96,5 +100,59 @@ fn lockstep_narrow<const V: usize>(bencher: Bencher) {
                 observers.each_mut(),
             );
         }
+    });
+}
+
+/// A case's tangent vector as a study sets it up (seeded by its lane).
+fn tangent(system: &MechanismSystem, seed: u64) -> Tangents {
+    let settings = TangentSettings {
+        renorm_steps: 10,
+        transient: 0.01,
+        seed,
+    };
+    Tangents::new(system.n_dof(), 1, settings)
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn scalar_in_turn_tangent(bencher: Bencher) {
+    let (mut systems, settings) = cases(true);
+    let cache = LltSymbolicCache::default();
+    let pattern = Arc::new(newmark::pattern_of(&systems[0]));
+    let mut ws = Workspace::new(pattern, settings.solver, &cache);
+    bencher.bench_local(|| {
+        for (l, system) in systems.iter_mut().enumerate() {
+            let mut t = tangent(system, l as u64);
+            newmark::integrate_with_tangents(
+                system,
+                &settings,
+                &mut ws,
+                &mut NoObserver,
+                None,
+                &mut t,
+            );
+        }
+    });
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn lockstep_tangent(bencher: Bencher) {
+    let (mut systems, settings) = cases(true);
+    let cache = LltSymbolicCache::default();
+    let mut lanes: [Workspace; W] = std::array::from_fn(|_| {
+        let pattern = Arc::new(newmark::pattern_of(&systems[0]));
+        Workspace::new(pattern, settings.solver, &cache)
+    });
+    let mut batch = Batch::<W>::for_workspaces(std::array::from_fn(|l| &lanes[l])).unwrap();
+    let mut observers = [NoObserver, NoObserver, NoObserver, NoObserver];
+    bencher.bench_local(|| {
+        let mut tangents: [Tangents; W] = std::array::from_fn(|l| tangent(&systems[l], l as u64));
+        lockstep::integrate_with_tangents(
+            &mut batch,
+            &settings,
+            systems.each_mut(),
+            lanes.each_mut(),
+            observers.each_mut(),
+            tangents.each_mut().map(Some),
+        )
     });
 }
