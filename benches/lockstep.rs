@@ -40,6 +40,20 @@ fn cases(nonlinear: bool) -> ([MechanismSystem; W], NewmarkSettings) {
     (systems, settings)
 }
 
+/// V workspaces for the systems' structure and their batch.
+fn batch_for<const V: usize>(
+    system: &MechanismSystem,
+    settings: &NewmarkSettings,
+) -> ([Workspace; V], Batch<V>) {
+    let cache = LltSymbolicCache::default();
+    let lanes: [Workspace; V] = std::array::from_fn(|_| {
+        let pattern = Arc::new(newmark::pattern_of(system));
+        Workspace::new(pattern, settings.solver, &cache)
+    });
+    let batch = Batch::<V>::for_workspaces(std::array::from_fn(|l| &lanes[l])).unwrap();
+    (lanes, batch)
+}
+
 const MODELS: [bool; 2] = [true, false];
 
 #[divan::bench(args = MODELS, sample_count = 10, sample_size = 1)]
@@ -58,12 +72,7 @@ fn scalar_in_turn(bencher: Bencher, nonlinear: bool) {
 #[divan::bench(args = MODELS, sample_count = 10, sample_size = 1)]
 fn lockstep(bencher: Bencher, nonlinear: bool) {
     let (mut systems, settings) = cases(nonlinear);
-    let cache = LltSymbolicCache::default();
-    let mut lanes: [Workspace; W] = std::array::from_fn(|_| {
-        let pattern = Arc::new(newmark::pattern_of(&systems[0]));
-        Workspace::new(pattern, settings.solver, &cache)
-    });
-    let mut batch = Batch::<W>::for_workspaces(std::array::from_fn(|l| &lanes[l])).unwrap();
+    let (mut lanes, mut batch) = batch_for(&systems[0], &settings);
     let mut observers = [NoObserver, NoObserver, NoObserver, NoObserver];
     bencher.bench_local(|| {
         lockstep::integrate(
@@ -82,12 +91,7 @@ fn lockstep(bencher: Bencher, nonlinear: bool) {
 fn lockstep_narrow<const V: usize>(bencher: Bencher) {
     let (systems, settings) = cases(true);
     let mut systems = Vec::from(systems);
-    let cache = LltSymbolicCache::default();
-    let mut lanes: [Workspace; V] = std::array::from_fn(|_| {
-        let pattern = Arc::new(newmark::pattern_of(&systems[0]));
-        Workspace::new(pattern, settings.solver, &cache)
-    });
-    let mut batch = Batch::<V>::for_workspaces(std::array::from_fn(|l| &lanes[l])).unwrap();
+    let (mut lanes, mut batch) = batch_for::<V>(&systems[0], &settings);
     let mut observers: [NoObserver; V] = std::array::from_fn(|_| NoObserver);
     bencher.bench_local(|| {
         for group in systems.chunks_mut(V) {
@@ -137,12 +141,7 @@ fn scalar_in_turn_tangent(bencher: Bencher) {
 #[divan::bench(sample_count = 10, sample_size = 1)]
 fn lockstep_tangent(bencher: Bencher) {
     let (mut systems, settings) = cases(true);
-    let cache = LltSymbolicCache::default();
-    let mut lanes: [Workspace; W] = std::array::from_fn(|_| {
-        let pattern = Arc::new(newmark::pattern_of(&systems[0]));
-        Workspace::new(pattern, settings.solver, &cache)
-    });
-    let mut batch = Batch::<W>::for_workspaces(std::array::from_fn(|l| &lanes[l])).unwrap();
+    let (mut lanes, mut batch) = batch_for(&systems[0], &settings);
     let mut observers = [NoObserver, NoObserver, NoObserver, NoObserver];
     bencher.bench_local(|| {
         let mut tangents: [Tangents; W] = std::array::from_fn(|l| tangent(&systems[l], l as u64));

@@ -186,11 +186,9 @@ fn a_lane_whose_observer_stops_ends_there_and_its_partners_run_on() {
     assert_eq!(runs[3].2.states.len(), 1, "stopped at the initial state");
 }
 
-/// Duffing oscillators with long frozen units (the modified-Newton matrix goes stale), one
-/// with k1 so negative that K* is not positive definite (its own slot's LDLᵀ serves it).
-#[test]
-fn lanes_that_turn_to_full_newton_or_need_the_ldlt_fallback_do_so_alone() {
-    let settings = NewmarkSettings {
+/// Newmark settings with long frozen units (50 steps of 0.05 s) for the Duffing lanes.
+fn stale_units() -> NewmarkSettings {
+    NewmarkSettings {
         dt: 0.05,
         steps: 400,
         steps_per_unit: 50,
@@ -198,7 +196,12 @@ fn lanes_that_turn_to_full_newton_or_need_the_ldlt_fallback_do_so_alone() {
         beta: 0.25,
         initial: Initial::Rest,
         solver: Solver::Sparse,
-    };
+    }
+}
+
+/// Four Duffing lanes on those units: lane 1 so stiff that its modified Newton goes
+/// stale (full Newton), lane 2 with k1 so negative that K* is indefinite (LDLᵀ).
+fn stale_duffings() -> [DuffingSystem; W] {
     let duffing = |k3: f64, k1: f64, f: f64| DuffingSystem {
         params: DuffingParams {
             cubic_stiffness: k3,
@@ -209,14 +212,19 @@ fn lanes_that_turn_to_full_newton_or_need_the_ldlt_fallback_do_so_alone() {
         },
         nonlinear: true,
     };
-    let systems = || {
-        [
-            duffing(1.0, -1.0, 0.3),
-            duffing(400.0, -1.0, 40.0),
-            duffing(1.0, -3000.0, 0.3),
-            duffing(5.0, 1.0, 2.0),
-        ]
-    };
+    [
+        duffing(1.0, -1.0, 0.3),
+        duffing(400.0, -1.0, 40.0),
+        duffing(1.0, -3000.0, 0.3),
+        duffing(5.0, 1.0, 2.0),
+    ]
+}
+
+/// Duffing oscillators with long frozen units (the modified-Newton matrix goes stale), one
+/// with k1 so negative that K* is not positive definite (its own slot's LDLᵀ serves it).
+#[test]
+fn lanes_that_turn_to_full_newton_or_need_the_ldlt_fallback_do_so_alone() {
+    let (settings, systems) = (stale_units(), stale_duffings);
     let runs = batched(systems(), &settings, Default::default());
     for (l, (system, run)) in systems().into_iter().zip(&runs).enumerate() {
         let single = alone(system, &settings, Bits::default());
@@ -356,33 +364,7 @@ fn a_tangent_vector_in_a_batch_has_its_own_bits() {
 /// (its first solve was on the unit's factorisation), as alone; the LDLᵀ lane likewise.
 #[test]
 fn a_tangent_in_a_lane_with_full_newton_or_the_ldlt_fallback_has_its_own_bits() {
-    let settings = NewmarkSettings {
-        dt: 0.05,
-        steps: 400,
-        steps_per_unit: 50,
-        gamma: 0.5,
-        beta: 0.25,
-        initial: Initial::Rest,
-        solver: Solver::Sparse,
-    };
-    let duffing = |k3: f64, k1: f64, f: f64| DuffingSystem {
-        params: DuffingParams {
-            cubic_stiffness: k3,
-            linear_stiffness: k1,
-            forcing_amplitude: f,
-            initial_displacement: 1.5,
-            ..DuffingParams::default()
-        },
-        nonlinear: true,
-    };
-    let systems = || {
-        [
-            duffing(1.0, -1.0, 0.3),
-            duffing(400.0, -1.0, 40.0),
-            duffing(1.0, -3000.0, 0.3),
-            duffing(5.0, 1.0, 2.0),
-        ]
-    };
+    let (settings, systems) = (stale_units(), stale_duffings);
     let runs = batched_with_tangents(systems(), &settings, [true; W], 11);
     assert!(
         runs[1].0.1.full_newton_steps > 0,
