@@ -179,3 +179,88 @@ fn the_lane_restoring_force_gives_each_case_its_own_bits_with_either_joint_map()
         assert_ne!(out_lanes[n - 1][0].to_bits(), out_lanes[n - 1][3].to_bits());
     }
 }
+
+/// The tangent refinement's ΔK x = (K_T(q) − K_T(q_ref)) x in lanes, with either joint
+/// map: each lane bit for bit its system's own `tangent_change_mul`, at a fresh state,
+/// again at the same state with another x and a masked lane, at a new state, and after
+/// one lane's reference moved (as full Newton moves it). Each lane has its own loads now
+/// and at its reference.
+#[test]
+fn the_lane_tangent_change_gives_each_case_its_own_bits_with_either_joint_map() {
+    use kedsweep::fem::force_lanes::MechanismLanes;
+    use kedsweep::fem::model::JointMap;
+    use kedsweep::solve::lockstep::LaneSystem;
+    for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
+        let mut systems: Vec<MechanismSystem> = models()
+            .into_iter()
+            .map(|mut m| {
+                m.joint_map = map;
+                MechanismSystem::with_rayleigh(m, (0.5, 1e-5))
+            })
+            .collect();
+        let n = systems[0].n_dof();
+        let (mut q_ref, _) = displacements(n, 5, 1e-3);
+        let (mut q, _) = displacements(n, 6, 1e-3);
+        let pattern = Arc::new(Pattern::from_entries(n, systems[0].structure()));
+        let mut load = vec![0.0; n];
+        for (w, s) in systems.iter_mut().enumerate() {
+            s.begin_unit(0.37);
+            s.load(0.37, &mut load);
+            let mut sink = SymMatrix::zeros_like_pattern(&pattern, false);
+            s.tangent(&q_ref[w], &mut sink); // the reference's loads
+            s.load(0.3705, &mut load);
+        }
+        let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
+        let mut lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
+        let mut calls = 0;
+        let mut check = |lanes: &mut MechanismLanes<W>,
+                         q: &[Vec<f64>],
+                         q_ref: &[Vec<f64>],
+                         seed: u64,
+                         which: [bool; W]| {
+            let (x, _) = displacements(n, seed, 1.0);
+            let mut out = vec![vec![f64::NAN; n]; W];
+            let states = (
+                std::array::from_fn(|w| &q[w][..]),
+                std::array::from_fn(|w| &q_ref[w][..]),
+            );
+            let xs = std::array::from_fn(|w| which[w].then_some(&x[w][..]));
+            let mut outs = out.iter_mut();
+            let outs = std::array::from_fn(|w| {
+                let o = outs.next().unwrap();
+                which[w].then_some(&mut o[..])
+            });
+            let done = <MechanismSystem as LaneSystem<W>>::tangent_change_lanes(
+                lanes, by_lane, states, xs, outs,
+            );
+            assert!(done, "a nonlinear mesh has the lane kernel");
+            calls += 1;
+            for w in (0..W).filter(|&w| which[w]) {
+                let mut expected = vec![0.0; n];
+                by_lane[w].tangent_change_mul(
+                    &q[w],
+                    &q_ref[w],
+                    &x[w],
+                    &mut expected,
+                    &mut vec![0.0; n],
+                );
+                assert!(
+                    expected.iter().any(|v| *v != 0.0),
+                    "{map:?}: ΔK x is not zero"
+                );
+                assert_eq!(
+                    bits(&out[w]),
+                    bits(&expected),
+                    "{map:?}: call {calls}, lane {w}"
+                );
+            }
+        };
+        check(&mut lanes, &q, &q_ref, 21, [true; W]);
+        check(&mut lanes, &q, &q_ref, 22, [true, false, true, true]);
+        q[2][7] += 1e-4;
+        q[0][3] -= 2e-4;
+        check(&mut lanes, &q, &q_ref, 23, [true, true, true, false]);
+        q_ref[1][5] += 3e-4;
+        check(&mut lanes, &q, &q_ref, 24, [true; W]);
+    }
+}

@@ -9,6 +9,7 @@
 use super::joint::{JointAt, MAX_JOINT_VARS, to_global, to_local};
 use super::pass_lanes::LimbLanes;
 use super::system::MechanismSystem;
+use super::tangent_change_lanes::ChangeLanes;
 use crate::mechanism::geometry::LIMBS;
 use crate::solve::lanes::Lanes;
 use crate::solve::lockstep::LaneSystem;
@@ -18,6 +19,8 @@ use crate::solve::system::Dynamic;
 #[derive(Debug, Clone)]
 pub struct MechanismLanes<const W: usize> {
     limbs: Vec<LimbLanes<W>>,
+    /// The tangent refinement's ΔK caches (`fem::tangent_change_lanes`).
+    change: ChangeLanes<W>,
     hidden_dofs: [[usize; 3]; LIMBS],
     platform_start: usize,
     hidden_mass: [Lanes<W>; LIMBS],
@@ -34,6 +37,7 @@ impl<const W: usize> MechanismLanes<W> {
             .map(|i| LimbLanes::of(systems.map(|s| &s.frozen.limbs[i])))
             .collect::<Option<Vec<_>>>()?;
         let mut lanes = MechanismLanes {
+            change: ChangeLanes::new(&limbs, first.model.n_dof()),
             limbs,
             hidden_dofs: std::array::from_fn(|i| first.frozen.limbs[i].hidden_dofs),
             platform_start: first.model.layout.platform().start,
@@ -62,6 +66,7 @@ impl<const W: usize> MechanismLanes<W> {
                 return false;
             }
         }
+        self.change.invalidate();
         for (w, s) in systems.iter().enumerate() {
             for i in 0..LIMBS {
                 self.hidden_mass[i][w] = s.frozen.limbs[i].hidden_mass;
@@ -169,5 +174,17 @@ impl<const W: usize> LaneSystem<W> for MechanismSystem {
         out: &mut [Lanes<W>],
     ) {
         unit.restoring_force(systems, q, d, out);
+    }
+
+    fn tangent_change_lanes(
+        unit: &mut MechanismLanes<W>,
+        systems: [&Self; W],
+        states: ([&[f64]; W], [&[f64]; W]),
+        x: [Option<&[f64]>; W],
+        out: [Option<&mut [f64]>; W],
+    ) -> bool {
+        let MechanismLanes { limbs, change, .. } = unit;
+        change.mul(limbs, systems, states, x, out);
+        true
     }
 }

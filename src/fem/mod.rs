@@ -25,3 +25,4 @@ pub mod statics;
 pub mod stress;
 pub mod system;
 pub mod tangent_change;
+pub mod tangent_change_lanes;

@@ -19,7 +19,7 @@ type Vec12<const W: usize> = [Lanes<W>; 12];
 /// `solve::lanes::LaneVec`).
 #[derive(Debug, Clone)]
 #[repr(align(64))]
-enum NodeLanes<const W: usize> {
+pub(super) enum NodeLanes<const W: usize> {
     Free {
         start: usize,
     },
@@ -33,9 +33,9 @@ enum NodeLanes<const W: usize> {
 /// One element's K_b and G on W lanes, and EA, L.
 #[derive(Debug, Clone)]
 #[repr(C, align(64))]
-struct ElementLanes<const W: usize> {
-    k_b: [[Lanes<W>; 12]; 12],
-    g: [[Lanes<W>; 12]; 12],
+pub(super) struct ElementLanes<const W: usize> {
+    pub(super) k_b: [[Lanes<W>; 12]; 12],
+    pub(super) g: [[Lanes<W>; 12]; 12],
     /// M_e and K_L, for the element's share of D (the restoring force).
     mass: [[Lanes<W>; 12]; 12],
     k_l: [[Lanes<W>; 12]; 12],
@@ -48,8 +48,8 @@ struct ElementLanes<const W: usize> {
 #[repr(align(64))]
 pub struct LimbLanes<const W: usize> {
     frame: [[Lanes<W>; 3]; 3],
-    nodes: Vec<NodeLanes<W>>,
-    elements: Vec<ElementLanes<W>>,
+    pub(super) nodes: Vec<NodeLanes<W>>,
+    pub(super) elements: Vec<ElementLanes<W>>,
 }
 
 impl<const W: usize> LimbLanes<W> {
@@ -143,7 +143,7 @@ impl<const W: usize> LimbLanes<W> {
     }
 
     #[inline(always)]
-    fn gather(&self, node: &NodeLanes<W>, q: &[Lanes<W>]) -> [Lanes<W>; 6] {
+    pub(super) fn gather(&self, node: &NodeLanes<W>, q: &[Lanes<W>]) -> [Lanes<W>; 6] {
         let f = &self.frame;
         match node {
             NodeLanes::Free { start } => {
@@ -174,7 +174,7 @@ impl<const W: usize> LimbLanes<W> {
     }
 
     #[inline(always)]
-    fn scatter(&self, node: &NodeLanes<W>, f: &[Lanes<W>; 6], out: &mut [Lanes<W>]) {
+    pub(super) fn scatter(&self, node: &NodeLanes<W>, f: &[Lanes<W>; 6], out: &mut [Lanes<W>]) {
         let fr = &self.frame;
         match node {
             NodeLanes::Free { start } => {
@@ -328,7 +328,7 @@ impl<const W: usize> LimbLanes<W> {
 
 /// `m v` on the entries within `groups`, per lane (the scalar `group_mul`'s order).
 #[inline(always)]
-fn group_mul<const W: usize>(
+pub(super) fn group_mul<const W: usize>(
     m: &[[Lanes<W>; 12]; 12],
     groups: &[&[usize]],
     v: &Vec12<W>,
@@ -353,6 +353,18 @@ impl<const W: usize> ElementLanes<W> {
     #[inline(always)]
     fn internal_force(&self, delta: &Vec12<W>) -> Vec12<W> {
         let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
+        let (n, gd) = self.axial_force_and_g_delta(delta);
+        for w in 0..W {
+            for i in 0..12 {
+                f[i][w] += n[w] * (AXIAL_SELECTOR[i] + gd[i][w]);
+            }
+        }
+        f
+    }
+
+    /// N and Gδ per lane (the scalar `axial_force_and_g_delta`).
+    #[inline(always)]
+    pub(super) fn axial_force_and_g_delta(&self, delta: &Vec12<W>) -> (Lanes<W>, Vec12<W>) {
         let gd = group_mul(&self.g, &GROUPS[2..], delta);
         let mut dot = [-0.0; W];
         for i in 0..12 {
@@ -360,15 +372,12 @@ impl<const W: usize> ElementLanes<W> {
                 dot[w] += delta[i][w] * gd[i][w];
             }
         }
-        for w in 0..W {
+        let n = std::array::from_fn(|w| {
             let length = self.length[w];
             let linear_strain = (delta[6][w] - delta[0][w]) / length;
             let strain = linear_strain + dot[w] / (2.0 * length);
-            let n = self.axial_rigidity[w] * strain;
-            for i in 0..12 {
-                f[i][w] += n * (AXIAL_SELECTOR[i] + gd[i][w]);
-            }
-        }
-        f
+            self.axial_rigidity[w] * strain
+        });
+        (n, gd)
     }
 }

@@ -75,6 +75,12 @@ impl MechanismSystem {
     pub fn joint_loads(&self) -> &JointLoads {
         &self.loads
     }
+
+    /// The tangent-change cache, the end-node loads of now and those of the K_T
+    /// factorised (the two states' loads of `tangent_change_mul`).
+    pub(super) fn tangent_change_parts(&self) -> (&RefCell<TangentChange>, JointLoads) {
+        (&self.tangent_change, self.tangent_loads.get())
+    }
 }
 
 impl System for MechanismSystem {

@@ -21,35 +21,35 @@ use super::model::{Frozen, MechanismModel};
 
 /// One element's axial force and b at one state.
 #[derive(Debug, Clone, Copy)]
-struct AxialState {
-    n: f64,
-    b: Vec12,
+pub(super) struct AxialState {
+    pub(super) n: f64,
+    pub(super) b: Vec12,
 }
 
 /// An element's states and its EA/L.
 #[derive(Debug, Clone, Copy)]
-struct ElementChange {
+pub(super) struct ElementChange {
     current: AxialState,
-    reference: AxialState,
-    ea_l: f64,
+    pub(super) reference: AxialState,
+    pub(super) ea_l: f64,
 }
 
 /// A second-order limb's ends at one state.
 #[derive(Debug, Clone, Copy)]
-struct Ends {
-    state: EndState,
-    stiffness: [JointStiffness; 2],
+pub(super) struct Ends {
+    pub(super) state: EndState,
+    pub(super) stiffness: [JointStiffness; 2],
 }
 
 /// One state's cache key: the state and its end-node loads.
 #[derive(Debug, Clone, Default)]
-struct Key {
+pub(super) struct Key {
     q: Vec<f64>,
     loads: Option<JointLoads>,
 }
 
 impl Key {
-    fn holds(&self, q: &[f64], loads: &JointLoads) -> bool {
+    pub(super) fn holds(&self, q: &[f64], loads: &JointLoads) -> bool {
         same_bits(&self.q, q)
             && self.loads.as_ref().is_some_and(|l| {
                 same_bits(
@@ -59,7 +59,7 @@ impl Key {
             })
     }
 
-    fn set(&mut self, q: &[f64], loads: &JointLoads) {
+    pub(super) fn set(&mut self, q: &[f64], loads: &JointLoads) {
         self.q.clear();
         self.q.extend_from_slice(q);
         self.loads = Some(*loads);
@@ -173,6 +173,30 @@ impl TangentChange {
         self.reference.set(q_ref, loads);
     }
 
+    /// The reference state of `frozen`'s unit at (q_ref, its loads), set here when it is
+    /// not what is cached (the lane kernel reads it: `fem::tangent_change_lanes`); true
+    /// when it was set anew.
+    pub(super) fn reference_at(
+        &mut self,
+        frozen: &Frozen,
+        q_ref: &[f64],
+        loads_ref: &JointLoads,
+    ) -> bool {
+        if self.unit != Some(frozen.time) {
+            self.begin(frozen);
+        }
+        if self.reference.holds(q_ref, loads_ref) {
+            return false;
+        }
+        self.set_reference(frozen, q_ref, loads_ref);
+        true
+    }
+
+    /// Every element's entry (limb by limb) and each limb's reference ends.
+    pub(super) fn reference(&self) -> (&[ElementChange], &[Option<Ends>]) {
+        (&self.elements, &self.reference_ends)
+    }
+
     /// `out = (K_T(q) − K_T(q_ref)) x` at the unit `frozen` (0 when linear), each
     /// state's K_T with its own end-node loads (`loads`, `loads_ref`).
     #[allow(clippy::too_many_arguments)]
@@ -190,12 +214,7 @@ impl TangentChange {
         if !model.nonlinear {
             return;
         }
-        if self.unit != Some(frozen.time) {
-            self.begin(frozen);
-        }
-        if !self.reference.holds(q_ref, loads_ref) {
-            self.set_reference(frozen, q_ref, loads_ref);
-        }
+        self.reference_at(frozen, q_ref, loads_ref);
         let fresh = !self.current.holds(q, loads);
         if fresh {
             self.current_ends.clear();

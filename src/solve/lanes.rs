@@ -18,7 +18,7 @@ struct Line([f64; 8]);
 /// A zeroed buffer of lanes that starts on a cache line, so that with W·8 bytes dividing
 /// 64 no lane straddles two lines (an unaligned buffer made the same factorisation take
 /// 16 or 23 µs from one allocation to the next).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct LaneVec<const W: usize> {
     lines: Vec<Line>,
     len: usize,

@@ -327,10 +327,14 @@ impl Tangents {
     /// The refinement's start from the first solve in `x`: ΔK x into `r`; returns the
     /// target 1e−12 ‖rhs‖.
     pub(super) fn first_residual<S: System>(&mut self, system: &S, ws: &Workspace) -> f64 {
-        let target = REFINEMENT_TOLERANCE * norm(&self.rhs);
         let (q, q_f) = (&ws.next.q, &ws.factored_at);
         system.tangent_change_mul(q, q_f, &self.x, &mut self.r, &mut self.work);
-        target
+        self.refinement_target()
+    }
+
+    /// The refinement's target, 1e−12 ‖rhs‖.
+    pub(super) fn refinement_target(&self) -> f64 {
+        REFINEMENT_TOLERANCE * norm(&self.rhs)
     }
 
     /// Whether `r` is still above `target` after `refinements` corrections (and the
@@ -343,6 +347,14 @@ impl Tangents {
     /// the correction ±F⁻¹ r added to x, and ΔK of what was solved into `r` (± the next
     /// residual, the sign turned).
     pub(super) fn correct<S: System>(&mut self, system: &S, ws: &Workspace, refinements: u32) {
+        self.apply_correction(refinements);
+        let (q, q_f) = (&ws.next.q, &ws.factored_at);
+        system.tangent_change_mul(q, q_f, &self.work2, &mut self.r, &mut self.work);
+    }
+
+    /// [`Self::correct`] without its product: x ∓= r, and what was solved set aside as
+    /// the product's input ([`Self::product`]).
+    pub(super) fn apply_correction(&mut self, refinements: u32) {
         let negated = refinements % 2 == 0; // r held −residual
         for (x, c) in self.x.iter_mut().zip(&self.r) {
             if negated {
@@ -352,8 +364,13 @@ impl Tangents {
             }
         }
         std::mem::swap(&mut self.r, &mut self.work2);
-        let (q, q_f) = (&ws.next.q, &ws.factored_at);
-        system.tangent_change_mul(q, q_f, &self.work2, &mut self.r, &mut self.work);
+    }
+
+    /// The ΔK product's input, output and scratch: x and r for the first residual, what
+    /// the last correction solved and r after [`Self::apply_correction`].
+    pub(super) fn product(&mut self, first: bool) -> (&[f64], &mut [f64], &mut [f64]) {
+        let input = if first { &self.x } else { &self.work2 };
+        (input, &mut self.r, &mut self.work)
     }
 
     /// Vector v's Step 7 from its refined δq' in `x`.

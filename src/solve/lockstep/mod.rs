@@ -29,6 +29,7 @@ use super::newmark::{
     assemble_unit_from_state, end_step, linear_finite, start, unit_due, unit_failed,
 };
 use super::outcome::{Observer, Outcome};
+use super::rider::Rider;
 use super::settings::NewmarkSettings;
 use super::stats::IntegrationStats;
 use super::step::{effective_load_and_predictor, linear_finish, linear_right_hand_side};
@@ -52,6 +53,18 @@ pub trait LaneSystem<const W: usize>: System + Sized {
         d: [Dynamic; W],
         out: &mut [Lanes<W>],
     );
+    /// `out[l]` = lane l's `tangent_change_mul(q[l], q_ref[l], x[l])` for every lane with
+    /// `x[l]` and `out[l]` given (`states` = (q, q_ref)); false when these systems have no
+    /// lane kernel for it (each lane then runs its own).
+    fn tangent_change_lanes(
+        _unit: &mut Self::UnitLanes,
+        _systems: [&Self; W],
+        _states: ([&[f64]; W], [&[f64]; W]),
+        _x: [Option<&[f64]>; W],
+        _out: [Option<&mut [f64]>; W],
+    ) -> bool {
+        false
+    }
 }
 
 /// A unit's lane kernel data and its lane vectors.
@@ -159,29 +172,22 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
     let riding = tangents.iter().any(Option::is_some);
     for l in 0..W {
         let (system, ws, observer) = (&mut *systems[l], &mut *lanes[l], &mut *observers[l]);
-        let started = match tangents[l].as_deref_mut() {
-            Some(t) => start(
-                system,
-                settings,
-                ws,
-                observer,
-                &mut stats[l],
-                None,
-                &mut [t],
-                &k,
-            ),
-            None => start(
-                system,
-                settings,
-                ws,
-                observer,
-                &mut stats[l],
-                None,
-                &mut [],
-                &k,
-            ),
+        let mut tangent = tangents[l].as_deref_mut().map(|t| t as &mut dyn Rider<S>);
+        let riders = match &mut tangent {
+            Some(t) => std::slice::from_mut(t),
+            None => &mut [],
         };
-        ended[l] = match started {
+        let begun = start(
+            system,
+            settings,
+            ws,
+            observer,
+            &mut stats[l],
+            None,
+            riders,
+            &k,
+        );
+        ended[l] = match begun {
             Err(outcome) => Some(outcome),
             Ok(true) => Some(Outcome::Completed),
             Ok(false) => None,
@@ -298,6 +304,7 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
                 by_lane,
                 &mut lanes,
                 &mut tangents,
+                &mut forces,
                 &k,
                 converged,
                 step,

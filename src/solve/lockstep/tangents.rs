@@ -1,15 +1,14 @@
 //! The tangent vectors of a batch's cases (MODEL.md §9) riding the lockstep: each lane's
 //! vectors step through the scalar [`Tangents`] code in its order — the right-hand sides
-//! of the vectors after the first, the refinement's residuals ΔK x and ΔK c, Step 7, the
-//! renormalisation — while the first vector's right-hand side M u + C w and every solve
-//! (the first one and each correction of the refinement) run in lanes. A lane refines
-//! until its own test passes; the others are masked. So each case's tangent is bit for bit
-//! its run alone.
+//! of the vectors after the first, the refinement's tests and updates, Step 7, the
+//! renormalisation — while the first vector's right-hand side M u + C w, every solve (the
+//! first one and each correction of the refinement) and the refinement's ΔK products (the
+//! system's lane kernel, where it has one) run in lanes. A lane refines until its own test
+//! passes; the others are masked. So each case's tangent is bit for bit its run alone.
 
-use super::Batch;
+use super::{Batch, LaneSystem, UnitForces};
 use crate::solve::constants::NewmarkConstants;
 use crate::solve::rider::Pending;
-use crate::solve::system::System;
 use crate::solve::tangent::Tangents;
 use crate::solve::workspace::Workspace;
 
@@ -53,13 +52,15 @@ impl<const W: usize> Batch<W> {
     }
 
     /// After step `step` (from 0) converged in the live lanes to their `ws.next` at time
-    /// t: each lane's vectors through the linearised step, the solves in lanes.
+    /// t: each lane's vectors through the linearised step, the solves and the ΔK
+    /// products in lanes.
     #[allow(clippy::too_many_arguments)]
-    pub(super) fn step_tangents<S: System>(
+    pub(super) fn step_tangents<S: LaneSystem<W>>(
         &mut self,
         systems: [&S; W],
         lanes: &mut [&mut Workspace; W],
         tangents: &mut LaneTangents<W>,
+        forces: &mut UnitForces<W, S>,
         k: &NewmarkConstants,
         live: [bool; W],
         step: u64,
@@ -73,21 +74,19 @@ impl<const W: usize> Batch<W> {
         for v in 0..vectors.unwrap_or(0) {
             let mut first = [false; W];
             let mut targets = [0.0; W];
+            let mut vector_of = [false; W];
             for l in (0..W).filter(|&l| on[l]) {
                 let tangent = tangents[l].as_deref_mut().expect("on");
-                first[l] = v < tangent.vectors() && tangent.right_hand_side_of(lanes[l], k, v);
+                vector_of[l] = v < tangent.vectors();
+                first[l] = vector_of[l] && tangent.right_hand_side_of(lanes[l], k, v);
             }
             self.solve_tangents(lanes, tangents, first, true);
-            let mut refinements = [0u32; W];
-            let mut active = [false; W];
-            for l in (0..W).filter(|&l| on[l]) {
-                let tangent = tangents[l].as_deref_mut().expect("on");
-                if v < tangent.vectors() {
-                    targets[l] = tangent.first_residual(systems[l], lanes[l]);
-                    active[l] = true;
-                }
+            change_products(systems, lanes, tangents, forces, vector_of, true);
+            for l in (0..W).filter(|&l| vector_of[l]) {
+                targets[l] = tangents[l].as_deref().expect("on").refinement_target();
             }
-            let vector_of = active;
+            let mut refinements = [0u32; W];
+            let mut active = vector_of;
             loop {
                 for l in 0..W {
                     active[l] &= tangents[l]
@@ -100,9 +99,10 @@ impl<const W: usize> Batch<W> {
                 self.solve_tangents(lanes, tangents, active, false);
                 for l in (0..W).filter(|&l| active[l]) {
                     let tangent = tangents[l].as_deref_mut().expect("active");
-                    tangent.correct(systems[l], lanes[l], refinements[l]);
+                    tangent.apply_correction(refinements[l]);
                     refinements[l] += 1;
                 }
+                change_products(systems, lanes, tangents, forces, active, false);
             }
             for l in (0..W).filter(|&l| vector_of[l]) {
                 let tangent = tangents[l].as_deref_mut().expect("on");
@@ -132,5 +132,38 @@ impl<const W: usize> Batch<W> {
             Some(t.solve_target(first))
         });
         self.factor.solve_each(lanes, vectors);
+    }
+}
+
+/// The refinement's ΔK products of the lanes in `which` (their first residuals, or the
+/// products after a correction): by the systems' lane kernel, else each lane's own.
+fn change_products<const W: usize, S: LaneSystem<W>>(
+    systems: [&S; W],
+    lanes: &[&mut Workspace; W],
+    tangents: &mut LaneTangents<W>,
+    forces: &mut UnitForces<W, S>,
+    which: [bool; W],
+    first: bool,
+) {
+    let states = (
+        std::array::from_fn(|l| &lanes[l].next.q[..]),
+        std::array::from_fn(|l| &lanes[l].factored_at[..]),
+    );
+    if let Some(unit) = forces.lanes.as_mut() {
+        let (mut x, mut out) = ([None; W], [const { None }; W]);
+        for (l, t) in tangents.iter_mut().enumerate() {
+            if let Some(t) = t.as_deref_mut().filter(|_| which[l]) {
+                let (input, output, _) = t.product(first);
+                (x[l], out[l]) = (Some(input), Some(output));
+            }
+        }
+        if S::tangent_change_lanes(unit, systems, states, x, out) {
+            return;
+        }
+    }
+    for l in (0..W).filter(|&l| which[l]) {
+        let tangent = tangents[l].as_deref_mut().expect("which");
+        let (x, out, work) = tangent.product(first);
+        systems[l].tangent_change_mul(states.0[l], states.1[l], x, out, work);
     }
 }
