@@ -139,6 +139,17 @@ fn the_lane_factorisation_and_solve_give_each_matrix_its_own_bits() {
     assert_eq!(lanes.factorise(&s, &bad).map_err(|(w, _)| w), Err(2));
 }
 
+/// The four models' systems with joint map `map` (Rayleigh 0.5 1/s, 1e−5 s).
+fn systems_with(map: kedsweep::fem::model::JointMap) -> Vec<MechanismSystem> {
+    models()
+        .into_iter()
+        .map(|mut m| {
+            m.joint_map = map;
+            MechanismSystem::with_rayleigh(m, (0.5, 1e-5))
+        })
+        .collect()
+}
+
 /// The restoring force f_int(q) − (Q(q) − Q) + D q of the lockstep integrator's Newton,
 /// with the second-order joint map (the default) and the first-order one: each lane bit
 /// for bit its system's own `restoring_force`, with its own loads and D coefficients.
@@ -148,13 +159,7 @@ fn the_lane_restoring_force_gives_each_case_its_own_bits_with_either_joint_map()
     use kedsweep::fem::model::JointMap;
     use kedsweep::solve::system::Dynamic;
     for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
-        let mut systems: Vec<MechanismSystem> = models()
-            .into_iter()
-            .map(|mut m| {
-                m.joint_map = map;
-                MechanismSystem::with_rayleigh(m, (0.5, 1e-5))
-            })
-            .collect();
+        let mut systems = systems_with(map);
         let n = systems[0].n_dof();
         let mut load = vec![0.0; n];
         for s in systems.iter_mut() {
@@ -191,13 +196,7 @@ fn the_lane_tangent_change_gives_each_case_its_own_bits_with_either_joint_map() 
     use kedsweep::fem::model::JointMap;
     use kedsweep::solve::lockstep::LaneSystem;
     for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
-        let mut systems: Vec<MechanismSystem> = models()
-            .into_iter()
-            .map(|mut m| {
-                m.joint_map = map;
-                MechanismSystem::with_rayleigh(m, (0.5, 1e-5))
-            })
-            .collect();
+        let mut systems = systems_with(map);
         let n = systems[0].n_dof();
         let (mut q_ref, _) = displacements(n, 5, 1e-3);
         let (mut q, _) = displacements(n, 6, 1e-3);
