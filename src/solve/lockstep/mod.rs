@@ -3,12 +3,13 @@
 //! case keeps its own system, workspace and observer, and every scalar part of its step is
 //! the scalar integrator's own code ([`crate::solve::newmark`], [`crate::solve::step`]);
 //! what the lanes share is done once for W cases with every value a lane: the unit's K*
-//! factorisation, the Newton and linear solves, and the Step-5 product M u, C w. Lanes
-//! never mix and follow the scalar operation order, so a case's numbers are bit for bit
-//! those of its run alone, in any batch position and with any partners.
+//! factorisation, the Newton and linear solves, the Step-5 product M u, C w and the
+//! Newton restoring force. Lanes never mix and follow the scalar operation order, so a
+//! case's numbers are bit for bit those of its run alone, in any batch position and with
+//! any partners.
 //!
-//! The tangent vectors of λ₁ ride a batch (`tangents`: their solves in lanes); a twin
-//! does not yet, and its cases run alone.
+//! The tangent vectors of λ₁ ride a batch (`tangents`: their right-hand side, solves and
+//! ΔK products in lanes); a twin does not yet, and its cases run alone.
 
 pub mod factor;
 pub mod newton;
