@@ -26,3 +26,4 @@ pub mod stress;
 pub mod system;
 pub mod tangent_change;
 pub mod tangent_change_lanes;
+pub mod tangent_change_pass;
