@@ -355,13 +355,10 @@ impl Tangents {
     /// [`Self::correct`] without its product: x ∓= r, and what was solved set aside as
     /// the product's input ([`Self::product`]).
     pub(super) fn apply_correction(&mut self, refinements: u32) {
-        let negated = refinements % 2 == 0; // r held −residual
+        // r held −residual after an even count: x + (−1)·c is x − c bit for bit.
+        let sign = if refinements % 2 == 0 { -1.0 } else { 1.0 };
         for (x, c) in self.x.iter_mut().zip(&self.r) {
-            if negated {
-                *x -= c;
-            } else {
-                *x += c;
-            }
+            *x += sign * c;
         }
         std::mem::swap(&mut self.r, &mut self.work2);
     }
