@@ -263,3 +263,72 @@ fn the_lane_tangent_change_gives_each_case_its_own_bits_with_either_joint_map() 
         check(&mut lanes, &q, &q_ref, 24, [true; W]);
     }
 }
+
+/// The unit's M, K_L and K_T(q) assembled in lanes (`LaneSystem::assemble_unit_lanes`),
+/// with either joint map, at two units (the interior positions are made at the first and
+/// reused): each lane bit for bit its system's own sparse `mass`, `linear_stiffness` and
+/// `tangent`, which the scalar integrator factorises.
+#[test]
+fn the_lane_unit_assembly_gives_each_case_its_own_matrices_with_either_joint_map() {
+    use kedsweep::fem::model::JointMap;
+    use kedsweep::solve::lockstep::LaneSystem;
+    use kedsweep::solve::lockstep::unit::LaneMatrix;
+    for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
+        let mut systems = systems_with(map);
+        let n = systems[0].n_dof();
+        let pattern = Arc::new(Pattern::from_entries(n, systems[0].structure()));
+        let mut slot = None;
+        let mut load = vec![0.0; n];
+        for (unit, t) in [0.37, 0.81].into_iter().enumerate() {
+            for s in systems.iter_mut() {
+                s.begin_unit(t);
+                s.load(t, &mut load);
+            }
+            let (q, _) = displacements(n, 30 + unit as u64, 1e-3);
+            let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
+            <MechanismSystem as LaneSystem<W>>::unit_lanes(&mut slot, by_lane);
+            let nnz = pattern.nnz();
+            let mut lanes = vec![vec![[0.0; W]; nnz]; 3];
+            let [m, kl, kt] = &mut lanes[..] else {
+                unreachable!()
+            };
+            let matrices = (
+                LaneMatrix::new(&pattern, m),
+                LaneMatrix::new(&pattern, kl),
+                LaneMatrix::new(&pattern, kt),
+            );
+            let q_by_lane = std::array::from_fn(|w| &q[w][..]);
+            let unit_lanes = slot.as_mut().expect("a nonlinear mesh has lane data");
+            let done = <MechanismSystem as LaneSystem<W>>::assemble_unit_lanes(
+                unit_lanes, by_lane, q_by_lane, matrices,
+            );
+            assert!(done, "{map:?}: a nonlinear mesh has the lane assembly");
+            for w in 0..W {
+                let mut expected: Vec<SymMatrix> = (0..3)
+                    .map(|_| SymMatrix::zeros_like_pattern(&pattern, false))
+                    .collect();
+                systems[w].mass(&mut expected[0]);
+                systems[w].linear_stiffness(&mut expected[1]);
+                systems[w].tangent(&q[w], &mut expected[2]);
+                for (name, (lane, expected)) in
+                    ["M", "K_L", "K_T"].iter().zip(lanes.iter().zip(&expected))
+                {
+                    let SymMatrix::Sparse(expected) = expected else {
+                        unreachable!()
+                    };
+                    let lane: Vec<f64> = lane.iter().map(|v| v[w]).collect();
+                    assert_eq!(
+                        bits(&lane),
+                        bits(&expected.values),
+                        "{map:?}, unit {unit}: {name} of lane {w}"
+                    );
+                }
+            }
+            let kt = &lanes[2];
+            assert!(
+                kt.iter().any(|v| v[0].to_bits() != v[3].to_bits()),
+                "the lanes' K_T differ"
+            );
+        }
+    }
+}

@@ -6,6 +6,7 @@
 //! force is bit for bit case l's own (issue 18's lockstep integrator, docs/LOCKSTEP.md).
 //! Built once per time unit from the frozen systems.
 
+use super::assembly_lanes::AssemblyLanes;
 use super::joint::{JointAt, MAX_JOINT_VARS, to_global, to_local};
 use super::pass_lanes::LimbLanes;
 use super::system::MechanismSystem;
@@ -13,6 +14,7 @@ use super::tangent_change_lanes::ChangeLanes;
 use crate::mechanism::geometry::LIMBS;
 use crate::solve::lanes::Lanes;
 use crate::solve::lockstep::LaneSystem;
+use crate::solve::lockstep::unit::LaneMatrix;
 use crate::solve::system::Dynamic;
 
 /// A unit's frozen mechanisms of one mesh as lanes.
@@ -21,6 +23,8 @@ pub struct MechanismLanes<const W: usize> {
     limbs: Vec<LimbLanes<W>>,
     /// The tangent refinement's ΔK caches (`fem::tangent_change_lanes`).
     change: ChangeLanes<W>,
+    /// The unit assembly's positions (`fem::assembly_lanes`).
+    assembly: AssemblyLanes<W>,
     hidden_dofs: [[usize; 3]; LIMBS],
     platform_start: usize,
     hidden_mass: [Lanes<W>; LIMBS],
@@ -38,6 +42,7 @@ impl<const W: usize> MechanismLanes<W> {
             .collect::<Option<Vec<_>>>()?;
         let mut lanes = MechanismLanes {
             change: ChangeLanes::new(&limbs, first.model.n_dof()),
+            assembly: AssemblyLanes::default(),
             limbs,
             hidden_dofs: std::array::from_fn(|i| first.frozen.limbs[i].hidden_dofs),
             platform_start: first.model.layout.platform().start,
@@ -174,6 +179,18 @@ impl<const W: usize> LaneSystem<W> for MechanismSystem {
         out: &mut [Lanes<W>],
     ) {
         unit.restoring_force(systems, q, d, out);
+    }
+
+    fn assemble_unit_lanes(
+        unit: &mut MechanismLanes<W>,
+        systems: [&Self; W],
+        q: [&[f64]; W],
+        matrices: (LaneMatrix<'_, W>, LaneMatrix<'_, W>, LaneMatrix<'_, W>),
+    ) -> bool {
+        let MechanismLanes {
+            limbs, assembly, ..
+        } = unit;
+        assembly.assemble(limbs, systems, q, matrices)
     }
 
     fn tangent_change_lanes(

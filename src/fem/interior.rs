@@ -17,11 +17,11 @@ use crate::vec3::{M3, V3};
 /// The limb frame's products every interior block uses.
 #[derive(Debug, Clone)]
 pub struct FrameProducts {
-    frame: [V3; 3],
+    pub(super) frame: [V3; 3],
     /// x xᵀ for the limb axis x.
-    axial: M3,
+    pub(super) axial: M3,
     /// y zᵀ − z yᵀ.
-    coupling: M3,
+    pub(super) coupling: M3,
 }
 
 impl FrameProducts {

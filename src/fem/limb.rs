@@ -57,6 +57,14 @@ impl FrozenLimb {
         );
     }
 
+    /// `sink += ` the hidden piston's lumped mass on its three translations (after the
+    /// limb's elements in M).
+    pub fn add_hidden_mass<A: Accumulate + ?Sized>(&self, sink: &mut A) {
+        for &d in &self.hidden_dofs {
+            sink.add(d, d, self.hidden_mass);
+        }
+    }
+
     /// `visit(e, δ_e(q))` for each element in order ([`pass`]): the element's local
     /// deformation at the state q, `A_e q`, plus Λ e at the end nodes when the limb has
     /// the second-order joint map.

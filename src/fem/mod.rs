@@ -5,6 +5,7 @@
 //! Index loops mirror the formulas of MODEL.md, so `needless_range_loop` is allowed here.
 #![allow(clippy::needless_range_loop)]
 
+pub mod assembly_lanes;
 pub mod buckling;
 pub mod damping;
 pub mod dofs;

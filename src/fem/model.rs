@@ -173,10 +173,13 @@ impl MechanismModel {
             for e in &limb.elements {
                 e.scatter_matrix(&limb.products, &e.mass, None, sink);
             }
-            for &d in &limb.hidden_dofs {
-                sink.add(d, d, limb.hidden_mass);
-            }
+            limb.add_hidden_mass(sink);
         }
+        self.add_platform_mass(frozen, sink);
+    }
+
+    /// `sink += ` the platform's m_0 and I (the last term of `mass`).
+    pub fn add_platform_mass<A: Accumulate + ?Sized>(&self, frozen: &Frozen, sink: &mut A) {
         let p = self.layout.platform().start;
         for k in 0..3 {
             sink.add(p + k, p + k, self.platform_mass);

@@ -37,17 +37,17 @@ pub(super) struct ElementLanes<const W: usize> {
     pub(super) k_b: [[Lanes<W>; 12]; 12],
     pub(super) g: [[Lanes<W>; 12]; 12],
     /// M_e and K_L, for the element's share of D (the restoring force).
-    mass: [[Lanes<W>; 12]; 12],
-    k_l: [[Lanes<W>; 12]; 12],
-    length: Lanes<W>,
-    axial_rigidity: Lanes<W>,
+    pub(super) mass: [[Lanes<W>; 12]; 12],
+    pub(super) k_l: [[Lanes<W>; 12]; 12],
+    pub(super) length: Lanes<W>,
+    pub(super) axial_rigidity: Lanes<W>,
 }
 
 /// W frozen limbs of one shape, lane by lane.
 #[derive(Debug, Clone)]
 #[repr(align(64))]
 pub struct LimbLanes<const W: usize> {
-    frame: [[Lanes<W>; 3]; 3],
+    pub(super) frame: [[Lanes<W>; 3]; 3],
     pub(super) nodes: Vec<NodeLanes<W>>,
     pub(super) elements: Vec<ElementLanes<W>>,
 }

@@ -76,6 +76,12 @@ impl MechanismSystem {
         &self.loads
     }
 
+    /// Notes that the K_T just assembled (outside `tangent`: the lockstep assembly) used
+    /// this unit's end-node loads, as `tangent` does.
+    pub(super) fn note_tangent_loads(&self) {
+        self.tangent_loads.set(self.loads);
+    }
+
     /// The tangent-change cache, the end-node loads of now and those of the K_T
     /// factorised (the two states' loads of `tangent_change_mul`).
     pub(super) fn tangent_change_parts(&self) -> (&RefCell<TangentChange>, JointLoads) {

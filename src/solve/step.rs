@@ -28,6 +28,15 @@ pub(super) fn assemble_unit<S: System>(
     k: &NewmarkConstants,
 ) {
     system.begin_unit(t);
+    assemble_unit_matrices(system, ws, k);
+}
+
+/// The matrices of a unit already frozen: M, K_L, C, D and K* at `ws.next.q`.
+pub(super) fn assemble_unit_matrices<S: System>(
+    system: &S,
+    ws: &mut Workspace,
+    k: &NewmarkConstants,
+) {
     ws.mass.clear();
     system.mass(&mut ws.mass);
     ws.linear.clear();

@@ -43,16 +43,33 @@ impl<const W: usize> LaneFactor<W> {
         lanes: &mut [&mut Workspace; W],
         live: [bool; W],
     ) -> [Option<Result<LltKind, LltError>>; W] {
+        let matrices = std::array::from_fn(|l| &lanes[l].effective);
+        interleave_values(matrices, &mut self.values);
+        self.factorise_values(lanes, live)
+    }
+
+    /// The lane K* values, for a unit assembled in lanes ([`Self::factorise_values`]).
+    pub(super) fn values_mut(&mut self) -> &mut LaneVec<W> {
+        &mut self.values
+    }
+
+    /// [`Self::factorise_unit`] of the K* already in the lane values (lane l's as
+    /// `lanes[l].effective` holds it, which a lane's own slot factorises).
+    pub(super) fn factorise_values(
+        &mut self,
+        lanes: &mut [&mut Workspace; W],
+        live: [bool; W],
+    ) -> [Option<Result<LltKind, LltError>>; W] {
         let mut results = [const { None }; W];
         let mut serve = live;
         self.own = [false; W];
         while let Some(donor) = serve.iter().position(|&s| s) {
             // A lane not served holds a served lane's K*: positive definite, and unread.
-            let matrices = std::array::from_fn(|l| {
-                let from = if serve[l] { l } else { donor };
-                &lanes[from].effective
-            });
-            interleave_values(matrices, &mut self.values);
+            for v in self.values.iter_mut() {
+                for l in (0..W).filter(|&l| !serve[l]) {
+                    v[l] = v[donor];
+                }
+            }
             match self.factor.factorise(&self.symbolic.rows, &self.values) {
                 Ok(()) => break,
                 Err((l, _)) => {

@@ -15,6 +15,7 @@ pub mod factor;
 pub mod newton;
 pub mod products;
 pub mod tangents;
+pub mod unit;
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -22,13 +23,12 @@ use std::time::Instant;
 use self::factor::LaneFactor;
 use self::products::UnitMatrices;
 pub use self::tangents::LaneTangents;
+use self::unit::{LaneMatrix, UnitAssembly};
 use super::constants::NewmarkConstants;
 use super::lanes::LaneVec;
 use super::lanes::Lanes;
 use super::matrix::{Pattern, SymMatrix};
-use super::newmark::{
-    assemble_unit_from_state, end_step, linear_finite, start, unit_due, unit_failed,
-};
+use super::newmark::{end_step, linear_finite, start, unit_due, unit_failed};
 use super::outcome::{Observer, Outcome};
 use super::rider::Rider;
 use super::settings::NewmarkSettings;
@@ -54,6 +54,18 @@ pub trait LaneSystem<const W: usize>: System + Sized {
         d: [Dynamic; W],
         out: &mut [Lanes<W>],
     );
+    /// Lane l of `mass`, `linear`, `tangent` += lane l's M, K_L and K_T(q[l]) for every
+    /// lane, with every entry's additions in the scalar assembly's order (after every
+    /// lane's `begin_unit` and `unit_lanes`); false, nothing added, when these systems
+    /// have no lane kernel for it (each lane then assembles its own).
+    fn assemble_unit_lanes(
+        _unit: &mut Self::UnitLanes,
+        _systems: [&Self; W],
+        _q: [&[f64]; W],
+        _matrices: (LaneMatrix<'_, W>, LaneMatrix<'_, W>, LaneMatrix<'_, W>),
+    ) -> bool {
+        false
+    }
     /// `out[l]` = lane l's `tangent_change_mul(q[l], q_ref[l], x[l])` for every lane with
     /// `x[l]` and `out[l]` given (`states` = (q, q_ref)); false when these systems have no
     /// lane kernel for it (each lane then runs its own).
@@ -83,6 +95,7 @@ pub struct Batch<const W: usize> {
     pattern: Arc<Pattern>,
     factor: LaneFactor<W>,
     unit: UnitMatrices<W>,
+    assembly: UnitAssembly<W>,
     u: LaneVec<W>,
     w: LaneVec<W>,
     m_u: LaneVec<W>,
@@ -107,6 +120,7 @@ impl<const W: usize> Batch<W> {
             pattern: first.pattern.clone(),
             factor: LaneFactor::new(symbolic, nnz, n),
             unit: UnitMatrices::new(nnz),
+            assembly: UnitAssembly::new(nnz),
             u: LaneVec::zeros(n),
             w: LaneVec::zeros(n),
             m_u: LaneVec::zeros(n),
@@ -161,7 +175,7 @@ pub fn integrate<const W: usize, S: LaneSystem<W>, O: Observer<S>>(
 pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>(
     batch: &mut Batch<W>,
     settings: &NewmarkSettings,
-    systems: [&mut S; W],
+    mut systems: [&mut S; W],
     mut lanes: [&mut Workspace; W],
     observers: [&mut O; W],
     mut tangents: LaneTangents<W>,
@@ -215,10 +229,8 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
         let t_next = (step + 1) as f64 * settings.dt;
         if let Some(reason) = unit_due(settings, step) {
             let t = step as f64 * settings.dt;
-            for l in (0..W).filter(|&l| live[l]) {
-                assemble_unit_from_state(&mut *systems[l], &mut *lanes[l], &k, t);
-            }
-            let results = batch.factor.factorise_unit(&mut lanes, live);
+            let results =
+                batch.begin_unit(&mut systems, &mut lanes, &mut forces, &k, t, live, riding);
             for (l, result) in results.into_iter().enumerate() {
                 match result {
                     Some(Ok(kind)) => {
@@ -228,16 +240,6 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
                     Some(Err(e)) => ended[l] = Some(unit_failed(step, settings, e)),
                     None => {}
                 }
-            }
-            if nonlinear {
-                let by_lane: [&S; W] = std::array::from_fn(|l| &*systems[l]);
-                S::unit_lanes(&mut forces.lanes, by_lane);
-            }
-            if nonlinear || riding {
-                let by_lane =
-                    |f: fn(&Workspace) -> &SymMatrix| std::array::from_fn(|l| f(lanes[l]));
-                products::interleave_values(by_lane(|ws| &ws.mass), &mut batch.unit.mass);
-                products::interleave_values(by_lane(|ws| &ws.damping), &mut batch.unit.damping);
             }
         }
         let live: [bool; W] = std::array::from_fn(|l| ended[l].is_none());
