@@ -7,7 +7,7 @@
 //! Built once per time unit from the frozen systems.
 
 use super::assembly_lanes::AssemblyLanes;
-use super::joint::{JointAt, MAX_JOINT_VARS, to_global, to_local};
+use super::joint_lanes::{JointLanes, to_global, to_local};
 use super::pass_lanes::LimbLanes;
 use super::system::MechanismSystem;
 use super::tangent_change_lanes::ChangeLanes;
@@ -25,6 +25,8 @@ pub struct MechanismLanes<const W: usize> {
     change: ChangeLanes<W>,
     /// The unit assembly's positions (`fem::assembly_lanes`).
     assembly: AssemblyLanes<W>,
+    /// Each limb's two ends under the second-order joint map, on lanes.
+    ends: Vec<Option<[JointLanes<W>; 2]>>,
     hidden_dofs: [[usize; 3]; LIMBS],
     platform_start: usize,
     hidden_mass: [Lanes<W>; LIMBS],
@@ -40,7 +42,19 @@ impl<const W: usize> MechanismLanes<W> {
         let limbs = (0..LIMBS)
             .map(|i| LimbLanes::of(systems.map(|s| &s.frozen.limbs[i])))
             .collect::<Option<Vec<_>>>()?;
+        let ends = (0..LIMBS)
+            .map(|i| {
+                let joints = systems.map(|s| s.frozen.limbs[i].joints.as_ref());
+                if joints.iter().all(Option::is_none) {
+                    return Some(None);
+                }
+                let joints = joints.iter().copied().collect::<Option<Vec<_>>>()?;
+                let end = |j: usize| JointLanes::of(std::array::from_fn(|l| &joints[l][j]));
+                Some(Some([end(0)?, end(1)?]))
+            })
+            .collect::<Option<Vec<_>>>()?;
         let mut lanes = MechanismLanes {
+            ends,
             change: ChangeLanes::new(&limbs, first.model.n_dof()),
             assembly: AssemblyLanes::default(),
             limbs,
@@ -68,6 +82,19 @@ impl<const W: usize> MechanismLanes<W> {
         }
         for (i, limb) in self.limbs.iter_mut().enumerate() {
             if !limb.refresh(systems.map(|s| &s.frozen.limbs[i])) {
+                return false;
+            }
+            let joints = systems.map(|s| s.frozen.limbs[i].joints.as_ref());
+            let fits = match &mut self.ends[i] {
+                None => joints.iter().all(Option::is_none),
+                Some(ends) => {
+                    joints.iter().all(Option::is_some) && {
+                        let of = |j: usize| std::array::from_fn(|l| &joints[l].unwrap()[j]);
+                        ends[0].refresh(of(0)) && ends[1].refresh(of(1))
+                    }
+                }
+            };
+            if !fits {
                 return false;
             }
         }
@@ -98,41 +125,28 @@ impl<const W: usize> MechanismLanes<W> {
         out.fill([0.0; W]);
         let d_lanes = (d.map(|d| d.d_m), d.map(|d| d.d_k));
         for (i, limb) in self.limbs.iter().enumerate() {
-            let joints = systems.map(|s| s.frozen.limbs[i].joints.as_ref());
-            let Some(first) = joints[0] else {
+            let Some(ends) = &self.ends[i] else {
                 limb.add_restoring_force(q, None, d_lanes, out);
                 continue;
             };
-            // Each lane's ends at q: e(z) and H z from its own quadratic parts, written in
-            // place (nested array builders moved these 288-byte states several times).
-            let mut at = [[JointAt::ZERO; 2]; W];
-            let mut offsets = [[[0.0; W]; 6]; 2];
-            for (l, at) in at.iter_mut().enumerate() {
-                let ends = joints[l].expect("one joint map in a batch");
-                for (j, (end, at)) in ends.iter().zip(at.iter_mut()).enumerate() {
-                    let mut z = [0.0; MAX_JOINT_VARS];
-                    for (z, &c) in z.iter_mut().zip(&end.cols[..end.n]) {
-                        *z = q[c][l];
-                    }
-                    end.write_at_vars(&z, at);
-                    let local = to_local(&systems[l].frozen.limbs[i].frame, &at.offset);
-                    for (o, x) in offsets[j].iter_mut().zip(local) {
-                        o[l] = x;
-                    }
-                }
-            }
+            // Each lane's ends at q: e(z) and H z, and e in the limb frame.
+            let frame = &limb.frame;
+            let at = [ends[0].at(q), ends[1].at(q)];
+            let offsets = [
+                to_local(frame, &at[0].offset),
+                to_local(frame, &at[1].offset),
+            ];
             let end_forces = limb.add_restoring_force(q, Some(&offsets), d_lanes, out);
-            for j in 0..2 {
-                for l in 0..W {
-                    let s = systems[l];
-                    let local: [f64; 6] = std::array::from_fn(|r| end_forces[j][r][l]);
-                    let global = to_global(&s.frozen.limbs[i].frame, &local);
-                    let load = &s.joint_loads()[i][j];
-                    let f_net: [f64; 6] = std::array::from_fn(|r| global[r] - load[r]);
-                    let end = &joints[l].expect("one joint map in a batch")[j];
-                    let terms: [f64; MAX_JOINT_VARS] = end.jacobian_transpose(&at[l][j], &f_net);
-                    for v in 0..first[j].n {
-                        out[end.cols[v]][l] += terms[v];
+            for (j, end) in ends.iter().enumerate() {
+                let global = to_global(frame, &end_forces[j]);
+                let f_net: [Lanes<W>; 6] = std::array::from_fn(|r| {
+                    std::array::from_fn(|l| global[r][l] - systems[l].joint_loads()[i][j][r])
+                });
+                let terms = end.jacobian_transpose(&at[j], &f_net);
+                for v in 0..end.n {
+                    let o = &mut out[end.cols[v]];
+                    for l in 0..W {
+                        o[l] += terms[v][l];
                     }
                 }
             }

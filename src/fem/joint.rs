@@ -123,6 +123,16 @@ impl JointQuadratic {
         })
     }
 
+    /// The rows of (u, θ) in which e is not zero, `rows.0..rows.1`.
+    pub(super) fn rows(&self) -> (usize, usize) {
+        self.rows
+    }
+
+    /// H: `h[r][j][k] = ∂²e_r/∂z_j∂z_k`.
+    pub(super) fn h(&self) -> &[Square; 6] {
+        &self.h
+    }
+
     /// z = `q[cols]`.
     pub fn vars(&self, q: &[f64]) -> [f64; MAX_JOINT_VARS] {
         std::array::from_fn(|j| if j < self.n { q[self.cols[j]] } else { 0.0 })

@@ -16,6 +16,7 @@ pub mod force_lanes;
 pub mod frozen_element;
 pub mod interior;
 pub mod joint;
+pub mod joint_lanes;
 pub mod limb;
 pub mod load;
 pub mod modal;
