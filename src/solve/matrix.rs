@@ -56,10 +56,7 @@ impl Accumulate for SparseSymmetric {
         if row < col {
             return; // the mirror (col, row) carries it
         }
-        let k = self
-            .pattern
-            .position(row, col)
-            .unwrap_or_else(|| panic!("entry ({row}, {col}) is outside the model's structure"));
+        let k = self.pattern.assembly_position(row, col);
         self.values[k] += value;
     }
 }

@@ -84,6 +84,13 @@ impl Pattern {
         self.row_idx.len()
     }
 
+    /// Position of entry (row ≥ col) for an assembly into the structure: panics when the
+    /// entry is outside it (a model whose `structure` misses an entry it assembles).
+    pub(super) fn assembly_position(&self, row: usize, col: usize) -> usize {
+        self.position(row, col)
+            .unwrap_or_else(|| panic!("entry ({row}, {col}) is outside the model's structure"))
+    }
+
     /// Position of entry (row ≥ col) in the value array.
     pub(super) fn position(&self, row: usize, col: usize) -> Option<usize> {
         match &self.direct {

@@ -32,10 +32,7 @@ impl<'a, const W: usize> LaneMatrix<'a, W> {
 
     /// The value position of entry (row, col), whichever triangle it is named in.
     pub fn position(&self, row: usize, col: usize) -> usize {
-        let (r, c) = (row.max(col), row.min(col));
-        self.pattern
-            .position(r, c)
-            .unwrap_or_else(|| panic!("entry ({r}, {c}) is outside the model's structure"))
+        self.pattern.assembly_position(row.max(col), row.min(col))
     }
 
     /// Lane `lane` as a scalar assembler: the scalar code adds into it exactly as into
@@ -65,10 +62,7 @@ impl<const W: usize> Accumulate for LaneSink<'_, W> {
         if row < col {
             return; // the mirror (col, row) carries it
         }
-        let k = self
-            .pattern
-            .position(row, col)
-            .unwrap_or_else(|| panic!("entry ({row}, {col}) is outside the model's structure"));
+        let k = self.pattern.assembly_position(row, col);
         self.values[k][self.lane] += value;
     }
 }
