@@ -54,8 +54,8 @@ impl<const W: usize> MechanismLanes<W> {
             })
             .collect::<Option<Vec<_>>>()?;
         let mut lanes = MechanismLanes {
+            change: ChangeLanes::new(&limbs, &ends, first.model.n_dof()),
             ends,
-            change: ChangeLanes::new(&limbs, first.model.n_dof()),
             assembly: AssemblyLanes::default(),
             limbs,
             hidden_dofs: std::array::from_fn(|i| first.frozen.limbs[i].hidden_dofs),
@@ -214,8 +214,13 @@ impl<const W: usize> LaneSystem<W> for MechanismSystem {
         x: [Option<&[f64]>; W],
         out: [Option<&mut [f64]>; W],
     ) -> bool {
-        let MechanismLanes { limbs, change, .. } = unit;
-        change.mul(limbs, systems, states, x, out);
+        let MechanismLanes {
+            limbs,
+            change,
+            ends,
+            ..
+        } = unit;
+        change.mul((limbs, ends), systems, states, x, out);
         true
     }
 }

@@ -25,6 +25,26 @@ pub struct JointAtLanes<const W: usize> {
     pub jacobian: [[Lanes<W>; MAX_JOINT_VARS]; 6],
 }
 
+/// `H : f` on lanes (a joint stiffness, [`super::ends::JointStiffness`] per lane).
+pub type Contracted<const W: usize> = [[Lanes<W>; MAX_JOINT_VARS]; MAX_JOINT_VARS];
+
+impl<const W: usize> JointAtLanes<W> {
+    pub const ZERO: Self = JointAtLanes {
+        offset: [[0.0; W]; 6],
+        jacobian: [[[0.0; W]; MAX_JOINT_VARS]; 6],
+    };
+
+    /// Lane `l` := the scalar `at`.
+    pub fn set_lane(&mut self, l: usize, at: &super::joint::JointAt) {
+        for r in 0..6 {
+            self.offset[r][l] = at.offset[r];
+            for j in 0..MAX_JOINT_VARS {
+                self.jacobian[r][j][l] = at.jacobian[r][j];
+            }
+        }
+    }
+}
+
 impl<const W: usize> JointLanes<W> {
     /// The ends `ends[l]` as lanes; `None` when their shapes differ.
     pub fn of(ends: [&JointQuadratic; W]) -> Option<Self> {
@@ -69,10 +89,7 @@ impl<const W: usize> JointLanes<W> {
                 [0.0; W]
             }
         });
-        let mut at = JointAtLanes {
-            offset: [[0.0; W]; 6],
-            jacobian: [[[0.0; W]; MAX_JOINT_VARS]; 6],
-        };
+        let mut at = JointAtLanes::ZERO;
         for r in self.rows.0..self.rows.1 {
             for j in 0..self.n {
                 let mut sum = [-0.0; W];
@@ -92,6 +109,49 @@ impl<const W: usize> JointLanes<W> {
             at.offset[r] = sum.map(|s| 0.5 * s);
         }
         at
+    }
+
+    /// z = `x[cols]` (`JointQuadratic::vars` per lane).
+    #[inline(always)]
+    pub fn vars(&self, x: &[Lanes<W>]) -> [Lanes<W>; MAX_JOINT_VARS] {
+        std::array::from_fn(|j| {
+            if j < self.n {
+                x[self.cols[j]]
+            } else {
+                [0.0; W]
+            }
+        })
+    }
+
+    /// `(H z) x` for a direction x (`JointQuadratic::jacobian_mul` per lane).
+    #[inline(always)]
+    pub fn jacobian_mul(&self, at: &JointAtLanes<W>, x: &[Lanes<W>]) -> [Lanes<W>; 6] {
+        let y = self.vars(x);
+        std::array::from_fn(|r| {
+            let mut sum = [-0.0; W];
+            for j in 0..self.n {
+                for w in 0..W {
+                    sum[w] += at.jacobian[r][j][w] * y[j][w];
+                }
+            }
+            sum
+        })
+    }
+
+    /// `H : f` over z (`JointQuadratic::contract` per lane).
+    #[inline(always)]
+    pub fn contract(&self, f: &[Lanes<W>; 6]) -> Contracted<W> {
+        let mut s = [[[0.0; W]; MAX_JOINT_VARS]; MAX_JOINT_VARS];
+        for r in self.rows.0..self.rows.1 {
+            for j in 0..self.n {
+                for k in 0..self.n {
+                    for w in 0..W {
+                        s[j][k][w] += f[r][w] * self.h[r][j][k][w];
+                    }
+                }
+            }
+        }
+        s
     }
 
     /// `(H z)ᵀ f` over the variables (`JointQuadratic::jacobian_transpose` per lane).

@@ -1,19 +1,36 @@
 //! ΔK x = (K_T(q) − K_T(q_ref)) x of W mechanisms of one mesh at once, each value a lane:
 //! the tangent refinement's products ([`super::tangent_change`]) with one lane pass per
-//! limb ([`super::tangent_change_pass`]) and its caches and per-lane parts here. The
-//! per-end parts (e(q), H q, J x, Jᵀ f, H : f_net) run per lane in the scalar code. Each
-//! lane's reference state (its unit's factorised K_T) is its own system's scalar cache,
-//! copied into the lanes when it changes; the current state is computed in the pass at a
-//! new q. Every addition happens in the scalar order, so lane l is bit for bit case l's
-//! `tangent_change_mul` (tests/lanes.rs).
+//! limb ([`super::tangent_change_pass`]) and its caches and per-end parts here: e(q), H q,
+//! J x, Jᵀ f and H : f_net on lanes ([`super::joint_lanes`]). Each lane's reference state
+//! (its unit's factorised K_T) is its own system's scalar cache, copied into the lanes
+//! when it changes; the current state is computed in lanes at a new q. Every addition
+//! happens in the scalar order, so lane l is bit for bit case l's `tangent_change_mul`
+//! (tests/lanes.rs).
 
-use super::joint::{JointQuadratic, MAX_JOINT_VARS, to_global, to_local};
+use super::joint::MAX_JOINT_VARS;
+use super::joint_lanes::{Contracted, JointAtLanes, JointLanes, to_global, to_local};
 use super::pass_lanes::LimbLanes;
 use super::system::MechanismSystem;
-use super::tangent_change::{Ends, Key};
+use super::tangent_change::Key;
 use super::tangent_change_pass::{EndLanes, StatesLanes, pass};
-use crate::mechanism::geometry::LIMBS;
-use crate::solve::lanes::LaneVec;
+use crate::solve::lanes::{LaneVec, Lanes};
+
+/// A second-order limb's ends at one state on lanes (`tangent_change::Ends` per lane; the
+/// pass reads the offsets of the current state only).
+#[derive(Debug, Clone, Copy)]
+struct EndsLanes<const W: usize> {
+    at: [JointAtLanes<W>; 2],
+    offset: EndLanes<W>,
+    stiffness: [Contracted<W>; 2],
+}
+
+impl<const W: usize> EndsLanes<W> {
+    const ZERO: Self = EndsLanes {
+        at: [JointAtLanes::ZERO; 2],
+        offset: [[[0.0; W]; 6]; 2],
+        stiffness: [[[[0.0; W]; MAX_JOINT_VARS]; MAX_JOINT_VARS]; 2],
+    };
+}
 
 /// The batch's ΔK caches for one time unit: every element's states in lanes, and per
 /// lane the ends at both states and the key of the current one.
@@ -22,8 +39,10 @@ pub struct ChangeLanes<const W: usize> {
     /// Per limb, per element.
     states: Vec<Vec<StatesLanes<W>>>,
     current: [Key; W],
-    current_ends: [[Option<Ends>; LIMBS]; W],
-    reference_ends: [[Option<Ends>; LIMBS]; W],
+    /// Per limb, its ends on lanes (second-order limbs), at the current state and at the
+    /// reference.
+    current_ends: Vec<Option<EndsLanes<W>>>,
+    reference_ends: Vec<Option<EndsLanes<W>>>,
     /// Lanes whose reference is not yet in the lanes this unit.
     stale: [bool; W],
     q: LaneVec<W>,
@@ -32,8 +51,12 @@ pub struct ChangeLanes<const W: usize> {
 }
 
 impl<const W: usize> ChangeLanes<W> {
-    /// Empty caches for limbs of this shape and n DOFs.
-    pub fn new(limbs: &[LimbLanes<W>], n: usize) -> Self {
+    /// Empty caches for limbs of this shape, their ends `ends`, and n DOFs.
+    pub fn new(limbs: &[LimbLanes<W>], ends: &[Option<[JointLanes<W>; 2]>], n: usize) -> Self {
+        let no_ends: Vec<Option<EndsLanes<W>>> = ends
+            .iter()
+            .map(|e| e.as_ref().map(|_| EndsLanes::ZERO))
+            .collect();
         let zero = StatesLanes {
             now_b: [[0.0; W]; 12],
             then_b: [[0.0; W]; 12],
@@ -47,8 +70,8 @@ impl<const W: usize> ChangeLanes<W> {
                 .map(|l| vec![zero.clone(); l.elements.len()])
                 .collect(),
             current: std::array::from_fn(|_| Key::default()),
-            current_ends: [[None; LIMBS]; W],
-            reference_ends: [[None; LIMBS]; W],
+            current_ends: no_ends.clone(),
+            reference_ends: no_ends,
             stale: [true; W],
             q: LaneVec::zeros(n),
             x: LaneVec::zeros(n),
@@ -81,7 +104,18 @@ impl<const W: usize> ChangeLanes<W> {
                 }
                 s.ea_l[l] = entry.ea_l;
             }
-            self.reference_ends[l].copy_from_slice(ends);
+            for (lanes, end) in self.reference_ends.iter_mut().zip(ends) {
+                if let (Some(lanes), Some(end)) = (lanes, end) {
+                    for j in 0..2 {
+                        lanes.at[j].set_lane(l, &end.state.at[j]);
+                        for (row, from) in lanes.stiffness[j].iter_mut().zip(&end.stiffness[j]) {
+                            for (v, f) in row.iter_mut().zip(from) {
+                                v[l] = *f;
+                            }
+                        }
+                    }
+                }
+            }
         }
     }
 
@@ -90,7 +124,7 @@ impl<const W: usize> ChangeLanes<W> {
     /// loads, bit for bit lane l's `tangent_change_mul`.
     pub fn mul(
         &mut self,
-        limbs: &[LimbLanes<W>],
+        (limbs, ends): (&[LimbLanes<W>], &[Option<[JointLanes<W>; 2]>]),
         systems: [&MechanismSystem; W],
         (q, q_ref): ([&[f64]; W], [&[f64]; W]),
         x: [Option<&[f64]>; W],
@@ -112,7 +146,7 @@ impl<const W: usize> ChangeLanes<W> {
         }
         self.out.fill([0.0; W]);
         for (i, limb) in limbs.iter().enumerate() {
-            self.limb(limb, i, systems, q, x, fresh);
+            self.limb(limb, ends[i].as_ref(), i, systems, fresh);
         }
         for (l, o) in out.into_iter().enumerate() {
             if let Some(o) = o {
@@ -133,88 +167,73 @@ impl<const W: usize> ChangeLanes<W> {
         }
     }
 
-    /// Limb i's element pass in lanes and each given lane's end terms.
+    /// Limb i's element pass and, under the second-order map (`joints`), its end terms,
+    /// in lanes (`self.q` holds the state when `fresh`, `self.x` the directions).
     fn limb(
         &mut self,
         limb: &LimbLanes<W>,
+        joints: Option<&[JointLanes<W>; 2]>,
         i: usize,
         systems: [&MechanismSystem; W],
-        q: [&[f64]; W],
-        x: [Option<&[f64]>; W],
         fresh: bool,
     ) {
-        let frozen = systems.map(|s| &s.frozen.limbs[i]);
-        let joints: [Option<&[JointQuadratic; 2]>; W] = frozen.map(|f| f.joints.as_ref());
-        let given = |l: usize| joints[l].zip(x[l]);
+        let inputs = (&self.q[..], &self.x[..]);
+        let states = &mut self.states[i];
+        let Some(joints) = joints else {
+            pass(limb, states, inputs, fresh, None, &mut self.out);
+            return;
+        };
+        let (Some(now), Some(then)) = (&mut self.current_ends[i], &self.reference_ends[i]) else {
+            unreachable!("a second-order limb's ends are kept at both states");
+        };
+        let frame = &limb.frame;
         if fresh {
-            for l in 0..W {
-                // The ends at the new state (their stiffness follows from the pass).
-                self.current_ends[l][i] = given(l).map(|(j, _)| Ends {
-                    state: frozen[l].end_state(j, q[l]),
-                    stiffness: [[[0.0; MAX_JOINT_VARS]; MAX_JOINT_VARS]; 2],
-                });
-            }
+            // The ends at the new state (their stiffness follows from the pass).
+            now.at = [joints[0].at(&self.q), joints[1].at(&self.q)];
+            now.offset = now.at.map(|at| to_local(frame, &at.offset));
         }
-        let mut offsets: EndLanes<W> = [[[0.0; W]; 6]; 2];
         let mut px: [EndLanes<W>; 2] = [[[[0.0; W]; 6]; 2]; 2];
-        for l in 0..W {
-            let Some((joints, x)) = given(l) else {
-                continue;
-            };
-            let states = [&self.current_ends[l][i], &self.reference_ends[l][i]];
-            for (k, ends) in states.into_iter().enumerate() {
-                let Some(ends) = ends else { continue };
-                for j in 0..2 {
-                    let y = joints[j].jacobian_mul(&ends.state.at[j], x);
-                    let local = to_local(&frozen[l].frame, &y);
-                    for r in 0..6 {
-                        px[k][j][r][l] = local[r];
-                        if k == 0 {
-                            offsets[j][r][l] = ends.state.offset[j][r];
-                        }
-                    }
-                }
+        for (k, ends) in [&*now, then].into_iter().enumerate() {
+            for j in 0..2 {
+                px[k][j] = to_local(frame, &joints[j].jacobian_mul(&ends.at[j], &self.x));
             }
         }
-        let second = joints[0].is_some();
-        let (forces, products) = pass(
-            limb,
-            &mut self.states[i],
-            (&self.q, &self.x),
-            fresh,
-            second.then_some((&offsets, &px)),
-            &mut self.out,
-        );
-        for l in 0..W {
-            let Some((joints, x)) = given(l) else {
-                continue;
-            };
-            let (Some(now), Some(then)) =
-                (&mut self.current_ends[l][i], &self.reference_ends[l][i])
-            else {
-                continue;
-            };
-            if fresh {
-                let forces: [[f64; 6]; 2] =
-                    std::array::from_fn(|j| std::array::from_fn(|r| forces[j][r][l]));
-                let loads = &systems[l].joint_loads()[i];
-                now.stiffness = frozen[l].joint_stiffness(joints, &forces, loads);
-            }
-            for j in 0..2 {
-                let end = &joints[j];
-                let column = |p: &EndLanes<W>| -> [f64; 6] { std::array::from_fn(|r| p[j][r][l]) };
-                let f_now = to_global(&frozen[l].frame, &column(&products[0]));
-                let f_then = to_global(&frozen[l].frame, &column(&products[1])).map(|v| -v);
-                for (at, f) in [(&now.state.at[j], &f_now), (&then.state.at[j], &f_then)] {
-                    let terms = end.jacobian_transpose(at, f);
-                    for v in 0..end.n {
-                        self.out[end.cols[v]][l] += terms[v];
+        let ends = Some((&now.offset, &px));
+        let (forces, products) = pass(limb, states, inputs, fresh, ends, &mut self.out);
+        if fresh {
+            now.stiffness = std::array::from_fn(|j| {
+                let f = to_global(frame, &forces[j]);
+                let f_net: [Lanes<W>; 6] = std::array::from_fn(|r| {
+                    std::array::from_fn(|l| f[r][l] - systems[l].joint_loads()[i][j][r])
+                });
+                joints[j].contract(&f_net)
+            });
+        }
+        let out = &mut self.out;
+        for (j, end) in joints.iter().enumerate() {
+            let f_now = to_global(frame, &products[0][j]);
+            let f_then = to_global(frame, &products[1][j]).map(|v| v.map(|x| -x));
+            for (at, f) in [(&now.at[j], &f_now), (&then.at[j], &f_then)] {
+                let terms = end.jacobian_transpose(at, f);
+                for v in 0..end.n {
+                    let o = &mut out[end.cols[v]];
+                    for l in 0..W {
+                        o[l] += terms[v][l];
                     }
                 }
-                let y = end.vars(x);
-                for a in 0..end.n {
-                    let s = |b: usize| now.stiffness[j][a][b] - then.stiffness[j][a][b];
-                    self.out[end.cols[a]][l] += (0..end.n).map(|b| s(b) * y[b]).sum::<f64>();
+            }
+            let y = end.vars(&self.x);
+            let (s_now, s_then) = (&now.stiffness[j], &then.stiffness[j]);
+            for a in 0..end.n {
+                let mut sum = [-0.0; W];
+                for b in 0..end.n {
+                    for l in 0..W {
+                        sum[l] += (s_now[a][b][l] - s_then[a][b][l]) * y[b][l];
+                    }
+                }
+                let o = &mut out[end.cols[a]];
+                for l in 0..W {
+                    o[l] += sum[l];
                 }
             }
         }
