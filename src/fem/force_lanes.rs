@@ -1,8 +1,8 @@
 //! The restoring force f_int(q) − (Q(q) − Q) + D q of W mechanisms of one mesh at once,
 //! each value a lane: [`super::model::MechanismModel::restoring_force`] with the element passes on W
-//! lanes ([`LimbLanes::add_restoring_force`]) and the small per-end parts (the joint
-//! map's e(q), H q and (H q)ᵀ f_net, a handful of products per end) per lane in the scalar
-//! code itself. Every addition into the force happens in the scalar order, so lane l's
+//! lanes ([`LimbLanes::add_restoring_force`]) and the joint map's per-end parts (e(q),
+//! H q and (H q)ᵀ f_net) on lanes too ([`super::joint_lanes`]). Every addition into the
+//! force happens in the scalar order, so lane l's
 //! force is bit for bit case l's own (issue 18's lockstep integrator, docs/LOCKSTEP.md).
 //! Built once per time unit from the frozen systems.
 

@@ -2,9 +2,9 @@
 //! one structure and one set of Newmark settings integrated together, step by step. Each
 //! case keeps its own system, workspace and observer, and every scalar part of its step is
 //! the scalar integrator's own code ([`crate::solve::newmark`], [`crate::solve::step`]);
-//! what the lanes share is done once for W cases with every value a lane: the unit's K*
-//! factorisation, the Newton and linear solves, the Step-5 product M u, C w and the
-//! Newton restoring force. Lanes never mix and follow the scalar operation order, so a
+//! what the lanes share is done once for W cases with every value a lane: the unit's
+//! assembly (`unit`, by the system's lane kernel) and K* factorisation, the Newton and
+//! linear solves, the Step-5 product M u, C w and the Newton restoring force. Lanes never mix and follow the scalar operation order, so a
 //! case's numbers are bit for bit those of its run alone, in any batch position and with
 //! any partners.
 //!
