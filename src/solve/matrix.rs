@@ -47,7 +47,15 @@ impl SparseSymmetric {
     }
 }
 
-impl Accumulate for SparseSymmetric {
+/// Values held as the lower triangle on a [`Pattern`] (a sparse matrix; one lane of
+/// lane matrices): an assembler's (i, j) and (j, i) land on one value position.
+pub trait LowerTriangle {
+    fn pattern(&self) -> &Pattern;
+    /// `values[k] += value`.
+    fn add_at(&mut self, k: usize, value: f64);
+}
+
+impl<T: LowerTriangle> Accumulate for T {
     fn add_symmetric(&mut self, row: usize, col: usize, value: f64) {
         self.add(row.max(col), row.min(col), value);
     }
@@ -56,7 +64,17 @@ impl Accumulate for SparseSymmetric {
         if row < col {
             return; // the mirror (col, row) carries it
         }
-        let k = self.pattern.assembly_position(row, col);
+        let k = self.pattern().assembly_position(row, col);
+        self.add_at(k, value);
+    }
+}
+
+impl LowerTriangle for SparseSymmetric {
+    fn pattern(&self) -> &Pattern {
+        &self.pattern
+    }
+
+    fn add_at(&mut self, k: usize, value: f64) {
         self.values[k] += value;
     }
 }

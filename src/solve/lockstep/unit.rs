@@ -11,7 +11,7 @@ use super::{Batch, LaneSystem, UnitForces};
 use crate::solve::constants::NewmarkConstants;
 use crate::solve::factor::{LltError, LltKind};
 use crate::solve::lanes::{LaneVec, Lanes};
-use crate::solve::matrix::{Accumulate, Pattern, SymMatrix};
+use crate::solve::matrix::{LowerTriangle, Pattern, SymMatrix};
 use crate::solve::step::assemble_unit_matrices;
 use crate::solve::system::Dynamic;
 use crate::solve::workspace::Workspace;
@@ -46,23 +46,19 @@ impl<'a, const W: usize> LaneMatrix<'a, W> {
     }
 }
 
-/// One lane of a [`LaneMatrix`] as an [`Accumulate`].
+/// One lane of a [`LaneMatrix`] as an assembler (`Accumulate`, by [`LowerTriangle`]).
 pub struct LaneSink<'b, const W: usize> {
     pattern: &'b Pattern,
     values: &'b mut [Lanes<W>],
     lane: usize,
 }
 
-impl<const W: usize> Accumulate for LaneSink<'_, W> {
-    fn add_symmetric(&mut self, row: usize, col: usize, value: f64) {
-        self.add(row.max(col), row.min(col), value);
+impl<const W: usize> LowerTriangle for LaneSink<'_, W> {
+    fn pattern(&self) -> &Pattern {
+        self.pattern
     }
 
-    fn add(&mut self, row: usize, col: usize, value: f64) {
-        if row < col {
-            return; // the mirror (col, row) carries it
-        }
-        let k = self.pattern.assembly_position(row, col);
+    fn add_at(&mut self, k: usize, value: f64) {
         self.values[k][self.lane] += value;
     }
 }
@@ -178,7 +174,6 @@ impl<const W: usize> Batch<W> {
                 e[w] = 1.0 * kt[w] + 1.0 * d[w];
             }
         }
-        let effective = self.factor.values_mut();
         for l in (0..W).filter(|&l| live[l]) {
             let ws = &mut *lanes[l];
             write_back(&self.unit.mass, l, &mut ws.mass);
