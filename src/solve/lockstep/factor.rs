@@ -65,9 +65,11 @@ impl<const W: usize> LaneFactor<W> {
         self.own = [false; W];
         while let Some(donor) = serve.iter().position(|&s| s) {
             // A lane not served holds a served lane's K*: positive definite, and unread.
-            for v in self.values.iter_mut() {
-                for l in (0..W).filter(|&l| !serve[l]) {
-                    v[l] = v[donor];
+            if serve.contains(&false) {
+                for v in self.values.iter_mut() {
+                    for l in (0..W).filter(|&l| !serve[l]) {
+                        v[l] = v[donor];
+                    }
                 }
             }
             match self.factor.factorise(&self.symbolic.rows, &self.values) {
