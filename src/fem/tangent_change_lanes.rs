@@ -15,19 +15,17 @@ use super::tangent_change::Key;
 use super::tangent_change_pass::{EndLanes, StatesLanes, pass};
 use crate::solve::lanes::{LaneVec, Lanes};
 
-/// A second-order limb's ends at one state on lanes (`tangent_change::Ends` per lane; the
-/// pass reads the offsets of the current state only).
+/// A second-order limb's ends at one state on lanes (`tangent_change::Ends` per lane, but
+/// for the offsets, which the pass reads at the current state only: `ChangeLanes::offsets`).
 #[derive(Debug, Clone, Copy)]
 struct EndsLanes<const W: usize> {
     at: [JointAtLanes<W>; 2],
-    offset: EndLanes<W>,
     stiffness: [Contracted<W>; 2],
 }
 
 impl<const W: usize> EndsLanes<W> {
     const ZERO: Self = EndsLanes {
         at: [JointAtLanes::ZERO; 2],
-        offset: [[[0.0; W]; 6]; 2],
         stiffness: [[[[0.0; W]; MAX_JOINT_VARS]; MAX_JOINT_VARS]; 2],
     };
 }
@@ -43,6 +41,8 @@ pub struct ChangeLanes<const W: usize> {
     /// reference.
     current_ends: Vec<Option<EndsLanes<W>>>,
     reference_ends: Vec<Option<EndsLanes<W>>>,
+    /// Per limb, the current ends' offsets Λ e(q) in the limb frame.
+    offsets: Vec<EndLanes<W>>,
     /// Lanes whose reference is not yet in the lanes this unit.
     stale: [bool; W],
     q: LaneVec<W>,
@@ -72,6 +72,7 @@ impl<const W: usize> ChangeLanes<W> {
             current: std::array::from_fn(|_| Key::default()),
             current_ends: no_ends.clone(),
             reference_ends: no_ends,
+            offsets: vec![[[[0.0; W]; 6]; 2]; limbs.len()],
             stale: [true; W],
             q: LaneVec::zeros(n),
             x: LaneVec::zeros(n),
@@ -190,7 +191,10 @@ impl<const W: usize> ChangeLanes<W> {
         if fresh {
             // The ends at the new state (their stiffness follows from the pass).
             now.at = [joints[0].at(&self.q), joints[1].at(&self.q)];
-            now.offset = now.at.map(|at| to_local(frame, &at.offset));
+            self.offsets[i] = [
+                to_local(frame, &now.at[0].offset),
+                to_local(frame, &now.at[1].offset),
+            ];
         }
         let mut px: [EndLanes<W>; 2] = [[[[0.0; W]; 6]; 2]; 2];
         for (k, ends) in [&*now, then].into_iter().enumerate() {
@@ -198,7 +202,7 @@ impl<const W: usize> ChangeLanes<W> {
                 px[k][j] = to_local(frame, &joints[j].jacobian_mul(&ends.at[j], &self.x));
             }
         }
-        let ends = Some((&now.offset, &px));
+        let ends = Some((&self.offsets[i], &px));
         let (forces, products) = pass(limb, states, inputs, fresh, ends, &mut self.out);
         if fresh {
             now.stiffness = std::array::from_fn(|j| {
