@@ -332,3 +332,69 @@ fn the_lane_unit_assembly_gives_each_case_its_own_matrices_with_either_joint_map
         }
     }
 }
+
+/// The elements' N and stresses the recorder reads, prepared in lanes
+/// (`fem::stress_lanes`), with either joint map: each live lane's values are bit for bit
+/// the scalar evaluation at its state, tagged by that state only; a masked lane gets none,
+/// and a new time unit forgets them. The displacements are large enough (1e−2) that N's
+/// nonlinear strain and the stresses are far from zero.
+#[test]
+fn the_lane_element_stresses_give_each_case_its_own_bits_with_either_joint_map() {
+    use kedsweep::fem::force_lanes::MechanismLanes;
+    use kedsweep::fem::model::JointMap;
+    use kedsweep::fem::observed::{ObservedStresses, visit_element_stresses};
+    for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
+        let mut systems = systems_with(map);
+        let n = systems[0].n_dof();
+        let mut load = vec![0.0; n];
+        for s in systems.iter_mut() {
+            s.begin_unit(0.37);
+            s.load(0.3705, &mut load);
+        }
+        let (q, q_lanes) = displacements(n, 17, 1e-2);
+        let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
+        let mut lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
+        let live = [true, true, false, true];
+        lanes.prepare_observation(by_lane, &q_lanes, live);
+        for w in 0..W {
+            let mut scalar = Vec::new();
+            let (frozen, nonlinear) = (&systems[w].frozen, systems[w].model.nonlinear);
+            let none = ObservedStresses::default();
+            visit_element_stresses(frozen, nonlinear, &none, &q[w], |i, n, s| {
+                scalar.push((i, n, s))
+            });
+            assert!(
+                scalar
+                    .iter()
+                    .any(|(_, n, s)| n.abs() > 1.0 && s.normal > 1e6)
+            );
+            let cache = systems[w].observed().borrow();
+            let Some(prepared) = cache.at(&q[w]) else {
+                assert!(!live[w], "{map:?}: lane {w} was prepared");
+                continue;
+            };
+            assert!(live[w], "{map:?}: masked lane {w} got values");
+            assert_eq!(prepared.len(), scalar.len());
+            for ((n, s), (_, n_ref, s_ref)) in prepared.iter().zip(&scalar) {
+                let b = |s: &kedsweep::fem::stress::ElementStress| {
+                    [s.normal, s.shear, s.equivalent].map(f64::to_bits)
+                };
+                assert_eq!(n.to_bits(), n_ref.to_bits(), "{map:?}: lane {w} N");
+                assert_eq!(b(s), b(s_ref), "{map:?}: lane {w} stresses");
+            }
+            // Tagged by the state: another state is not theirs.
+            assert!(cache.at(&q[(w + 1) % W]).is_none());
+        }
+        // The recorder's view reads the prepared values in limb order.
+        let mut seen = Vec::new();
+        systems[0].visit_element_stresses(&q[0], |i, n, _| seen.push((i, n.to_bits())));
+        let limbs = &systems[0].frozen.limbs;
+        assert_eq!(
+            seen.len(),
+            limbs.iter().map(|l| l.elements.len()).sum::<usize>()
+        );
+        assert!(seen.windows(2).all(|p| p[0].0 <= p[1].0) && seen.last().unwrap().0 == 4);
+        systems[0].begin_unit(0.371);
+        assert!(systems[0].observed().borrow().at(&q[0]).is_none());
+    }
+}

@@ -7,6 +7,7 @@ use ndarray::Array2;
 
 use crate::duffing::DuffingSystem;
 use crate::fem::system::MechanismSystem;
+use crate::mechanism::geometry::LIMBS;
 use crate::solve::newmark::{Observer, State};
 use crate::vec3::{self, cross};
 
@@ -246,7 +247,6 @@ impl Recorder {
         if self.limbs.is_empty() {
             self.limbs = vec![LimbExtremes::default(); frozen.limbs.len()];
         }
-        let nonlinear = system.model.nonlinear;
         let sections = &system.model.sections;
         let ei = sections.material.youngs_modulus
             * sections
@@ -254,44 +254,45 @@ impl Recorder {
                 .second_moment
                 .min(sections.piston.second_moment);
         let yield_strength = sections.material.yield_strength;
-        for (limb, extremes) in frozen.limbs.iter().zip(&mut self.limbs) {
-            // Euler load of the whole limb, pinned–pinned, with the weaker section.
-            let p_cr = std::f64::consts::PI.powi(2) * ei / (limb.length * limb.length);
-            limb.visit_locals(&s.q, |e, d| {
-                let n = e.matrices.axial_force(d, nonlinear);
-                if n > extremes.max_tension_n {
-                    (extremes.max_tension_n, extremes.max_tension_time_s) = (n, t);
-                }
-                if -n > extremes.max_compression_n {
-                    (extremes.max_compression_n, extremes.max_compression_time_s) = (-n, t);
-                }
-                if n < 0.0 && p_cr / -n < extremes.min_buckling_margin {
-                    (
-                        extremes.min_buckling_margin,
-                        extremes.min_buckling_margin_time_s,
-                    ) = (p_cr / -n, t);
-                }
-                let stress = e.matrices.stress_at(d, n);
-                if stress.normal > extremes.max_stress_pa {
-                    (extremes.max_stress_pa, extremes.max_stress_time_s) = (stress.normal, t);
-                }
-                if stress.shear > extremes.max_shear_stress_pa {
-                    (
-                        extremes.max_shear_stress_pa,
-                        extremes.max_shear_stress_time_s,
-                    ) = (stress.shear, t);
-                }
-                if stress.equivalent > extremes.max_equivalent_stress_pa {
-                    (
-                        extremes.max_equivalent_stress_pa,
-                        extremes.max_equivalent_stress_time_s,
-                    ) = (stress.equivalent, t);
-                }
-                if stress.equivalent > yield_strength && extremes.first_yield_time_s.is_none() {
-                    extremes.first_yield_time_s = Some(t);
-                }
-            });
-        }
+        // Euler load of each whole limb, pinned–pinned, with the weaker section.
+        let p_cr: [f64; LIMBS] = std::array::from_fn(|i| {
+            let length = frozen.limbs[i].length;
+            std::f64::consts::PI.powi(2) * ei / (length * length)
+        });
+        let limbs = &mut self.limbs;
+        system.visit_element_stresses(&s.q, |i, n, stress| {
+            let (extremes, p_cr) = (&mut limbs[i], p_cr[i]);
+            if n > extremes.max_tension_n {
+                (extremes.max_tension_n, extremes.max_tension_time_s) = (n, t);
+            }
+            if -n > extremes.max_compression_n {
+                (extremes.max_compression_n, extremes.max_compression_time_s) = (-n, t);
+            }
+            if n < 0.0 && p_cr / -n < extremes.min_buckling_margin {
+                (
+                    extremes.min_buckling_margin,
+                    extremes.min_buckling_margin_time_s,
+                ) = (p_cr / -n, t);
+            }
+            if stress.normal > extremes.max_stress_pa {
+                (extremes.max_stress_pa, extremes.max_stress_time_s) = (stress.normal, t);
+            }
+            if stress.shear > extremes.max_shear_stress_pa {
+                (
+                    extremes.max_shear_stress_pa,
+                    extremes.max_shear_stress_time_s,
+                ) = (stress.shear, t);
+            }
+            if stress.equivalent > extremes.max_equivalent_stress_pa {
+                (
+                    extremes.max_equivalent_stress_pa,
+                    extremes.max_equivalent_stress_time_s,
+                ) = (stress.equivalent, t);
+            }
+            if stress.equivalent > yield_strength && extremes.first_yield_time_s.is_none() {
+                extremes.first_yield_time_s = Some(t);
+            }
+        });
     }
 }
 
@@ -304,6 +305,9 @@ impl Observer<MechanismSystem> for Recorder {
     }
     fn stop(&self) -> bool {
         self.stopped_on_yield() || self.cancelled()
+    }
+    fn reads_prepared(&self) -> bool {
+        true
     }
 }
 

@@ -9,6 +9,7 @@
 use super::assembly_lanes::AssemblyLanes;
 use super::joint_lanes::{JointLanes, to_global, to_local};
 use super::pass_lanes::LimbLanes;
+use super::stress_lanes::StressLanes;
 use super::system::MechanismSystem;
 use super::tangent_change_lanes::ChangeLanes;
 use crate::mechanism::geometry::LIMBS;
@@ -32,6 +33,8 @@ pub struct MechanismLanes<const W: usize> {
     hidden_mass: [Lanes<W>; LIMBS],
     platform_mass: Lanes<W>,
     platform_inertia: [[Lanes<W>; 3]; 3],
+    /// One limb's element forces and stresses on lanes for the observers (`fem::stress_lanes`).
+    locals: Vec<StressLanes<W>>,
 }
 
 impl<const W: usize> MechanismLanes<W> {
@@ -63,6 +66,7 @@ impl<const W: usize> MechanismLanes<W> {
             hidden_mass: [[0.0; W]; LIMBS],
             platform_mass: [0.0; W],
             platform_inertia: [[[0.0; W]; 3]; 3],
+            locals: Vec::new(),
         };
         lanes.refresh(systems).then_some(lanes)
     }
@@ -154,6 +158,18 @@ impl<const W: usize> MechanismLanes<W> {
         self.add_lumped_mass(d.map(|d| d.d_m), q, out);
     }
 
+    /// The limbs and their ends, and the observers' element buffer.
+    #[allow(clippy::type_complexity)]
+    pub(super) fn observation_parts(
+        &mut self,
+    ) -> (
+        &[LimbLanes<W>],
+        &[Option<[JointLanes<W>; 2]>],
+        &mut Vec<StressLanes<W>>,
+    ) {
+        (&self.limbs, &self.ends, &mut self.locals)
+    }
+
     /// `out += d_m M_lumped q` per lane (the scalar `lumped_mass_mul`'s order).
     fn add_lumped_mass(&self, d_m: Lanes<W>, x: &[Lanes<W>], out: &mut [Lanes<W>]) {
         for (i, dofs) in self.hidden_dofs.iter().enumerate() {
@@ -222,5 +238,14 @@ impl<const W: usize> LaneSystem<W> for MechanismSystem {
         } = unit;
         change.mul((limbs, ends), systems, states, x, out);
         true
+    }
+
+    fn prepare_observation_lanes(
+        unit: &mut MechanismLanes<W>,
+        systems: [&Self; W],
+        q: &[Lanes<W>],
+        live: [bool; W],
+    ) {
+        unit.prepare_observation(systems, q, live);
     }
 }

@@ -41,6 +41,11 @@ pub(super) struct ElementLanes<const W: usize> {
     pub(super) k_l: [[Lanes<W>; 12]; 12],
     pub(super) length: Lanes<W>,
     pub(super) axial_rigidity: Lanes<W>,
+    /// A, the outer radius c, E and G, for the stresses (`fem::stress_lanes`).
+    pub(super) area: Lanes<W>,
+    pub(super) outer_radius: Lanes<W>,
+    pub(super) youngs_modulus: Lanes<W>,
+    pub(super) shear_modulus: Lanes<W>,
 }
 
 /// W frozen limbs of one shape, lane by lane.
@@ -80,6 +85,10 @@ impl<const W: usize> LimbLanes<W> {
                     k_l: [zero; 12],
                     length: [0.0; W],
                     axial_rigidity: [0.0; W],
+                    area: [0.0; W],
+                    outer_radius: [0.0; W],
+                    youngs_modulus: [0.0; W],
+                    shear_modulus: [0.0; W],
                 };
                 first.elements.len()
             ],
@@ -137,6 +146,10 @@ impl<const W: usize> LimbLanes<W> {
                 }
                 e.length[w] = m.element.length;
                 e.axial_rigidity[w] = m.element.axial_rigidity();
+                e.area[w] = m.element.section.area;
+                e.outer_radius[w] = m.element.section.outer_radius();
+                e.youngs_modulus[w] = m.element.youngs_modulus;
+                e.shear_modulus[w] = m.element.shear_modulus;
             }
         }
         true

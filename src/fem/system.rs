@@ -14,6 +14,8 @@ use super::damping::DampingParams;
 use super::damping::{self, DampingError};
 use super::ends::JointLoads;
 use super::model::{Frozen, MechanismInputs, MechanismModel};
+use super::observed::{self, ObservedStresses};
+use super::stress::ElementStress;
 use super::tangent_change::TangentChange;
 use crate::solve::matrix::SymMatrix;
 use crate::solve::system::{Dynamic, System};
@@ -24,6 +26,9 @@ pub struct MechanismSystem {
     /// ΔK = K_T(q) − K_T(q_ref) at the last states it was applied at (the tangent
     /// refinement's products).
     tangent_change: RefCell<TangentChange>,
+    /// The elements' N and stresses at the last state a lockstep batch prepared them for
+    /// (what the recorder reads; [`super::observed`]).
+    observed: RefCell<ObservedStresses>,
     /// Each limb's load at its end nodes at the last load time.
     loads: JointLoads,
     /// The same at the last K_T assembled.
@@ -60,6 +65,7 @@ impl MechanismSystem {
             model,
             frozen,
             tangent_change: RefCell::default(),
+            observed: RefCell::default(),
             loads,
             tangent_loads: Cell::new(loads),
             scratch: vec![0.0; model_n_dof],
@@ -80,6 +86,18 @@ impl MechanismSystem {
     /// this unit's end-node loads, as `tangent` does.
     pub(super) fn note_tangent_loads(&self) {
         self.tangent_loads.set(self.loads);
+    }
+
+    /// `visit(limb, N, stresses)` for every element at the state `q`, limb by limb in
+    /// element order (prepared by a lockstep batch, or computed here).
+    pub fn visit_element_stresses(&self, q: &[f64], visit: impl FnMut(usize, f64, ElementStress)) {
+        let cache = self.observed.borrow();
+        observed::visit_element_stresses(&self.frozen, self.model.nonlinear, &cache, q, visit);
+    }
+
+    /// Where a lockstep batch leaves this case's element stresses of a state.
+    pub fn observed(&self) -> &RefCell<ObservedStresses> {
+        &self.observed
     }
 
     /// The tangent-change cache, the end-node loads of now and those of the K_T
@@ -123,6 +141,7 @@ impl System for MechanismSystem {
         self.model.refreeze(&mut self.frozen, &pose);
         self.loads = self.model.load(&self.frozen, &pose, &mut self.scratch);
         self.tangent_change.get_mut().invalidate();
+        self.observed.get_mut().invalidate();
     }
 
     fn mass(&self, sink: &mut SymMatrix) {

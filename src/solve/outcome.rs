@@ -17,6 +17,12 @@ pub trait Observer<S: ?Sized> {
     fn stop(&self) -> bool {
         false
     }
+    /// Whether `step` reads what a lockstep batch prepares of each converged state in
+    /// lanes ([`crate::solve::lockstep::LaneSystem::prepare_observation_lanes`]; the
+    /// mechanism's element stresses). Only then does the batch prepare it.
+    fn reads_prepared(&self) -> bool {
+        false
+    }
 }
 
 /// An observer that records nothing.

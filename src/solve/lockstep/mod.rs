@@ -78,6 +78,17 @@ pub trait LaneSystem<const W: usize>: System + Sized {
     ) -> bool {
         false
     }
+    /// Before the observers that [`Observer::reads_prepared`] see the converged states
+    /// (lane l of `q` for each `live[l]`): what they read of each system, prepared in
+    /// lanes (the mechanism: every element's N and stresses, which the sweep's recorder
+    /// keeps extremes of). Nothing by default.
+    fn prepare_observation_lanes(
+        _unit: &mut Self::UnitLanes,
+        _systems: [&Self; W],
+        _q: &[Lanes<W>],
+        _live: [bool; W],
+    ) {
+    }
 }
 
 /// A unit's lane kernel data and its lane vectors.
@@ -313,6 +324,17 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
                 step,
                 t_next,
             );
+        }
+        let reading: [bool; W] =
+            std::array::from_fn(|l| ended[l].is_none() && observers[l].reads_prepared());
+        if let (Some(data), true) = (forces.lanes.as_mut(), reading.iter().any(|&r| r)) {
+            for (l, ws) in lanes.iter().enumerate() {
+                for (x, q) in forces.q.iter_mut().zip(&ws.next.q) {
+                    x[l] = *q;
+                }
+            }
+            let by_lane: [&S; W] = std::array::from_fn(|l| &*systems[l]);
+            S::prepare_observation_lanes(data, by_lane, &forces.q, reading);
         }
         for l in 0..W {
             if ended[l].is_some() {
