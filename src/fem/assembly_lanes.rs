@@ -1,9 +1,10 @@
 //! The time unit's M, K_L and K_T of W mechanisms of one mesh at once, each value a lane
 //! (docs/LOCKSTEP.md, item 1): [`super::model::MechanismModel`]'s `mass`,
 //! `linear_stiffness` and `tangent` with the interior elements' frame-product blocks
-//! ([`super::interior`]) on W lanes at value positions found once, and everything else —
-//! the end elements through their maps, the hidden piston masses, the platform, the
-//! second-order ends' joint terms — by each lane's own scalar code into its lane.
+//! ([`super::interior`]) on W lanes at value positions found once, the end elements' M and
+//! K_L through their maps on lanes ([`super::map_lanes`]), and everything else — the end
+//! elements' K_T, the hidden piston masses, the platform, the second-order ends' joint
+//! terms — by each lane's own scalar code into its lane.
 //!
 //! Every entry sees the scalar assembly's additions in its order: elements in turn, a
 //! limb's hidden mass after its elements, the platform last. Where the scalar code skips a
@@ -14,6 +15,7 @@
 use super::element::{AXIAL_SELECTOR, Vec12};
 use super::ends::end_of;
 use super::interior::FrameProducts;
+use super::map_lanes::MapLanes;
 use super::pass_lanes::LimbLanes;
 use super::system::MechanismSystem;
 use crate::solve::lanes::Lanes;
@@ -36,6 +38,8 @@ struct InteriorPositions {
 pub struct AssemblyLanes<const W: usize> {
     /// Per limb, per element: `Some` for an interior element.
     interior: Vec<Vec<Option<InteriorPositions>>>,
+    /// Per limb, per element: `Some` for an end element (its map on lanes).
+    maps: Vec<Vec<Option<MapLanes<W>>>>,
     locals: Vec<[Vec12; W]>,
 }
 
@@ -86,6 +90,17 @@ impl<const W: usize> AssemblyLanes<W> {
                         .collect()
                 })
                 .collect();
+            self.maps = (0..limbs.len())
+                .map(|i| {
+                    let elements = &limbs[i].elements;
+                    (0..elements.len())
+                        .map(|k| {
+                            let maps = systems.map(|s| &s.frozen.limbs[i].elements[k].map);
+                            (!elements[k].interior).then(|| MapLanes::of(maps, m))
+                        })
+                        .collect()
+                })
+                .collect();
         }
         systems.iter().all(|s| {
             s.frozen.limbs.len() == self.interior.len()
@@ -131,6 +146,12 @@ impl<const W: usize> AssemblyLanes<W> {
                         scatter(&frame, |r, c| kl[r][c], None, &p.positions, linear.values);
                     }
                     None => {
+                        let map = self.maps[i][k].as_mut().expect("an end element's map");
+                        if map.refresh(scalar.map(|s| &s.elements[k].map)) {
+                            map.scatter(&e.mass, mass.values);
+                            map.scatter(&e.k_l, linear.values);
+                            continue;
+                        }
                         for (l, s) in scalar.iter().enumerate() {
                             let e = &s.elements[k];
                             e.scatter_matrix(&s.products, &e.mass, None, &mut mass.lane(l));

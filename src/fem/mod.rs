@@ -19,6 +19,7 @@ pub mod joint;
 pub mod joint_lanes;
 pub mod limb;
 pub mod load;
+pub mod map_lanes;
 pub mod modal;
 pub mod model;
 pub mod observed;
