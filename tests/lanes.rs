@@ -17,11 +17,12 @@ use std::sync::Arc;
 
 const W: usize = 4;
 
-/// Four cases of one mesh that differ in every element value: diameter and material.
+/// Four cases of one mesh that differ in every element value (diameter and material) and
+/// in their poses (trajectory: a map's exact zeros differ between lanes).
 fn models() -> [MechanismModel; W] {
     let study = Study::from_text(
         Path::new("lanes.toml"),
-        "name = \"lanes\"\n[[case]]\ndiameter = 0.012\n[[case]]\ndiameter = 0.02\n[[case]]\ndiameter = 0.031\nmaterial = \"aluminium\"\n[[case]]\ndiameter = 0.04\n".into(),
+        "name = \"lanes\"\n[[case]]\ndiameter = 0.012\n[[case]]\ndiameter = 0.02\ntrajectory = \"eq22\"\n[[case]]\ndiameter = 0.031\nmaterial = \"aluminium\"\ntrajectory = \"eq23\"\n[[case]]\ndiameter = 0.04\n".into(),
         &LoadOptions::default(),
     )
     .expect("a valid study");

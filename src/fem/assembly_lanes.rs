@@ -12,8 +12,8 @@
 //! (x + (−x) = +0 in round-to-nearest), and e + (±0) = e for every e but −0, so no bit
 //! changes. Lane l's matrices are bit for bit case l's own.
 
-use super::element::{AXIAL_SELECTOR, Vec12};
-use super::ends::end_of;
+use super::element::{AXIAL_SELECTOR, Coupling, Vec12};
+use super::ends::{EndTangent, add_joint_stiffness, end_of};
 use super::interior::FrameProducts;
 use super::map_lanes::MapLanes;
 use super::pass_lanes::LimbLanes;
@@ -148,8 +148,8 @@ impl<const W: usize> AssemblyLanes<W> {
                     None => {
                         let map = self.maps[i][k].as_mut().expect("an end element's map");
                         if map.refresh(scalar.map(|s| &s.elements[k].map)) {
-                            map.scatter(&e.mass, mass.values);
-                            map.scatter(&e.k_l, linear.values);
+                            map.scatter(&e.mass, Coupling::Groups, mass.values);
+                            map.scatter(&e.k_l, Coupling::Groups, linear.values);
                             continue;
                         }
                         for (l, s) in scalar.iter().enumerate() {
@@ -231,12 +231,47 @@ impl<const W: usize> AssemblyLanes<W> {
             );
         }
         if second_order {
-            for (l, s) in systems.iter().enumerate() {
-                let limb = &s.frozen.limbs[i];
-                let joints = limb.joints.as_ref().expect("one joint map in a batch");
-                let loads = &s.joint_loads()[i];
-                limb.add_end_tangent(joints, q[l], loads, &mut tangent.lane(l));
+            self.add_end_tangents(i, systems, q, tangent);
+        }
+    }
+}
+
+impl<const W: usize> AssemblyLanes<W> {
+    /// Limb i's end elements' K_T and joint stiffness under the second-order map
+    /// (`FrozenLimb::add_end_tangent` per lane): each lane's A_J and K_T,e, then both
+    /// ends' scatters on lanes where the lanes' A_J share a structure, then each lane's
+    /// joint stiffness, in the scalar order.
+    fn add_end_tangents(
+        &mut self,
+        i: usize,
+        systems: [&MechanismSystem; W],
+        q: [&[f64]; W],
+        tangent: &mut LaneMatrix<'_, W>,
+    ) {
+        let parts: [EndTangent; W] = std::array::from_fn(|l| {
+            let limb = &systems[l].frozen.limbs[i];
+            let joints = limb.joints.as_ref().expect("one joint map in a batch");
+            limb.end_tangent(joints, q[l], &systems[l].joint_loads()[i])
+        });
+        let count = self.maps[i].len();
+        for (j, k) in [0, count - 1].into_iter().enumerate() {
+            let map = self.maps[i][k].as_mut().expect("an end element's map");
+            if map.refresh(parts.each_ref().map(|p| &p.maps[j])) {
+                let full = std::array::from_fn(|r| {
+                    std::array::from_fn(|c| std::array::from_fn(|l| parts[l].matrices[j][r][c]))
+                });
+                map.scatter(&full, Coupling::Tangent, tangent.values);
+            } else {
+                for (l, p) in parts.iter().enumerate() {
+                    let sink = &mut tangent.lane(l);
+                    p.maps[j].scatter_matrix(&p.matrices[j], Coupling::Tangent, sink);
+                }
             }
+        }
+        for (l, p) in parts.iter().enumerate() {
+            let joints = systems[l].frozen.limbs[i].joints.as_ref();
+            let joints = joints.expect("one joint map in a batch");
+            add_joint_stiffness(joints, &p.stiffness, &mut tangent.lane(l));
         }
     }
 }

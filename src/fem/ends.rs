@@ -9,7 +9,8 @@
 
 use std::ops::Range;
 
-use super::element::{Mat12, Vec12};
+use super::element::{Coupling, Mat12, Vec12};
+use super::element_map::ElementMap;
 use super::joint::{JointAt, JointQuadratic, MAX_JOINT_VARS, to_global, to_local};
 use super::limb::{Accumulate, FrozenLimb};
 use crate::mechanism::geometry::LIMBS;
@@ -168,9 +169,26 @@ impl FrozenLimb {
         loads: &[[f64; 6]; 2],
         sink: &mut A,
     ) {
+        let parts = self.end_tangent(joints, q, loads);
+        for (map, k) in parts.maps.iter().zip(&parts.matrices) {
+            map.scatter_matrix(k, Coupling::Tangent, sink);
+        }
+        add_joint_stiffness(joints, &parts.stiffness, sink);
+    }
+
+    /// The parts of [`Self::add_end_tangent`]: each end element's map A_J = Λ (R + H q)
+    /// and full K_T,e(δ_e), and both ends' joint stiffness.
+    pub fn end_tangent(
+        &self,
+        joints: &[JointQuadratic; 2],
+        q: &[f64],
+        loads: &[[f64; 6]; 2],
+    ) -> EndTangent {
         let state = self.end_state(joints, q);
         let count = self.elements.len();
         let mut forces = [[0.0; 6]; 2];
+        let mut maps = [ElementMap::empty(), ElementMap::empty()];
+        let mut matrices = [[[0.0; 12]; 12]; 2];
         let mut k = 0;
         self.visit_locals(q, |e, delta| {
             let Some(j) = end_of(k, count) else {
@@ -180,7 +198,8 @@ impl FrozenLimb {
             k += 1;
             forces[j] = at_end(&e.matrices.internal_force(delta, true).0, j);
             // A_J = Λ (R + H q): the element map with H q added at the end node's rows.
-            let mut map = e.map.clone();
+            let map = &mut maps[j];
+            *map = e.map.clone();
             let joint = &joints[j];
             for v in 0..joint.n {
                 let Some(c) = map.cols[..map.n].iter().position(|&c| c == joint.cols[v]) else {
@@ -194,21 +213,45 @@ impl FrozenLimb {
             }
             map.index_columns();
             let (kb, rank_one) = e.matrices.tangent_parts(delta, true);
-            let full: Mat12 = match rank_one {
+            matrices[j] = match rank_one {
                 Some((s, b)) => {
                     std::array::from_fn(|i| std::array::from_fn(|l| kb[i][l] + s * b[i] * b[l]))
                 }
                 None => kb,
             };
-            map.scatter_matrix(&full, super::element::Coupling::Tangent, sink);
         });
         let stiffness = self.joint_stiffness(joints, &forces, loads);
-        for (joint, s) in joints.iter().zip(&stiffness) {
-            for a in 0..joint.n {
-                for b in a..joint.n {
-                    if s[a][b] != 0.0 {
-                        sink.add_symmetric(joint.cols[a], joint.cols[b], s[a][b]);
-                    }
+        EndTangent {
+            maps,
+            matrices,
+            stiffness,
+        }
+    }
+}
+
+/// The end elements' share of K_T at one state ([`FrozenLimb::end_tangent`]).
+#[derive(Debug, Clone)]
+pub struct EndTangent {
+    /// Each end element's A_J = Λ (R + H q).
+    pub maps: [ElementMap; 2],
+    /// Each end element's K_T,e(δ_e) with its rank-one term (`Coupling::Tangent`).
+    pub matrices: [Mat12; 2],
+    /// Each end's `H : f_net` over its variables.
+    pub stiffness: [JointStiffness; 2],
+}
+
+/// `sink += H : f_net` of both ends over their variables (the last additions of
+/// [`FrozenLimb::add_end_tangent`]).
+pub fn add_joint_stiffness<A: Accumulate + ?Sized>(
+    joints: &[JointQuadratic; 2],
+    stiffness: &[JointStiffness; 2],
+    sink: &mut A,
+) {
+    for (joint, s) in joints.iter().zip(stiffness) {
+        for a in 0..joint.n {
+            for b in a..joint.n {
+                if s[a][b] != 0.0 {
+                    sink.add_symmetric(joint.cols[a], joint.cols[b], s[a][b]);
                 }
             }
         }

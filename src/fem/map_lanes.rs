@@ -1,10 +1,14 @@
-//! An end element's map `A = Λ R` of W cases on lanes, and its `Aᵀ K A` scatter: the
-//! unit assembly's M and K_L of the elements at the joints ([`super::assembly_lanes`]),
-//! `ElementMap::scatter_matrix` with `Coupling::Groups` lane by lane. The lanes share A's
-//! structure (its columns and each column's non-zero rows, checked each unit; where a
-//! lane's differs, every lane of that element runs its own scalar code), so each lane
-//! does the scalar code's products and sums in its order. Where the scalar code skips a
-//! zero the lanes add it, which changes no bit (the argument of `assembly_lanes`).
+//! An end element's map `A = Λ R` of W cases on lanes (or the second-order joint map's
+//! `A_J = Λ (R + H q)`), and its `Aᵀ K A` scatter: the unit assembly's M, K_L and the end
+//! elements' K_T at the joints ([`super::assembly_lanes`]), `ElementMap::scatter_matrix`
+//! lane by lane. The lanes share A's columns;
+//! each column's rows are the union of the lanes' non-zero rows (cases of other poses may
+//! have an exact zero where another has none), a lane holding 0 where its own A has no
+//! entry. So each lane does the scalar code's products and sums in its order with extra
+//! terms of ±0 between them, and adds where the scalar code skips a zero. Neither changes
+//! a bit: a KA entry starts at +0 and never becomes −0, so ±0 leaves it as it is; a pair's
+//! sum changes at most the sign of a zero; and adding ±0 to a matrix entry, which is
+//! never −0, leaves it (the argument of `assembly_lanes`).
 
 use super::element::Coupling;
 use super::element_map::{ElementMap, MAX_COLUMN_ENTRIES, MAX_ELEMENT_COLS};
@@ -51,42 +55,57 @@ impl<const W: usize> MapLanes<W> {
         lanes
     }
 
-    /// Writes this unit's maps into the lanes when they share these lanes' structure;
-    /// whether they do (else each lane must scatter its own, and [`Self::scatter`] must
-    /// not be used this unit).
+    /// Writes this unit's maps into the lanes: each column's rows are the union of the
+    /// lanes' non-zero rows, in row order, and a lane without one of them holds 0 there.
+    /// False when the maps' columns are not these lanes' or a union has more than
+    /// `MAX_COLUMN_ENTRIES` rows (then each lane must scatter its own, and
+    /// [`Self::scatter`] must not be used this unit).
     pub(super) fn refresh(&mut self, maps: [&ElementMap; W]) -> bool {
-        let first = maps[0];
-        let shared = maps.iter().all(|m| {
-            m.n == self.n
-                && m.cols[..m.n] == self.cols[..self.n]
-                && (0..m.n).all(|c| {
-                    m.counts[c] == first.counts[c]
-                        && (0..m.counts[c]).all(|k| m.entries[c][k].0 == first.entries[c][k].0)
-                })
-        });
-        if !shared {
+        if !maps
+            .iter()
+            .all(|m| m.n == self.n && m.cols[..m.n] == self.cols[..self.n])
+        {
             return false;
         }
         for c in 0..self.n {
-            self.counts[c] = first.counts[c];
-            for k in 0..first.counts[c] {
-                self.rows[c][k] = first.entries[c][k].0;
-                for (w, m) in maps.iter().enumerate() {
-                    self.values[c][k][w] = m.entries[c][k].1;
+            let mut rows = [false; 12];
+            for m in &maps {
+                for &(r, _) in &m.entries[c][..m.counts[c]] {
+                    rows[r] = true;
                 }
             }
+            let mut count = 0;
+            for r in (0..12).filter(|&r| rows[r]) {
+                if count == MAX_COLUMN_ENTRIES {
+                    return false;
+                }
+                self.rows[c][count] = r;
+                for (w, m) in maps.iter().enumerate() {
+                    let entries = &m.entries[c][..m.counts[c]];
+                    let at = entries.iter().find(|&&(row, _)| row == r);
+                    self.values[c][count][w] = at.map_or(0.0, |&(_, v)| v);
+                }
+                count += 1;
+            }
+            self.counts[c] = count;
         }
         true
     }
 
-    /// `values[cols, cols] += Aᵀ K A` on every lane for a K with entries only within the
-    /// DOF groups (M_e, K_L): `ElementMap::scatter_matrix(k, Coupling::Groups, ·)`.
-    pub(super) fn scatter(&self, k: &[[Lanes<W>; 12]; 12], values: &mut [Lanes<W>]) {
+    /// `values[cols, cols] += Aᵀ K A` on every lane for a K with entries only where
+    /// `coupling` has them (M_e, K_L: `Groups`; an end element's K_T: `Tangent`):
+    /// `ElementMap::scatter_matrix(k, coupling, ·)`.
+    pub(super) fn scatter(
+        &self,
+        k: &[[Lanes<W>; 12]; 12],
+        coupling: Coupling,
+        values: &mut [Lanes<W>],
+    ) {
         let mut ka = [[[0.0; W]; 12]; MAX_ELEMENT_COLS];
         for (c, column) in ka.iter_mut().enumerate().take(self.n) {
             for e in 0..self.counts[c] {
                 let (r, v) = (self.rows[c][e], &self.values[c][e]);
-                for &i in Coupling::Groups.rows(r) {
+                for &i in coupling.rows(r) {
                     for w in 0..W {
                         column[i][w] += k[i][r][w] * v[w];
                     }
