@@ -3,13 +3,15 @@
 //! steps from rest), one core: the four cases in turn on one reused workspace
 //! (`scalar_in_turn`) against one batch of W = 4 (`lockstep`), without riders and with the
 //! tangent λ₁ (`*_tangent`: one vector, renormalised every 10 steps, as a study's default).
-//! Both give the same bits (tests/lockstep.rs). Per case-step = time / (4 × 200).
+//! The `*_recorded` pair adds the sweep's recorder as each case's observer. Both give the
+//! same bits (tests/lockstep.rs). Per case-step = time / (4 × 200).
 //! `cargo bench --bench lockstep`.
 
 use std::path::Path;
 use std::sync::Arc;
 
 use divan::Bencher;
+use kedsweep::case::record::Recorder;
 use kedsweep::fem::system::MechanismSystem;
 use kedsweep::solve::factor::LltSymbolicCache;
 use kedsweep::solve::lockstep::{self, Batch};
@@ -144,6 +146,49 @@ fn lockstep_tangent(bencher: Bencher) {
     let (mut lanes, mut batch) = batch_for(&systems[0], &settings);
     let mut observers = [NoObserver, NoObserver, NoObserver, NoObserver];
     bencher.bench_local(|| {
+        let mut tangents: [Tangents; W] = std::array::from_fn(|l| tangent(&systems[l], l as u64));
+        lockstep::integrate_with_tangents(
+            &mut batch,
+            &settings,
+            systems.each_mut(),
+            lanes.each_mut(),
+            observers.each_mut(),
+            tangents.each_mut().map(Some),
+        )
+    });
+}
+
+/// The tangent pair again with the sweep's recorder as each case's observer (its series
+/// every 2 steps as the paper study's, each limb's force and stress extremes at every
+/// step): what a sweep's batch runs.
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn scalar_in_turn_tangent_recorded(bencher: Bencher) {
+    let (mut systems, settings) = cases(true);
+    let cache = LltSymbolicCache::default();
+    let pattern = Arc::new(newmark::pattern_of(&systems[0]));
+    let mut ws = Workspace::new(pattern, settings.solver, &cache);
+    bencher.bench_local(|| {
+        for (l, system) in systems.iter_mut().enumerate() {
+            let mut t = tangent(system, l as u64);
+            let mut recorder = Recorder::new(2);
+            newmark::integrate_with_tangents(
+                system,
+                &settings,
+                &mut ws,
+                &mut recorder,
+                None,
+                &mut t,
+            );
+        }
+    });
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn lockstep_tangent_recorded(bencher: Bencher) {
+    let (mut systems, settings) = cases(true);
+    let (mut lanes, mut batch) = batch_for(&systems[0], &settings);
+    bencher.bench_local(|| {
+        let mut observers: [Recorder; W] = std::array::from_fn(|_| Recorder::new(2));
         let mut tangents: [Tangents; W] = std::array::from_fn(|l| tangent(&systems[l], l as u64));
         lockstep::integrate_with_tangents(
             &mut batch,
