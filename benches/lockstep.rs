@@ -15,7 +15,7 @@ use kedsweep::case::record::Recorder;
 use kedsweep::fem::system::MechanismSystem;
 use kedsweep::solve::factor::LltSymbolicCache;
 use kedsweep::solve::lockstep::{self, Batch};
-use kedsweep::solve::newmark::{self, NoObserver, Workspace};
+use kedsweep::solve::newmark::{self, NoObserver, Observer, Workspace};
 use kedsweep::solve::settings::NewmarkSettings;
 use kedsweep::solve::system::System;
 use kedsweep::solve::tangent::{TangentSettings, Tangents};
@@ -119,8 +119,8 @@ fn tangent(system: &MechanismSystem, seed: u64) -> Tangents {
     Tangents::new(system.n_dof(), 1, settings)
 }
 
-#[divan::bench(sample_count = 10, sample_size = 1)]
-fn scalar_in_turn_tangent(bencher: Bencher) {
+/// The four cases in turn with their tangent vectors, each observed by `observer()`.
+fn scalar_tangent_with<O: Observer<MechanismSystem>>(bencher: Bencher, observer: fn() -> O) {
     let (mut systems, settings) = cases(true);
     let cache = LltSymbolicCache::default();
     let pattern = Arc::new(newmark::pattern_of(&systems[0]));
@@ -128,24 +128,18 @@ fn scalar_in_turn_tangent(bencher: Bencher) {
     bencher.bench_local(|| {
         for (l, system) in systems.iter_mut().enumerate() {
             let mut t = tangent(system, l as u64);
-            newmark::integrate_with_tangents(
-                system,
-                &settings,
-                &mut ws,
-                &mut NoObserver,
-                None,
-                &mut t,
-            );
+            let mut o = observer();
+            newmark::integrate_with_tangents(system, &settings, &mut ws, &mut o, None, &mut t);
         }
     });
 }
 
-#[divan::bench(sample_count = 10, sample_size = 1)]
-fn lockstep_tangent(bencher: Bencher) {
+/// The four cases as one batch with their tangent vectors, each observed by `observer()`.
+fn lockstep_tangent_with<O: Observer<MechanismSystem>>(bencher: Bencher, observer: fn() -> O) {
     let (mut systems, settings) = cases(true);
     let (mut lanes, mut batch) = batch_for(&systems[0], &settings);
-    let mut observers = [NoObserver, NoObserver, NoObserver, NoObserver];
     bencher.bench_local(|| {
+        let mut observers: [O; W] = std::array::from_fn(|_| observer());
         let mut tangents: [Tangents; W] = std::array::from_fn(|l| tangent(&systems[l], l as u64));
         lockstep::integrate_with_tangents(
             &mut batch,
@@ -156,6 +150,16 @@ fn lockstep_tangent(bencher: Bencher) {
             tangents.each_mut().map(Some),
         )
     });
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn scalar_in_turn_tangent(bencher: Bencher) {
+    scalar_tangent_with(bencher, || NoObserver);
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn lockstep_tangent(bencher: Bencher) {
+    lockstep_tangent_with(bencher, || NoObserver);
 }
 
 /// The tangent pair again with the sweep's recorder as each case's observer (its series
@@ -163,40 +167,10 @@ fn lockstep_tangent(bencher: Bencher) {
 /// step): what a sweep's batch runs.
 #[divan::bench(sample_count = 10, sample_size = 1)]
 fn scalar_in_turn_tangent_recorded(bencher: Bencher) {
-    let (mut systems, settings) = cases(true);
-    let cache = LltSymbolicCache::default();
-    let pattern = Arc::new(newmark::pattern_of(&systems[0]));
-    let mut ws = Workspace::new(pattern, settings.solver, &cache);
-    bencher.bench_local(|| {
-        for (l, system) in systems.iter_mut().enumerate() {
-            let mut t = tangent(system, l as u64);
-            let mut recorder = Recorder::new(2);
-            newmark::integrate_with_tangents(
-                system,
-                &settings,
-                &mut ws,
-                &mut recorder,
-                None,
-                &mut t,
-            );
-        }
-    });
+    scalar_tangent_with(bencher, || Recorder::new(2));
 }
 
 #[divan::bench(sample_count = 10, sample_size = 1)]
 fn lockstep_tangent_recorded(bencher: Bencher) {
-    let (mut systems, settings) = cases(true);
-    let (mut lanes, mut batch) = batch_for(&systems[0], &settings);
-    bencher.bench_local(|| {
-        let mut observers: [Recorder; W] = std::array::from_fn(|_| Recorder::new(2));
-        let mut tangents: [Tangents; W] = std::array::from_fn(|l| tangent(&systems[l], l as u64));
-        lockstep::integrate_with_tangents(
-            &mut batch,
-            &settings,
-            systems.each_mut(),
-            lanes.each_mut(),
-            observers.each_mut(),
-            tangents.each_mut().map(Some),
-        )
-    });
+    lockstep_tangent_with(bencher, || Recorder::new(2));
 }

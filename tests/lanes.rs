@@ -151,6 +151,18 @@ fn systems_with(map: kedsweep::fem::model::JointMap) -> Vec<MechanismSystem> {
         .collect()
 }
 
+/// [`systems_with`] in the unit from t = 0.37 s, loaded at 0.3705 s (each its own
+/// end-node loads).
+fn loaded_systems(map: kedsweep::fem::model::JointMap) -> Vec<MechanismSystem> {
+    let mut systems = systems_with(map);
+    let mut load = vec![0.0; systems[0].n_dof()];
+    for s in systems.iter_mut() {
+        s.begin_unit(0.37);
+        s.load(0.3705, &mut load);
+    }
+    systems
+}
+
 /// The restoring force f_int(q) − (Q(q) − Q) + D q of the lockstep integrator's Newton,
 /// with the second-order joint map (the default) and the first-order one: each lane bit
 /// for bit its system's own `restoring_force`, with its own loads and D coefficients.
@@ -160,13 +172,8 @@ fn the_lane_restoring_force_gives_each_case_its_own_bits_with_either_joint_map()
     use kedsweep::fem::model::JointMap;
     use kedsweep::solve::system::Dynamic;
     for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
-        let mut systems = systems_with(map);
+        let systems = loaded_systems(map);
         let n = systems[0].n_dof();
-        let mut load = vec![0.0; n];
-        for s in systems.iter_mut() {
-            s.begin_unit(0.37);
-            s.load(0.3705, &mut load);
-        }
         let (q, q_lanes) = displacements(n, 11, 1e-3);
         let d: [Dynamic; W] =
             std::array::from_fn(|w| Dynamic::new(4e8, 2e4 + w as f64, (0.5, 1e-5)));
@@ -345,13 +352,8 @@ fn the_lane_element_stresses_give_each_case_its_own_bits_with_either_joint_map()
     use kedsweep::fem::model::JointMap;
     use kedsweep::fem::observed::{ObservedStresses, visit_element_stresses};
     for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
-        let mut systems = systems_with(map);
+        let mut systems = loaded_systems(map);
         let n = systems[0].n_dof();
-        let mut load = vec![0.0; n];
-        for s in systems.iter_mut() {
-            s.begin_unit(0.37);
-            s.load(0.3705, &mut load);
-        }
         let (q, q_lanes) = displacements(n, 17, 1e-2);
         let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
         let mut lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
