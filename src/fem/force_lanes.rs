@@ -4,10 +4,13 @@
 //! H q and (H q)ᵀ f_net) on lanes too ([`super::joint_lanes`]). Every addition into the
 //! force happens in the scalar order, so lane l's
 //! force is bit for bit case l's own (issue 18's lockstep integrator, docs/LOCKSTEP.md).
-//! Built once per time unit from the frozen systems.
+//! Built once per time unit from the frozen systems; the `LaneSystem` of a mechanism,
+//! which also prepares the recorder's element stresses at each converged state
+//! ([`super::stress_lanes`], kept in each system's [`super::observed`] values).
 
 use super::assembly_lanes::AssemblyLanes;
 use super::joint_lanes::{JointLanes, to_global, to_local};
+use super::observed::ObservedStresses;
 use super::pass_lanes::LimbLanes;
 use super::stress_lanes::StressLanes;
 use super::system::MechanismSystem;
@@ -158,16 +161,41 @@ impl<const W: usize> MechanismLanes<W> {
         self.add_lumped_mass(d.map(|d| d.d_m), q, out);
     }
 
-    /// The limbs and their ends, and the observers' element buffer.
-    #[allow(clippy::type_complexity)]
-    pub(super) fn observation_parts(
+    /// Each lane `live[l]`'s element forces and stresses at its state (lane l of `q`)
+    /// into system l's observed values, tagged by that state.
+    pub fn prepare_observation(
         &mut self,
-    ) -> (
-        &[LimbLanes<W>],
-        &[Option<[JointLanes<W>; 2]>],
-        &mut Vec<StressLanes<W>>,
+        systems: [&MechanismSystem; W],
+        q: &[Lanes<W>],
+        live: [bool; W],
     ) {
-        (&self.limbs, &self.ends, &mut self.locals)
+        let mut caches: [std::cell::RefMut<'_, ObservedStresses>; W] =
+            systems.map(|s| s.observed().borrow_mut());
+        for (l, cache) in caches.iter_mut().enumerate() {
+            if live[l] {
+                cache.begin(q.iter().map(|x| x[l]));
+            }
+        }
+        let (limbs, ends, locals) = (&self.limbs, &self.ends, &mut self.locals);
+        for (i, limb) in limbs.iter().enumerate() {
+            let offsets = ends[i].as_ref().map(|ends| {
+                let frame = &limb.frame;
+                [
+                    to_local(frame, &ends[0].at(q).offset),
+                    to_local(frame, &ends[1].at(q).offset),
+                ]
+            });
+            locals.resize(limb.elements.len(), StressLanes::ZERO);
+            limb.element_stresses(q, offsets.as_ref(), locals);
+            for (l, cache) in caches.iter_mut().enumerate() {
+                if live[l] {
+                    for element in locals.iter() {
+                        let (n, stress) = element.lane(l);
+                        cache.push(n, stress);
+                    }
+                }
+            }
+        }
     }
 
     /// `out += d_m M_lumped q` per lane (the scalar `lumped_mass_mul`'s order).

@@ -6,12 +6,8 @@
 //! root are correctly rounded in either; `hypot` is the scalar call per lane), so every
 //! value is bit for bit the case's own.
 
-use super::force_lanes::MechanismLanes;
-use super::joint_lanes::to_local;
-use super::observed::ObservedStresses;
 use super::pass_lanes::{ElementLanes, LimbLanes};
 use super::stress::ElementStress;
-use super::system::MechanismSystem;
 use crate::solve::lanes::Lanes;
 
 /// One element's N and stresses (|N|/A + E c |κ|, T c/J, von Mises) on lanes.
@@ -146,43 +142,4 @@ fn stresses<const W: usize>(
         out.equivalent[w] = (normal * normal + 3.0 * shear * shear).sqrt();
     }
     out
-}
-
-impl<const W: usize> MechanismLanes<W> {
-    /// Each lane `live[l]`'s element forces and stresses at its state (lane l of `q`)
-    /// into system l's observed values, tagged by that state.
-    pub fn prepare_observation(
-        &mut self,
-        systems: [&MechanismSystem; W],
-        q: &[Lanes<W>],
-        live: [bool; W],
-    ) {
-        let mut caches: [std::cell::RefMut<'_, ObservedStresses>; W] =
-            systems.map(|s| s.observed().borrow_mut());
-        for (l, cache) in caches.iter_mut().enumerate() {
-            if live[l] {
-                cache.begin(q.iter().map(|x| x[l]));
-            }
-        }
-        let (limbs, ends, locals) = self.observation_parts();
-        for (i, limb) in limbs.iter().enumerate() {
-            let offsets = ends[i].as_ref().map(|ends| {
-                let frame = &limb.frame;
-                [
-                    to_local(frame, &ends[0].at(q).offset),
-                    to_local(frame, &ends[1].at(q).offset),
-                ]
-            });
-            locals.resize(limb.elements.len(), StressLanes::ZERO);
-            limb.element_stresses(q, offsets.as_ref(), locals);
-            for (l, cache) in caches.iter_mut().enumerate() {
-                if live[l] {
-                    for element in locals.iter() {
-                        let (n, stress) = element.lane(l);
-                        cache.push(n, stress);
-                    }
-                }
-            }
-        }
-    }
 }
