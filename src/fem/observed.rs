@@ -4,26 +4,25 @@
 //! of its own. A lockstep batch computes them for its W cases at once in lanes
 //! ([`super::stress_lanes`]) and leaves each case's values here, tagged by the state they
 //! belong to; a state without them is evaluated on demand by the scalar code. Both give
-//! the same bits: the lanes run the scalar gather and N in its order, and each lane's
-//! stresses are the scalar `stress_at` of its own element.
+//! the same bits: the lanes run the scalar gather, N and `stress_at` operation for
+//! operation.
 
 use super::element::Vec12;
 use super::model::Frozen;
 use super::stress::ElementStress;
 
-/// The elements' (N, stresses) at the state `q`, bit for bit.
+/// The elements' (N, stresses) at the state `q`, bit for bit; none while `q` is empty
+/// (until set, and after a new time unit).
 #[derive(Debug, Clone, Default)]
 pub struct ObservedStresses {
     q: Vec<f64>,
     values: Vec<(f64, ElementStress)>,
-    /// Whether `values` belong to `q` (false until set, and after a new time unit).
-    valid: bool,
 }
 
 impl ObservedStresses {
     /// Forgets the values (a new time unit's frozen elements).
     pub fn invalidate(&mut self) {
-        self.valid = false;
+        self.q.clear();
     }
 
     /// Starts the values of state `q` (then [`Self::push`] each element's in order).
@@ -31,7 +30,6 @@ impl ObservedStresses {
         self.q.clear();
         self.q.extend(q);
         self.values.clear();
-        self.valid = true;
     }
 
     pub fn push(&mut self, n: f64, stress: ElementStress) {
@@ -40,7 +38,7 @@ impl ObservedStresses {
 
     /// The values at `q` (bit for bit the state they were set at), if these are they.
     pub fn at(&self, q: &[f64]) -> Option<&[(f64, ElementStress)]> {
-        let same = self.valid
+        let same = !self.q.is_empty()
             && self.q.len() == q.len()
             && self
                 .q

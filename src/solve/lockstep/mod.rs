@@ -99,6 +99,15 @@ pub struct UnitForces<const W: usize, S: LaneSystem<W>> {
     out: LaneVec<W>,
 }
 
+/// `q` = every lane's iterate `ws.next.q`, lane by lane.
+fn gather_next_q<const W: usize>(q: &mut LaneVec<W>, lanes: &[&mut Workspace; W]) {
+    for (l, ws) in lanes.iter().enumerate() {
+        for (x, v) in q.iter_mut().zip(&ws.next.q) {
+            x[l] = *v;
+        }
+    }
+}
+
 /// What a batch of W cases shares besides their workspaces: the lane factorisation, the
 /// unit's M and C in lanes, and the lane vectors of the Step-5 product.
 #[derive(Debug)]
@@ -328,11 +337,7 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
         let reading: [bool; W] =
             std::array::from_fn(|l| ended[l].is_none() && observers[l].reads_prepared());
         if let (Some(data), true) = (forces.lanes.as_mut(), reading.iter().any(|&r| r)) {
-            for (l, ws) in lanes.iter().enumerate() {
-                for (x, q) in forces.q.iter_mut().zip(&ws.next.q) {
-                    x[l] = *q;
-                }
-            }
+            gather_next_q(&mut forces.q, &lanes);
             let by_lane: [&S; W] = std::array::from_fn(|l| &*systems[l]);
             S::prepare_observation_lanes(data, by_lane, &forces.q, reading);
         }

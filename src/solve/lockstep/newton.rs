@@ -20,11 +20,7 @@ fn restoring_force_lanes<const W: usize, S: LaneSystem<W>>(
     lanes: &mut [&mut Workspace; W],
     active: [bool; W],
 ) {
-    for (l, ws) in lanes.iter().enumerate() {
-        for (x, q) in unit.q.iter_mut().zip(&ws.next.q) {
-            x[l] = *q;
-        }
-    }
+    super::gather_next_q(&mut unit.q, lanes);
     let d = std::array::from_fn(|l| lanes[l].coefficients);
     let by_lane: [&S; W] = std::array::from_fn(|l| &*systems[l]);
     let data = unit.lanes.as_ref().expect("called with a lane kernel");
