@@ -702,8 +702,9 @@ fn lockstep_matches_alone(what: &str, indicators: &str) {
     for (name, extra, batched) in [
         ("four", &["--lanes", "4", "--threads", "2"][..], 6),
         ("two", &["--lanes", "2", "--threads", "1"][..], 6),
-        // Fewer than 8 of the key: a batch of 4 and one of 2.
-        ("eight", &["--lanes", "8"][..], 6),
+        // Fewer than 8 of the key: a batch of 4 and one of 2 (on 2 threads the schedule
+        // keeps both: tests/schedule.rs).
+        ("eight", &["--lanes", "8", "--threads", "2"][..], 6),
     ] {
         let (out, err) = run(name, extra);
         assert!(
@@ -722,7 +723,16 @@ fn lockstep_matches_alone(what: &str, indicators: &str) {
         let shard = format!("{i}/2");
         let out = sharded.to_str().unwrap();
         let (code, _, err) = kedsweep(&[
-            "run", s, "--out", out, "--shard", &shard, "--resume", "--quiet",
+            "run",
+            s,
+            "--out",
+            out,
+            "--shard",
+            &shard,
+            "--resume",
+            "--quiet",
+            "--threads",
+            "2",
         ]);
         assert_eq!(code, 0, "{err}");
         assert!(err.contains("(2 cases in lockstep batches)"), "{err}");

@@ -8,7 +8,7 @@
 //! ≈ 116 bytes of series; each case ≈ 60 kB of the other tables. The Duffing oscillator's
 //! step is ≈ 1 µs.
 
-use crate::study::{ModelKind, Study};
+use crate::study::{ModelKind, ResolvedCase, Study};
 
 /// The estimate for a whole study.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -28,14 +28,17 @@ const SAMPLE_S: f64 = 28e-6;
 const SERIES_ROW_BYTES: f64 = 116.0;
 const CASE_BYTES: f64 = 60e3;
 
+/// Per-core speed of a batch of W cases in lockstep against the W cases in turn, for
+/// widths 1, 2, 4 and 8 (`--lanes`): with the tangent λ₁ (its vectors ride the batch) and
+/// without. Measured on the project machine, whole runs of 8 paper-like cases (medians of
+/// 8 pairs; docs/PERFORMANCE.md, "the sweep's schedule"). Only the schedule uses them.
+const LOCKSTEP_GAIN_TANGENT: [f64; 4] = [1.0, 1.22, 1.62, 1.46];
+const LOCKSTEP_GAIN_PLAIN: [f64; 4] = [1.0, 1.35, 1.42, 1.36];
+
 /// The estimate of `study`.
 pub fn estimate(study: &Study) -> Cost {
-    let tangent = if study.indicators.lyapunov.enabled {
-        TANGENT_FACTOR
-    } else {
-        1.0
-    };
-    let every = study.output.every.max(1) as f64;
+    let tangent = study.indicators.lyapunov.enabled;
+    let every = study.output.every;
     let mut cost = Cost {
         cases: study.cases.len(),
         ..Cost::default()
@@ -43,22 +46,8 @@ pub fn estimate(study: &Study) -> Cost {
     let mut core_s = 0.0;
     for case in &study.cases {
         let sim = &case.params.simulation;
-        let steps = sim.steps() as f64;
-        let step_s = match case.params.model {
-            ModelKind::Duffing => DUFFING_STEP_S,
-            ModelKind::Mechanism => {
-                let m = &case.params.mechanism;
-                let elements = (m.cylinder_elements + m.piston_elements) as f64 / 6.0;
-                elements
-                    * if sim.nonlinear {
-                        NONLINEAR_STEP_S
-                    } else {
-                        LINEAR_STEP_S
-                    }
-            }
-        };
-        let samples = steps / every + 1.0;
-        core_s += steps * step_s * tangent + samples * SAMPLE_S;
+        let samples = samples(case, every);
+        core_s += integration_core_s(case, tangent) + samples * SAMPLE_S;
         cost.steps += sim.steps() as u128;
         cost.simulated_s += sim.duration;
         cost.output_bytes += CASE_BYTES
@@ -70,6 +59,49 @@ pub fn estimate(study: &Study) -> Cost {
     }
     cost.core_hours = core_s / 3600.0;
     cost
+}
+
+/// The estimated core-seconds of `cases` run in lockstep as one batch (one case: alone):
+/// the batch integrates as long as its longest case, at the width's gain, and each case's
+/// indicators follow on its own.
+pub fn batch_core_s(cases: &[&ResolvedCase], tangent: bool, every: usize) -> f64 {
+    let width = cases.len();
+    let gain = match (tangent, width) {
+        (_, 0 | 1) => 1.0,
+        (true, w) => LOCKSTEP_GAIN_TANGENT[(w.ilog2() as usize).min(3)],
+        (false, w) => LOCKSTEP_GAIN_PLAIN[(w.ilog2() as usize).min(3)],
+    };
+    let longest = cases
+        .iter()
+        .map(|c| integration_core_s(c, tangent))
+        .fold(0.0, f64::max);
+    let indicators: f64 = cases.iter().map(|c| samples(c, every) * SAMPLE_S).sum();
+    width as f64 * longest / gain + indicators
+}
+
+/// The recorded samples of `case` at `every`.
+fn samples(case: &ResolvedCase, every: usize) -> f64 {
+    case.params.simulation.steps() as f64 / every.max(1) as f64 + 1.0
+}
+
+/// The estimated core-seconds of `case`'s integration alone (with its tangent vectors).
+fn integration_core_s(case: &ResolvedCase, tangent: bool) -> f64 {
+    let sim = &case.params.simulation;
+    let step_s = match case.params.model {
+        ModelKind::Duffing => DUFFING_STEP_S,
+        ModelKind::Mechanism => {
+            let m = &case.params.mechanism;
+            let elements = (m.cylinder_elements + m.piston_elements) as f64 / 6.0;
+            elements
+                * if sim.nonlinear {
+                    NONLINEAR_STEP_S
+                } else {
+                    LINEAR_STEP_S
+                }
+        }
+    };
+    let factor = if tangent { TANGENT_FACTOR } else { 1.0 };
+    sim.steps() as f64 * step_s * factor
 }
 
 impl Cost {

@@ -5,15 +5,15 @@
 
 pub mod cost;
 pub mod progress;
+pub mod schedule;
 pub mod stop;
 pub mod work;
 
 use std::collections::HashSet;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
-
-use rayon::prelude::*;
 
 use crate::case::batch::LaneWorkspaces;
 
@@ -290,22 +290,27 @@ pub fn run(study: &Study, options: &RunOptions) -> Result<Summary, RunError> {
         let part = (options.shard, run_id.as_str(), seq);
         flush(&out, study, &provenance, part, &retried, batch)
     };
-    let work = work::group(&todo, &asked, options.lanes);
+    let tangent = study.indicators.lyapunov.enabled;
+    let work = schedule::order(work::group(&todo, &asked, options.lanes), threads, |w| {
+        cost::batch_core_s(w.cases(), tangent, study.output.every)
+    });
     summary.in_lockstep = work.iter().map(work::Work::in_lockstep).sum();
+    let next = AtomicUsize::new(0);
     let written = std::thread::scope(|scope| -> Result<(), RunError> {
         scope.spawn(|| {
-            pool.install(|| {
-                work.par_iter().for_each_init(
-                    || (None::<Workspace>, LaneWorkspaces::default()),
-                    |(workspace, lanes), item| {
-                        if stop::requested().is_some() {
-                            return; // a clean stop: start no further case
-                        }
-                        for result in work::run(item, asked, workspace, lanes, &shared) {
-                            let _ = tx.send(result);
-                        }
-                    },
-                );
+            // Each worker takes the next unit left (the schedule's order), so the list's
+            // order is the order units start in.
+            pool.broadcast(|_| {
+                let (mut workspace, mut lanes) = (None::<Workspace>, LaneWorkspaces::default());
+                while stop::requested().is_none() {
+                    // a clean stop: start no further case
+                    let Some(item) = work.get(next.fetch_add(1, Ordering::Relaxed)) else {
+                        break;
+                    };
+                    for result in work::run(item, asked, &mut workspace, &mut lanes, &shared) {
+                        let _ = tx.send(result);
+                    }
+                }
             });
             drop(tx);
         });

@@ -25,6 +25,14 @@ pub enum Work<'a> {
 }
 
 impl Work<'_> {
+    /// The cases this runs.
+    pub fn cases(&self) -> &[&ResolvedCase] {
+        match self {
+            Work::One(case) => std::slice::from_ref(case),
+            Work::Batch(cases) => cases,
+        }
+    }
+
     /// How many cases this runs in lockstep.
     pub fn in_lockstep(&self) -> usize {
         match self {
