@@ -59,10 +59,11 @@ pub struct RunFlags {
     /// failed, diverged, timeout, buckled), replacing their rows; implies --resume.
     #[arg(long, value_name = "STATUSES", value_delimiter = ',', value_parser = retry_status, conflicts_with = "overwrite")]
     retry: Vec<String>,
-    /// Cases per core in lockstep: cases of one mesh, dt, time unit and duration without
-    /// the λ₁ riders run N at a time, each value a SIMD lane (1, 2, 4 or 8; 1 runs every
-    /// case alone). Every case's numbers are the same for any N.
-    #[arg(long, value_name = "N", default_value_t = 4, value_parser = lane_width)]
+    /// Cases per core in lockstep: cases of one mesh and the same Newmark settings run N
+    /// at a time, each value a SIMD lane, their tangent λ₁ along (1, 2, 4 or 8; 1 runs
+    /// every case alone; the twin and wall-clock limits run alone). Every case's numbers
+    /// are the same for any N.
+    #[arg(long, value_name = "N", default_value_t = crate::sweep::work::DEFAULT_LANES, value_parser = lane_width)]
     lanes: usize,
 }
 

@@ -1,13 +1,17 @@
-//! What a study will cost before it runs (`plan`): cases, time steps, simulated seconds,
-//! an estimate of core-hours and of the output's size. The estimate is a model calibrated
-//! on the project machine (AMD EPYC VM, docs/PERFORMANCE.md; hosts of this kind differ by
-//! 2×): a nonlinear step of the default mesh (3 + 3 elements a limb) costs ≈ 25 µs with
-//! everything a case does around it, a linear one ≈ 14 µs, both in proportion to the
-//! elements per limb; the tangent λ₁ multiplies that by 1.6 (its vectors ride along);
-//! each recorded sample costs ≈ 28 µs of indicators (Rosenstein, spectra, 0–1 test) and
-//! ≈ 116 bytes of series; each case ≈ 60 kB of the other tables. The Duffing oscillator's
-//! step is ≈ 1 µs.
+//! What a study will cost before it runs (`plan`), and what a unit of the sweep's work
+//! costs (its schedule): cases, time steps, simulated seconds, an estimate of core-hours
+//! and of the output's size. The estimate is a model calibrated on the project machine
+//! (AMD EPYC VM, docs/PERFORMANCE.md "the sweep's schedule"; hosts of this kind differ by
+//! 2×): a nonlinear step of the default mesh (3 + 3 elements a limb) costs ≈ 32 µs with
+//! everything a case does around it, a linear one ≈ 20 µs, both in proportion to the
+//! elements per limb; the tangent λ₁ multiplies that by 1.7 (its vectors ride along);
+//! cases that share a batch key run `--lanes` (default 4) at a time at the measured
+//! lockstep gain of their width; each recorded sample costs ≈ 1.5 µs of indicators and
+//! ≈ 116 bytes of series; each case ≈ 60 kB of the other tables. The Duffing
+//! oscillator's step is ≈ 1 µs.
 
+use super::work::{DEFAULT_LANES, group};
+use crate::case::Asked;
 use crate::study::{ModelKind, ResolvedCase, Study};
 
 /// The estimate for a whole study.
@@ -20,22 +24,23 @@ pub struct Cost {
     pub output_bytes: f64,
 }
 
-const NONLINEAR_STEP_S: f64 = 25e-6;
-const LINEAR_STEP_S: f64 = 14e-6;
+const NONLINEAR_STEP_S: f64 = 32e-6;
+const LINEAR_STEP_S: f64 = 20e-6;
 const DUFFING_STEP_S: f64 = 1e-6;
-const TANGENT_FACTOR: f64 = 1.6;
-const SAMPLE_S: f64 = 28e-6;
+const TANGENT_FACTOR: f64 = 1.7;
+const SAMPLE_S: f64 = 1.5e-6;
 const SERIES_ROW_BYTES: f64 = 116.0;
 const CASE_BYTES: f64 = 60e3;
 
 /// Per-core speed of a batch of W cases in lockstep against the W cases in turn, for
 /// widths 1, 2, 4 and 8 (`--lanes`): with the tangent λ₁ (its vectors ride the batch) and
-/// without. Measured on the project machine, whole runs of 8 paper-like cases (medians of
-/// 8 pairs; docs/PERFORMANCE.md, "the sweep's schedule"). Only the schedule uses them.
-const LOCKSTEP_GAIN_TANGENT: [f64; 4] = [1.0, 1.22, 1.62, 1.46];
-const LOCKSTEP_GAIN_PLAIN: [f64; 4] = [1.0, 1.35, 1.42, 1.36];
+/// without. Measured on the project machine, the paper study on one thread, release
+/// build (medians of 5 alternating pairs against `--lanes 1`; W = 8 scaled from a quick
+/// build's 8 against 4): docs/PERFORMANCE.md, "the sweep's schedule".
+const LOCKSTEP_GAIN_TANGENT: [f64; 4] = [1.0, 1.25, 1.39, 1.25];
+const LOCKSTEP_GAIN_PLAIN: [f64; 4] = [1.0, 1.23, 1.53, 1.47];
 
-/// The estimate of `study`.
+/// The estimate of `study`, run with `run`'s default `--lanes`.
 pub fn estimate(study: &Study) -> Cost {
     let tangent = study.indicators.lyapunov.enabled;
     let every = study.output.every;
@@ -43,11 +48,20 @@ pub fn estimate(study: &Study) -> Cost {
         cases: study.cases.len(),
         ..Cost::default()
     };
-    let mut core_s = 0.0;
+    let asked = Asked {
+        indicators: &study.indicators,
+        every,
+        cancel: None,
+        time_limit_s: None,
+    };
+    let all: Vec<&ResolvedCase> = study.cases.iter().collect();
+    let core_s: f64 = group(&all, &asked, DEFAULT_LANES)
+        .iter()
+        .map(|w| batch_core_s(w.cases(), tangent, every))
+        .sum();
     for case in &study.cases {
         let sim = &case.params.simulation;
         let samples = samples(case, every);
-        core_s += integration_core_s(case, tangent) + samples * SAMPLE_S;
         cost.steps += sim.steps() as u128;
         cost.simulated_s += sim.duration;
         cost.output_bytes += CASE_BYTES

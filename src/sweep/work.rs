@@ -15,6 +15,8 @@ use crate::study::ResolvedCase;
 
 /// The lockstep widths a batch can have (`run --lanes`).
 pub const LANE_WIDTHS: [usize; 4] = [1, 2, 4, 8];
+/// `run --lanes`' default (W = 4 f64 lanes of AVX2; docs/LOCKSTEP.md).
+pub const DEFAULT_LANES: usize = 4;
 
 /// One task of a worker.
 #[derive(Debug, Clone)]
