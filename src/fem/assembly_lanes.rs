@@ -41,6 +41,8 @@ pub struct AssemblyLanes<const W: usize> {
     /// Per limb, per element: `Some` for an end element (its map on lanes).
     maps: Vec<Vec<Option<MapLanes<W>>>>,
     locals: Vec<[Vec12; W]>,
+    /// Each lane's end parts of the limb being assembled, written over limb by limb.
+    ends: Vec<EndTangent>,
 }
 
 /// A limb frame's products on W lanes (`FrameProducts` lane by lane).
@@ -248,15 +250,17 @@ impl<const W: usize> AssemblyLanes<W> {
         q: [&[f64]; W],
         tangent: &mut LaneMatrix<'_, W>,
     ) {
-        let parts: [EndTangent; W] = std::array::from_fn(|l| {
+        self.ends.resize_with(W, EndTangent::empty);
+        for (l, parts) in self.ends.iter_mut().enumerate() {
             let limb = &systems[l].frozen.limbs[i];
             let joints = limb.joints.as_ref().expect("one joint map in a batch");
-            limb.end_tangent(joints, q[l], &systems[l].joint_loads()[i])
-        });
+            limb.end_tangent_into(joints, q[l], &systems[l].joint_loads()[i], parts);
+        }
+        let parts = &self.ends[..];
         let count = self.maps[i].len();
         for (j, k) in [0, count - 1].into_iter().enumerate() {
             let map = self.maps[i][k].as_mut().expect("an end element's map");
-            if map.refresh(parts.each_ref().map(|p| &p.maps[j])) {
+            if map.refresh(std::array::from_fn(|l| &parts[l].maps[j])) {
                 let full = std::array::from_fn(|r| {
                     std::array::from_fn(|c| std::array::from_fn(|l| parts[l].matrices[j][r][c]))
                 });

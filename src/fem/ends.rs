@@ -184,11 +184,23 @@ impl FrozenLimb {
         q: &[f64],
         loads: &[[f64; 6]; 2],
     ) -> EndTangent {
+        let mut parts = EndTangent::empty();
+        self.end_tangent_into(joints, q, loads, &mut parts);
+        parts
+    }
+
+    /// [`Self::end_tangent`] written over `parts` (a batch keeps one per lane: no
+    /// maps made and moved per limb and unit).
+    pub fn end_tangent_into(
+        &self,
+        joints: &[JointQuadratic; 2],
+        q: &[f64],
+        loads: &[[f64; 6]; 2],
+        parts: &mut EndTangent,
+    ) {
         let state = self.end_state(joints, q);
         let count = self.elements.len();
         let mut forces = [[0.0; 6]; 2];
-        let mut maps = [ElementMap::empty(), ElementMap::empty()];
-        let mut matrices = [[[0.0; 12]; 12]; 2];
         let mut k = 0;
         self.visit_locals(q, |e, delta| {
             let Some(j) = end_of(k, count) else {
@@ -198,8 +210,8 @@ impl FrozenLimb {
             k += 1;
             forces[j] = at_end(&e.matrices.internal_force(delta, true).0, j);
             // A_J = Λ (R + H q): the element map with H q added at the end node's rows.
-            let map = &mut maps[j];
-            *map = e.map.clone();
+            let map = &mut parts.maps[j];
+            map.clone_from(&e.map);
             let joint = &joints[j];
             for v in 0..joint.n {
                 let Some(c) = map.cols[..map.n].iter().position(|&c| c == joint.cols[v]) else {
@@ -213,19 +225,14 @@ impl FrozenLimb {
             }
             map.index_columns();
             let (kb, rank_one) = e.matrices.tangent_parts(delta, true);
-            matrices[j] = match rank_one {
+            parts.matrices[j] = match rank_one {
                 Some((s, b)) => {
                     std::array::from_fn(|i| std::array::from_fn(|l| kb[i][l] + s * b[i] * b[l]))
                 }
                 None => kb,
             };
         });
-        let stiffness = self.joint_stiffness(joints, &forces, loads);
-        EndTangent {
-            maps,
-            matrices,
-            stiffness,
-        }
+        parts.stiffness = self.joint_stiffness(joints, &forces, loads);
     }
 }
 
@@ -238,6 +245,17 @@ pub struct EndTangent {
     pub matrices: [Mat12; 2],
     /// Each end's `H : f_net` over its variables.
     pub stiffness: [JointStiffness; 2],
+}
+
+impl EndTangent {
+    /// Zero maps, matrices and stiffness, to be written over.
+    pub fn empty() -> Self {
+        EndTangent {
+            maps: [ElementMap::empty(), ElementMap::empty()],
+            matrices: [[[0.0; 12]; 12]; 2],
+            stiffness: [[[0.0; MAX_JOINT_VARS]; MAX_JOINT_VARS]; 2],
+        }
+    }
 }
 
 /// `sink += H : f_net` of both ends over their variables (the last additions of
