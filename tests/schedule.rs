@@ -4,6 +4,8 @@
 //! once, the list runs longest first, a batch is halved only where the cost model says
 //! the whole run ends sooner, and the paper study on 2 threads gives each thread 9 cases.
 
+mod common;
+
 use std::path::Path;
 
 use kedsweep::case::Asked;
@@ -12,14 +14,7 @@ use kedsweep::sweep::cost::batch_core_s;
 use kedsweep::sweep::schedule::{makespan, order};
 use kedsweep::sweep::work::{Work, group};
 
-fn study(text: &str) -> Study {
-    Study::from_text(
-        Path::new("t.toml"),
-        format!("name = \"t\"\n{text}"),
-        &LoadOptions::default(),
-    )
-    .unwrap_or_else(|e| panic!("{e}"))
-}
+use common::study;
 
 /// The study's work for `lanes` on `threads`, its units' modelled costs, and the modelled
 /// run of the grouping as it was.

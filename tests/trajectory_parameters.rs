@@ -4,6 +4,8 @@
 
 mod common;
 
+use common::study;
+
 use std::path::Path;
 
 use arrow_array::{Array, Float64Array};
@@ -12,15 +14,6 @@ use kedsweep::fem::model::MechanismModel;
 use kedsweep::mechanism::presets::{TrajectoryText, paper_trajectories};
 use kedsweep::mechanism::trajectory::Trajectory;
 use kedsweep::study::{LoadOptions, Study};
-
-fn study(text: &str) -> Study {
-    Study::from_text(
-        Path::new("t.toml"),
-        format!("name = \"t\"\n{text}"),
-        &LoadOptions::default(),
-    )
-    .unwrap_or_else(|e| panic!("{e}"))
-}
 
 fn error(text: &str) -> String {
     match Study::from_text(

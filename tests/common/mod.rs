@@ -3,6 +3,7 @@
 use std::process::Command;
 
 /// Runs `kedsweep ARGS`: (exit code, stdout, stderr).
+#[allow(dead_code)] // not every test binary that includes this module runs the binary
 pub fn kedsweep(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_kedsweep"))
         .args(args)
@@ -13,6 +14,17 @@ pub fn kedsweep(args: &[&str]) -> (i32, String, String) {
         String::from_utf8(out.stdout).expect("UTF-8 stdout"),
         String::from_utf8(out.stderr).expect("UTF-8 stderr"),
     )
+}
+
+/// The study of `text` after a `name = "t"` line, as if read from `t.toml`.
+#[allow(dead_code)]
+pub fn study(text: &str) -> kedsweep::study::Study {
+    kedsweep::study::Study::from_text(
+        std::path::Path::new("t.toml"),
+        format!("name = \"t\"\n{text}"),
+        &kedsweep::study::LoadOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Runs `kedsweep run STUDY --out OUT --quiet` and asserts that every case ended ok.
