@@ -10,7 +10,7 @@ use std::path::Path;
 
 use kedsweep::case::Asked;
 use kedsweep::study::{LoadOptions, ResolvedCase, Study};
-use kedsweep::sweep::cost::batch_core_s;
+use kedsweep::sweep::cost::{batch_core_s, estimate, wall_s};
 use kedsweep::sweep::schedule::{makespan, order};
 use kedsweep::sweep::work::{Work, group};
 
@@ -97,4 +97,21 @@ fn a_few_cases_on_many_threads_run_alone_when_that_ends_sooner() {
     // On one thread the pair is cheaper than its two cases in turn.
     let (one, _, _) = scheduled(&s, 4, 1);
     assert_eq!(widths(&one), [2, 1]);
+}
+
+#[test]
+fn the_plans_wall_time_is_the_schedules_not_core_seconds_over_cores() {
+    let paper = Study::load(Path::new("studies/paper.toml"), &LoadOptions::default()).unwrap();
+    let core_s = estimate(&paper).core_hours * 3600.0;
+    // On 1 core: every unit in turn, the core-seconds themselves.
+    assert!((wall_s(&paper, 1) - core_s).abs() < 1e-9 * core_s);
+    // On 2: the schedule's 4 + 4 + 1 per thread (the pair split costs a little more).
+    let (_, costs, _) = scheduled(&paper, 4, 2);
+    assert_eq!(wall_s(&paper, 2), makespan(&costs, 2));
+    assert!(wall_s(&paper, 2) > core_s / 2.0);
+    // 3 cases on 16 cores: at least one case's time, not a sixteenth of the three.
+    let s = study("[[grid]]\ndiameter = [0.015, 0.02, 0.025]\n");
+    let one = batch_core_s(&[&s.cases[0]], true, s.output.every);
+    let three = estimate(&s).core_hours * 3600.0;
+    assert!(wall_s(&s, 16) >= one && one > 3.0 * three / 16.0);
 }

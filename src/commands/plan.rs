@@ -197,7 +197,11 @@ pub fn run(args: Args) -> super::Outcome {
     } else {
         print!("{}", to_text(&study));
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-        println!("cost: {}", crate::sweep::cost::estimate(&study).text(cores));
+        let wall_s = crate::sweep::cost::wall_s(&study, cores);
+        println!(
+            "cost: {}",
+            crate::sweep::cost::estimate(&study).text(cores, wall_s)
+        );
     }
     for w in &plausibility {
         eprintln!("warning: {}", w.text());

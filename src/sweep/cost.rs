@@ -10,7 +10,8 @@
 //! ≈ 116 bytes of series; each case ≈ 60 kB of the other tables. The Duffing
 //! oscillator's step is ≈ 1 µs.
 
-use super::work::{DEFAULT_LANES, group};
+use super::schedule;
+use super::work::{DEFAULT_LANES, Work, group};
 use crate::case::Asked;
 use crate::study::{ModelKind, ResolvedCase, Study};
 
@@ -75,6 +76,25 @@ pub fn estimate(study: &Study) -> Cost {
     cost
 }
 
+/// The estimated wall time of `study` on `cores` workers at the default `--lanes`: the
+/// sweep's own schedule of its units ([`schedule::order`]), not core-seconds over cores
+/// (a short study cannot use more cores than it has units).
+pub fn wall_s(study: &Study, cores: usize) -> f64 {
+    let tangent = study.indicators.lyapunov.enabled;
+    let every = study.output.every;
+    let asked = Asked {
+        indicators: &study.indicators,
+        every,
+        cancel: None,
+        time_limit_s: None,
+    };
+    let all: Vec<&ResolvedCase> = study.cases.iter().collect();
+    let cost = |w: &Work| batch_core_s(w.cases(), tangent, every);
+    let units = schedule::order(group(&all, &asked, DEFAULT_LANES), cores, cost);
+    let costs: Vec<f64> = units.iter().map(cost).collect();
+    schedule::makespan(&costs, cores)
+}
+
 /// The estimated core-seconds of `cases` run in lockstep as one batch (one case: alone):
 /// the batch integrates as long as its longest case, at the width's gain, and each case's
 /// indicators follow on its own.
@@ -119,9 +139,9 @@ fn integration_core_s(case: &ResolvedCase, tangent: bool) -> f64 {
 }
 
 impl Cost {
-    /// `18 cases, 180,000 steps (18 s simulated): ≈ 0.002 core-hours (≈ 4 s on 2 cores), ≈ 3.1 MB of output`.
-    pub fn text(&self, cores: usize) -> String {
-        let wall_s = self.core_hours * 3600.0 / cores.max(1) as f64;
+    /// `18 cases, 180,000 steps (18 s simulated): ≈ 0.002 core-hours (≈ 4 s on 2 cores), ≈ 3.1 MB of output`,
+    /// `wall_s` the estimate on those cores ([`wall_s`]).
+    pub fn text(&self, cores: usize, wall_s: f64) -> String {
         format!(
             "{} case{}, {} time steps ({} s simulated): ≈ {:.3} core-hours (≈ {} on {cores} core{}), ≈ {} of output — an estimate from this project's machine (docs/PERFORMANCE.md)",
             self.cases,
