@@ -49,14 +49,7 @@ pub fn estimate(study: &Study) -> Cost {
         cases: study.cases.len(),
         ..Cost::default()
     };
-    let asked = Asked {
-        indicators: &study.indicators,
-        every,
-        cancel: None,
-        time_limit_s: None,
-    };
-    let all: Vec<&ResolvedCase> = study.cases.iter().collect();
-    let core_s: f64 = group(&all, &asked, DEFAULT_LANES)
+    let core_s: f64 = default_units(study)
         .iter()
         .map(|w| batch_core_s(w.cases(), tangent, every))
         .sum();
@@ -80,19 +73,23 @@ pub fn estimate(study: &Study) -> Cost {
 /// sweep's own schedule of its units ([`schedule::order`]), not core-seconds over cores
 /// (a short study cannot use more cores than it has units).
 pub fn wall_s(study: &Study, cores: usize) -> f64 {
-    let tangent = study.indicators.lyapunov.enabled;
-    let every = study.output.every;
+    let (tangent, every) = (study.indicators.lyapunov.enabled, study.output.every);
+    let cost = |w: &Work| batch_core_s(w.cases(), tangent, every);
+    let units = schedule::order(default_units(study), cores, cost);
+    let costs: Vec<f64> = units.iter().map(cost).collect();
+    schedule::makespan(&costs, cores)
+}
+
+/// `study`'s units of work as `run` groups them at its default `--lanes`.
+fn default_units(study: &Study) -> Vec<Work<'_>> {
     let asked = Asked {
         indicators: &study.indicators,
-        every,
+        every: study.output.every,
         cancel: None,
         time_limit_s: None,
     };
     let all: Vec<&ResolvedCase> = study.cases.iter().collect();
-    let cost = |w: &Work| batch_core_s(w.cases(), tangent, every);
-    let units = schedule::order(group(&all, &asked, DEFAULT_LANES), cores, cost);
-    let costs: Vec<f64> = units.iter().map(cost).collect();
-    schedule::makespan(&costs, cores)
+    group(&all, &asked, DEFAULT_LANES)
 }
 
 /// The estimated core-seconds of `cases` run in lockstep as one batch (one case: alone):
