@@ -133,7 +133,7 @@ impl<const W: usize> crate::solve::lockstep::LaneSystem<W> for DuffingSystem {
     fn unit_lanes(_: &mut Option<()>, _: [&Self; W]) {}
 
     fn restoring_force_lanes(
-        _: &(),
+        _: &mut (),
         _: [&Self; W],
         _: &[crate::solve::lanes::Lanes<W>],
         _: [crate::solve::system::Dynamic; W],

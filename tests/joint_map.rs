@@ -294,8 +294,98 @@ fn products_residual_and_tangent_change_agree_with_the_assembled_tangent() {
     let expected: Vec<f64> = f.iter().zip(&dq).map(|(a, b)| a + b).collect();
     let mut r = vec![0.0; n];
     let model = &system.model;
-    model.restoring_force(&system.frozen, &q, &loads, d, &mut r);
+    model.restoring_force(&system.frozen, &q, &loads, d, &mut r, None);
     assert!(relative(&r, &expected) <= 1e-12, "f + D q");
+}
+
+/// Once the tangent refinement has asked, the restoring force records every element's N
+/// and b and the ends at its state (`fem::states`), and the refinement's next product at
+/// that state reads them instead of computing them: bit for bit the product a system that
+/// never records computes afresh, at a new state (the joint stiffness due again from the
+/// recorded end forces), after a load time moved the end-node loads (part of the record's
+/// key), and at a state other than the one recorded (then computed afresh). The recorded
+/// force is the force computed without recording, bit for bit.
+#[test]
+fn a_state_the_restoring_force_recorded_gives_the_fresh_product_bit_for_bit() {
+    let c = slender("eq21");
+    let new_system = || {
+        let mut s = MechanismSystem::new(&c.mechanism().unwrap(), &c.params.damping).unwrap();
+        s.begin_unit(0.2);
+        s
+    };
+    let (mut recording, mut fresh) = (new_system(), new_system());
+    let n = recording.n_dof();
+    let q_ref = state(&recording.model, 3);
+    let pattern = std::sync::Arc::new(Pattern::from_entries(n, recording.structure()));
+    let mut load = vec![0.0; n];
+    for s in [&mut recording, &mut fresh] {
+        let mut sink = SymMatrix::zeros_like_pattern(&pattern, false);
+        s.tangent(&q_ref, &mut sink); // the reference's loads: the unit start's
+    }
+    let d = Dynamic::new(4e8, 2e4, (0.8, 2e-5));
+    let mut rng = SplitMix64::new(9);
+    let (mut a, mut b, mut work) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    // The first product (at the reference) turns the recording on.
+    let x = uniform(&mut rng, n, 1.0);
+    recording.tangent_change_mul(&q_ref, &q_ref, &x, &mut a, &mut work);
+    // (load time, the state the force is evaluated at, the state of the product)
+    let steps = [
+        (0.2007, 4, 4),
+        (0.2007, 6, 6),
+        (0.2011, 6, 6),
+        (0.2011, 7, 8),
+    ];
+    let mut last_time = None;
+    for (t, forced, product) in steps {
+        if last_time != Some(t) {
+            recording.load(t, &mut load);
+            fresh.load(t, &mut load);
+            last_time = Some(t);
+        }
+        let (q_force, q) = (
+            state(&recording.model, forced),
+            state(&recording.model, product),
+        );
+        let mut force = vec![0.0; n];
+        recording.restoring_force(
+            &q_force,
+            &pattern_matrix(&pattern),
+            d,
+            &mut force,
+            &mut work,
+        );
+        let model = &fresh.model;
+        let loads = model.joint_loads(&fresh.frozen, &model.pose(t));
+        let mut unrecorded = vec![0.0; n];
+        model.restoring_force(&fresh.frozen, &q_force, &loads, d, &mut unrecorded, None);
+        assert_eq!(bits(&force), bits(&unrecorded), "t = {t}: the force");
+
+        let x = uniform(&mut rng, n, 1.0);
+        let before = (
+            recording.tangent_change_fresh_passes(),
+            fresh.tangent_change_fresh_passes(),
+        );
+        recording.tangent_change_mul(&q, &q_ref, &x, &mut a, &mut work);
+        fresh.tangent_change_mul(&q, &q_ref, &x, &mut b, &mut work);
+        assert!(a.iter().any(|v| *v != 0.0), "ΔK x is not zero");
+        assert_eq!(bits(&a), bits(&b), "t = {t}, state {product}");
+        let recorded = u64::from(forced != product);
+        assert_eq!(
+            recording.tangent_change_fresh_passes() - before.0,
+            recorded,
+            "t = {t}, state {product}: read from the record unless another state"
+        );
+        assert_eq!(fresh.tangent_change_fresh_passes() - before.1, 1);
+    }
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// A matrix of the pattern, for the `System` calls that take one and do not read it.
+fn pattern_matrix(pattern: &std::sync::Arc<Pattern>) -> SymMatrix {
+    SymMatrix::zeros_like_pattern(pattern, false)
 }
 
 fn dense_values(k: &Mat<f64>) -> Vec<f64> {

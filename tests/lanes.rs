@@ -178,7 +178,7 @@ fn the_lane_restoring_force_gives_each_case_its_own_bits_with_either_joint_map()
         let d: [Dynamic; W] =
             std::array::from_fn(|w| Dynamic::new(4e8, 2e4 + w as f64, (0.5, 1e-5)));
         let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
-        let lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
+        let mut lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
         let mut out_lanes = vec![[0.0; W]; n];
         lanes.restoring_force(by_lane, &q_lanes, d, &mut out_lanes);
         let dummy =
@@ -269,6 +269,91 @@ fn the_lane_tangent_change_gives_each_case_its_own_bits_with_either_joint_map() 
         check(&mut lanes, &q, &q_ref, 23, [true, true, true, false]);
         q_ref[1][5] += 3e-4;
         check(&mut lanes, &q, &q_ref, 24, [true; W]);
+    }
+}
+
+/// Each lane's ΔK x = (K_T(q) − K_T(q_ref)) x by the lane kernel, every lane given.
+fn lane_change(
+    lanes: &mut kedsweep::fem::force_lanes::MechanismLanes<W>,
+    by_lane: [&MechanismSystem; W],
+    (q, q_ref): (&[Vec<f64>], &[Vec<f64>]),
+    x: &[Vec<f64>],
+) -> Vec<Vec<f64>> {
+    use kedsweep::solve::lockstep::LaneSystem;
+    let n = q[0].len();
+    let mut out = vec![vec![f64::NAN; n]; W];
+    let states = (
+        std::array::from_fn(|w| &q[w][..]),
+        std::array::from_fn(|w| &q_ref[w][..]),
+    );
+    let mut outs = out.iter_mut();
+    let outs = std::array::from_fn(|_| Some(&mut outs.next().unwrap()[..]));
+    let xs = std::array::from_fn(|w| Some(&x[w][..]));
+    let done =
+        <MechanismSystem as LaneSystem<W>>::tangent_change_lanes(lanes, by_lane, states, xs, outs);
+    assert!(done, "a nonlinear mesh has the lane kernel");
+    out
+}
+
+/// Once the lane products have asked, the lane restoring force records every lane's
+/// element states and ends at its state (`fem::states`): the next lane product at those
+/// states reads them, with no fresh pass, and each lane is bit for bit the product its
+/// own system computes afresh — at two successive states (the joint stiffness due anew
+/// from the recorded end forces), with either joint map. The recorded force is each
+/// lane's own force.
+#[test]
+fn lane_products_on_recorded_states_are_each_cases_fresh_product() {
+    use kedsweep::fem::force_lanes::MechanismLanes;
+    use kedsweep::fem::model::JointMap;
+    use kedsweep::solve::system::Dynamic;
+    for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
+        let (mut systems, mut fresh) = (systems_with(map), systems_with(map));
+        let n = systems[0].n_dof();
+        let (q_ref, _) = displacements(n, 5, 1e-3);
+        let pattern = Arc::new(Pattern::from_entries(n, systems[0].structure()));
+        let mut load = vec![0.0; n];
+        for (w, s) in systems.iter_mut().chain(fresh.iter_mut()).enumerate() {
+            s.begin_unit(0.37);
+            s.load(0.37, &mut load);
+            let mut sink = SymMatrix::zeros_like_pattern(&pattern, false);
+            s.tangent(&q_ref[w % W], &mut sink);
+            s.load(0.3705, &mut load);
+        }
+        let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
+        let mut lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
+        let (x, _) = displacements(n, 40, 1.0);
+        lane_change(&mut lanes, by_lane, (&q_ref, &q_ref), &x); // turns the recording on
+        let d: [Dynamic; W] =
+            std::array::from_fn(|w| Dynamic::new(4e8, 2e4 + w as f64, (0.5, 1e-5)));
+        let dummy = SymMatrix::zeros_like_pattern(&pattern, false);
+        for seed in [41, 42] {
+            let (q, q_lanes) = displacements(n, seed, 1e-3);
+            let mut force = vec![[0.0; W]; n];
+            lanes.restoring_force(by_lane, &q_lanes, d, &mut force);
+            let before = lanes.tangent_change_fresh_passes();
+            let (x, _) = displacements(n, seed + 10, 1.0);
+            let out = lane_change(&mut lanes, by_lane, (&q, &q_ref), &x);
+            assert_eq!(
+                lanes.tangent_change_fresh_passes(),
+                before,
+                "{map:?}: the product read the recorded states"
+            );
+            for w in 0..W {
+                let mut expected = vec![0.0; n];
+                let s = &fresh[w];
+                s.tangent_change_mul(&q[w], &q_ref[w], &x[w], &mut expected, &mut vec![0.0; n]);
+                assert!(expected.iter().any(|v| *v != 0.0), "ΔK x is not zero");
+                assert_eq!(
+                    bits(&out[w]),
+                    bits(&expected),
+                    "{map:?}: state {seed}, lane {w}"
+                );
+                let mut own = vec![0.0; n];
+                s.restoring_force(&q[w], &dummy, d[w], &mut own, &mut vec![0.0; n]);
+                let lane: Vec<f64> = force.iter().map(|v| v[w]).collect();
+                assert_eq!(bits(&lane), bits(&own), "{map:?}: the force, lane {w}");
+            }
+        }
     }
 }
 

@@ -218,7 +218,7 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
         let dq = apply_d(&q);
         let restoring_ref: Vec<f64> = (0..n).map(|i| f_ref[i] + dq[i]).collect();
         let mut r = vec![0.0; n];
-        model.restoring_force(&frozen, &q, &loads, d, &mut r);
+        model.restoring_force(&frozen, &q, &loads, d, &mut r, None);
         assert_close("f_int + D q", &r, &restoring_ref, 1e-12);
 
         // Axial forces from the node gathers against A_e.

@@ -13,6 +13,7 @@ use super::element::{Coupling, Mat12, Vec12};
 use super::element_map::ElementMap;
 use super::joint::{JointAt, JointQuadratic, MAX_JOINT_VARS, to_global, to_local};
 use super::limb::{Accumulate, FrozenLimb};
+use super::states::{AxialState, ForceStates};
 use crate::mechanism::geometry::LIMBS;
 use crate::solve::system::Dynamic;
 
@@ -86,7 +87,8 @@ impl FrozenLimb {
     }
 
     /// `out += Σ_e J_eᵀ f_int,e(δ_e(q)) − Σ (H q)ᵀ Q_node` over the limb's elements, and
-    /// `D A_e q` per element when `dynamic` is given (damping acts on the linear map).
+    /// `D A_e q` per element when `dynamic` is given (damping acts on the linear map);
+    /// with `states`, the elements' N and b and the ends recorded there on the way.
     pub fn add_force(
         &self,
         joints: &[JointQuadratic; 2],
@@ -94,6 +96,7 @@ impl FrozenLimb {
         loads: &[[f64; 6]; 2],
         dynamic: Option<Dynamic>,
         out: &mut [f64],
+        mut states: Option<&mut ForceStates>,
     ) {
         let state = self.end_state(joints, q);
         let count = self.elements.len();
@@ -106,7 +109,12 @@ impl FrozenLimb {
             if let Some(j) = end {
                 add_at_end(&mut delta, j, &state.offset[j]);
             }
-            let (mut f, _) = e.matrices.internal_force(&delta, true);
+            // internal_force's own two parts, N and Gδ kept when recording.
+            let (n, gd) = e.matrices.axial_force_and_g_delta(&delta);
+            let mut f = e.matrices.nonlinear_internal_force(&delta, n, &gd);
+            if let Some(states) = states.as_deref_mut() {
+                states.axial.push(AxialState::of(n, &gd));
+            }
             if let Some(j) = end {
                 end_forces[j] = at_end(&f, j);
             }
@@ -118,6 +126,9 @@ impl FrozenLimb {
         for j in 0..2 {
             let f_net = self.net_force(&end_forces[j], &loads[j]);
             joints[j].add_jacobian_transpose(&state.at[j], &f_net, out);
+        }
+        if let Some(states) = states {
+            states.ends.push(Some((state, end_forces)));
         }
     }
 

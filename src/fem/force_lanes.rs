@@ -121,9 +121,10 @@ impl<const W: usize> MechanismLanes<W> {
     }
 
     /// `out = f_int(q) − (Q(q) − Q) + D q` per lane, lane l with system l's frozen unit,
-    /// end-node loads and `d[l]`.
+    /// end-node loads and `d[l]`; once the tangent's products ask, the elements' states
+    /// and the ends recorded at q for them ([`super::states`]).
     pub fn restoring_force(
-        &self,
+        &mut self,
         systems: [&MechanismSystem; W],
         q: &[Lanes<W>],
         d: [Dynamic; W],
@@ -131,9 +132,11 @@ impl<const W: usize> MechanismLanes<W> {
     ) {
         out.fill([0.0; W]);
         let d_lanes = (d.map(|d| d.d_m), d.map(|d| d.d_k));
+        let recording = self.change.recording();
         for (i, limb) in self.limbs.iter().enumerate() {
+            let states = recording.then(|| self.change.states_of(i));
             let Some(ends) = &self.ends[i] else {
-                limb.add_restoring_force(q, None, d_lanes, out);
+                limb.add_restoring_force(q, None, d_lanes, out, states);
                 continue;
             };
             // Each lane's ends at q: e(z) and H z, and e in the limb frame.
@@ -143,7 +146,7 @@ impl<const W: usize> MechanismLanes<W> {
                 to_local(frame, &at[0].offset),
                 to_local(frame, &at[1].offset),
             ];
-            let end_forces = limb.add_restoring_force(q, Some(&offsets), d_lanes, out);
+            let end_forces = limb.add_restoring_force(q, Some(&offsets), d_lanes, out, states);
             for (j, end) in ends.iter().enumerate() {
                 let global = to_global(frame, &end_forces[j]);
                 let f_net: [Lanes<W>; 6] = std::array::from_fn(|r| {
@@ -157,8 +160,20 @@ impl<const W: usize> MechanismLanes<W> {
                     }
                 }
             }
+            if recording {
+                self.change.record_ends(i, at, offsets, end_forces);
+            }
+        }
+        if recording {
+            self.change.record_keys(systems, q);
         }
         self.add_lumped_mass(d.map(|d| d.d_m), q, out);
+    }
+
+    /// The tangent refinement's lane products that computed their state afresh
+    /// ([`ChangeLanes::fresh_passes`]).
+    pub fn tangent_change_fresh_passes(&self) -> u64 {
+        self.change.fresh_passes()
     }
 
     /// Each lane `live[l]`'s element forces and stresses at its state (lane l of `q`)
@@ -230,7 +245,7 @@ impl<const W: usize> LaneSystem<W> for MechanismSystem {
     }
 
     fn restoring_force_lanes(
-        unit: &MechanismLanes<W>,
+        unit: &mut MechanismLanes<W>,
         systems: [&Self; W],
         q: &[Lanes<W>],
         d: [Dynamic; W],

@@ -25,6 +25,7 @@ pub mod model;
 pub mod observed;
 pub mod pass;
 pub mod pass_lanes;
+pub mod states;
 pub mod statics;
 pub mod stress;
 pub mod stress_lanes;

@@ -16,6 +16,7 @@ use super::dofs::DofLayout;
 use super::element::Section;
 use super::ends::{JointLoads, end_of};
 use super::limb::{self, Accumulate, FrozenLimb, LimbSections};
+use super::states::{AxialState, ForceStates};
 use crate::mechanism::geometry::{Geometry, LIMBS};
 use crate::mechanism::kinematics::{self, Pose};
 use crate::mechanism::params::MechanismParams;
@@ -232,7 +233,7 @@ impl MechanismModel {
         out.fill(0.0);
         for (i, limb) in frozen.limbs.iter().enumerate() {
             match &limb.joints {
-                Some(joints) => limb.add_force(joints, q, &loads[i], None, out),
+                Some(joints) => limb.add_force(joints, q, &loads[i], None, out, None),
                 None => limb.element_pass([q], out, |e, [d]| {
                     e.matrices.internal_force(d, self.nonlinear).0
                 }),
@@ -262,7 +263,8 @@ impl MechanismModel {
 
     /// `out = f_int(q) − (Q(q) − Q) + D q` with D = d_m M + d_k K_L, in one element pass
     /// (the Newton residual of MODEL.md §8 without an assembled product). D acts on the
-    /// linear map's δ = A_e q (damping is linear, MODEL.md §7).
+    /// linear map's δ = A_e q (damping is linear, MODEL.md §7). With `states` (begun at
+    /// q), every element's N and b and each limb's ends recorded there on the way.
     pub fn restoring_force(
         &self,
         frozen: &Frozen,
@@ -270,16 +272,32 @@ impl MechanismModel {
         loads: &JointLoads,
         d: Dynamic,
         out: &mut [f64],
+        mut states: Option<&mut ForceStates>,
     ) {
         out.fill(0.0);
         for (i, limb) in frozen.limbs.iter().enumerate() {
+            let states = states.as_deref_mut();
             match &limb.joints {
-                Some(joints) => limb.add_force(joints, q, &loads[i], Some(d), out),
-                None => limb.element_pass([q], out, |e, [delta]| {
-                    let (mut f, _) = e.matrices.internal_force(delta, self.nonlinear);
-                    e.add_dynamic(d, delta, &mut f);
-                    f
-                }),
+                Some(joints) => limb.add_force(joints, q, &loads[i], Some(d), out, states),
+                None => {
+                    let nonlinear = self.nonlinear;
+                    let mut axial = states.map(|s| {
+                        s.ends.push(None);
+                        &mut s.axial
+                    });
+                    limb.element_pass([q], out, |e, [delta]| {
+                        let mut f = match (nonlinear, axial.as_deref_mut()) {
+                            (true, Some(axial)) => {
+                                let (n, gd) = e.matrices.axial_force_and_g_delta(delta);
+                                axial.push(AxialState::of(n, &gd));
+                                e.matrices.nonlinear_internal_force(delta, n, &gd)
+                            }
+                            _ => e.matrices.internal_force(delta, nonlinear).0,
+                        };
+                        e.add_dynamic(d, delta, &mut f);
+                        f
+                    })
+                }
             }
         }
         self.lumped_mass_mul(frozen, d.d_m, q, out);

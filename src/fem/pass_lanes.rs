@@ -11,6 +11,7 @@ use super::element::{AXIAL_SELECTOR, GROUPS};
 use super::ends::{end_of, node_rows};
 use super::limb::FrozenLimb;
 use super::pass::{LocalNode, MAX_NODE_COLS};
+use super::states::StatesLanes;
 use crate::solve::lanes::Lanes;
 
 type Vec12<const W: usize> = [Lanes<W>; 12];
@@ -261,20 +262,22 @@ impl<const W: usize> LimbLanes<W> {
     /// element part of the restoring force ([`super::model::MechanismModel::
     /// restoring_force`]), δ_e = A_e q plus `ends.offsets[j]` (limb frame) at the end
     /// nodes under the second-order joint map; returns the end elements' local forces at
-    /// their end nodes before D is added (for f_net), when `ends` is given.
-    pub fn add_restoring_force(
+    /// their end nodes before D is added (for f_net), when `ends` is given. With
+    /// `states`, each element's N and b recorded there as the current state.
+    pub(super) fn add_restoring_force(
         &self,
         q: &[Lanes<W>],
         ends: Option<&[[Lanes<W>; 6]; 2]>,
         d: (Lanes<W>, Lanes<W>),
         out: &mut [Lanes<W>],
+        states: Option<&mut [StatesLanes<W>]>,
     ) -> [[Lanes<W>; 6]; 2] {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { self.add_restoring_force_avx2(q, ends, d, out) };
+            return unsafe { self.add_restoring_force_avx2(q, ends, d, out, states) };
         }
-        self.add_restoring_force_any(q, ends, d, out)
+        self.add_restoring_force_any(q, ends, d, out, states)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -285,8 +288,9 @@ impl<const W: usize> LimbLanes<W> {
         ends: Option<&[[Lanes<W>; 6]; 2]>,
         d: (Lanes<W>, Lanes<W>),
         out: &mut [Lanes<W>],
+        states: Option<&mut [StatesLanes<W>]>,
     ) -> [[Lanes<W>; 6]; 2] {
-        self.add_restoring_force_any(q, ends, d, out)
+        self.add_restoring_force_any(q, ends, d, out, states)
     }
 
     #[inline(always)]
@@ -296,6 +300,7 @@ impl<const W: usize> LimbLanes<W> {
         ends: Option<&[[Lanes<W>; 6]; 2]>,
         (d_m, d_k): (Lanes<W>, Lanes<W>),
         out: &mut [Lanes<W>],
+        mut states: Option<&mut [StatesLanes<W>]>,
     ) -> [[Lanes<W>; 6]; 2] {
         let count = self.elements.len();
         let mut end_forces = [[[0.0; W]; 6]; 2];
@@ -307,20 +312,22 @@ impl<const W: usize> LimbLanes<W> {
             linear[..6].copy_from_slice(&left);
             linear[6..].copy_from_slice(&right);
             let end = ends.and_then(|offsets| end_of(e, count).map(|j| (j, offsets)));
-            let mut f = match end {
-                Some((j, offsets)) => {
-                    let mut delta = linear;
-                    for (i, r) in node_rows(j).enumerate() {
-                        for w in 0..W {
-                            delta[r][w] += offsets[j][i][w];
-                        }
+            let mut delta = linear;
+            if let Some((j, offsets)) = end {
+                for (i, r) in node_rows(j).enumerate() {
+                    for w in 0..W {
+                        delta[r][w] += offsets[j][i][w];
                     }
-                    let f = element.internal_force(&delta);
-                    end_forces[j] = std::array::from_fn(|i| f[node_rows(j).start + i]);
-                    f
                 }
-                None => element.internal_force(&linear),
-            };
+            }
+            let (n, gd) = element.axial_force_and_g_delta(&delta);
+            let mut f = element.internal_force_with(&delta, n, &gd);
+            if let Some(states) = states.as_deref_mut() {
+                states[e].set_now(n, &gd);
+            }
+            if let Some((j, _)) = end {
+                end_forces[j] = std::array::from_fn(|i| f[node_rows(j).start + i]);
+            }
             let m = group_mul(&element.mass, &GROUPS, &linear);
             let k = group_mul(&element.k_l, &GROUPS, &linear);
             for i in 0..12 {
@@ -365,10 +372,22 @@ impl<const W: usize> ElementLanes<W> {
     /// f_int(δ) = K_b δ + N (s_ax + Gδ), N = EA (ε_lin + δᵀGδ / 2L), per lane.
     #[inline(always)]
     fn internal_force(&self, delta: &Vec12<W>) -> Vec12<W> {
-        let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
         let (n, gd) = self.axial_force_and_g_delta(delta);
-        for w in 0..W {
-            for i in 0..12 {
+        self.internal_force_with(delta, n, &gd)
+    }
+
+    /// The nonlinear f_int(δ) = K_b δ + N (s_ax + Gδ) from N and Gδ already computed
+    /// per lane (the scalar `nonlinear_internal_force`).
+    #[inline(always)]
+    pub(super) fn internal_force_with(
+        &self,
+        delta: &Vec12<W>,
+        n: Lanes<W>,
+        gd: &Vec12<W>,
+    ) -> Vec12<W> {
+        let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
+        for i in 0..12 {
+            for w in 0..W {
                 f[i][w] += n[w] * (AXIAL_SELECTOR[i] + gd[i][w]);
             }
         }

@@ -100,6 +100,12 @@ impl MechanismSystem {
         &self.observed
     }
 
+    /// How many of the tangent refinement's products computed their state afresh
+    /// ([`TangentChange::fresh_passes`]).
+    pub fn tangent_change_fresh_passes(&self) -> u64 {
+        self.tangent_change.borrow().fresh_passes()
+    }
+
     /// The tangent-change cache, the end-node loads of now and those of the K_T
     /// factorised (the two states' loads of `tangent_change_mul`).
     pub(super) fn tangent_change_parts(&self) -> (&RefCell<TangentChange>, JointLoads) {
@@ -177,8 +183,11 @@ impl System for MechanismSystem {
         out: &mut [f64],
         _: &mut [f64],
     ) {
+        // Recorded for the tangent refinement's next product (fem::states).
+        let mut cache = self.tangent_change.borrow_mut();
+        let states = cache.recorder(&self.frozen, q, &self.loads);
         self.model
-            .restoring_force(&self.frozen, q, &self.loads, d, out);
+            .restoring_force(&self.frozen, q, &self.loads, d, out, states);
     }
 
     fn tangent_change_mul(

@@ -6,7 +6,8 @@
 //! Per element, K_T(δ) = K_b + N(δ) G + (EA/L) b bᵀ with b = s_ax + G δ, so K_b (and D)
 //! cancel: ΔK_e y = (N − N_ref) G y + (EA/L) (b (bᵀy) − b_ref (b_refᵀy)). N and b are
 //! cached per state (the current q and the reference q_ref of the factorisation); the
-//! first product at a new q computes them in the same pass.
+//! first product at a new q computes them in the same pass, unless the restoring force
+//! recorded them at that q ([`super::states`]: a converged step's last Newton iterate).
 //!
 //! With the second-order joint map (MODEL.md §5) the two end elements of a limb have a
 //! map J = R + H q that moves with q: there `J_qᵀ K_q J_q − J_rᵀ K_r J_r` keeps K_b, and
@@ -18,18 +19,11 @@ use super::ends::{EndState, JointLoads, JointStiffness, add_at_end, at_end, end_
 use super::joint::{to_global, to_local};
 use super::limb::FrozenElement;
 use super::model::{Frozen, MechanismModel};
+use super::states::{AxialState, ForceStates, Key};
 
-/// One element's axial force and b at one state.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct AxialState {
-    pub(super) n: f64,
-    pub(super) b: Vec12,
-}
-
-/// An element's states and its EA/L.
+/// An element's reference state and its EA/L.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ElementChange {
-    current: AxialState,
     pub(super) reference: AxialState,
     pub(super) ea_l: f64,
 }
@@ -41,42 +35,25 @@ pub(super) struct Ends {
     pub(super) stiffness: [JointStiffness; 2],
 }
 
-/// One state's cache key: the state and its end-node loads.
-#[derive(Debug, Clone, Default)]
-pub(super) struct Key {
-    q: Vec<f64>,
-    loads: Option<JointLoads>,
-}
-
-impl Key {
-    pub(super) fn holds(&self, q: &[f64], loads: &JointLoads) -> bool {
-        same_bits(&self.q, q)
-            && self.loads.as_ref().is_some_and(|l| {
-                same_bits(
-                    l.as_flattened().as_flattened(),
-                    loads.as_flattened().as_flattened(),
-                )
-            })
-    }
-
-    pub(super) fn set(&mut self, q: &[f64], loads: &JointLoads) {
-        self.q.clear();
-        self.q.extend_from_slice(q);
-        self.loads = Some(*loads);
-    }
-}
-
-/// ΔK of one time unit between the reference state and the last state it was applied at.
+/// ΔK of one time unit between the reference state and the last state it was applied at
+/// (or the last restoring force was evaluated at, once recording: [`states`]).
 #[derive(Debug, Clone, Default)]
 pub struct TangentChange {
     /// The unit (its frozen time) the entries belong to.
     unit: Option<f64>,
-    current: Key,
     reference: Key,
     elements: Vec<ElementChange>,
-    /// Each limb's ends at each state (none: no second-order map).
-    current_ends: Vec<Option<Ends>>,
     reference_ends: Vec<Option<Ends>>,
+    /// The current state: its elements' N and b, its ends and end forces.
+    current: ForceStates,
+    /// Each limb's joint stiffness at the current state (none: no second-order map),
+    /// computed from `current`'s end forces when `stiffness_due`.
+    current_stiffness: Vec<Option<[JointStiffness; 2]>>,
+    stiffness_due: bool,
+    /// Whether the restoring force records its states here (set by the first product).
+    recording: bool,
+    /// Products that computed their state afresh (what the recording saves: tests).
+    fresh_passes: u64,
 }
 
 fn axial_state(e: &FrozenElement, delta: &Vec12) -> AxialState {
@@ -84,30 +61,9 @@ fn axial_state(e: &FrozenElement, delta: &Vec12) -> AxialState {
     AxialState::of(n, &gd)
 }
 
-impl AxialState {
-    /// From N and Gδ: b = s_ax + Gδ.
-    fn of(n: f64, gd: &Vec12) -> Self {
-        AxialState {
-            n,
-            b: std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]),
-        }
-    }
-}
-
-/// Whether `a` and `b` hold the same numbers bit for bit (a cache key: the state cached
-/// or another), in blocks without an early exit, so that it vectorises.
-fn same_bits(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len()
-        && a.chunks(8).zip(b.chunks(8)).all(|(x, y)| {
-            x.iter()
-                .zip(y)
-                .fold(true, |same, (p, q)| same & (p.to_bits() == q.to_bits()))
-        })
-}
-
 /// ΔK_e y of an element whose map is the same at both states (K_b cancels).
-fn change_mul(entry: &ElementChange, e: &FrozenElement, y: &Vec12) -> Vec12 {
-    let (now, then) = (&entry.current, &entry.reference);
+fn change_mul(now: &AxialState, entry: &ElementChange, e: &FrozenElement, y: &Vec12) -> Vec12 {
+    let then = &entry.reference;
     let gy = group_mul(&e.matrices.g, &GROUPS[2..], y);
     let (by, by_ref) = (entry.ea_l * dot(&now.b, y), entry.ea_l * dot(&then.b, y));
     let dn = now.n - then.n;
@@ -134,20 +90,37 @@ impl TangentChange {
     /// A new unit: element slots, no state cached.
     fn begin(&mut self, frozen: &Frozen) {
         self.elements.clear();
-        self.elements.extend(frozen.elements().map(|e| {
-            let state = AxialState {
-                n: 0.0,
-                b: AXIAL_SELECTOR,
-            };
-            ElementChange {
-                current: state,
-                reference: state,
+        self.elements
+            .extend(frozen.elements().map(|e| ElementChange {
+                reference: AxialState {
+                    n: 0.0,
+                    b: AXIAL_SELECTOR,
+                },
                 ea_l: e.matrices.element.axial_rigidity() / e.matrices.element.length,
-            }
-        }));
+            }));
         self.unit = Some(frozen.time);
-        self.current = Key::default();
-        self.reference = Key::default();
+        self.current.clear();
+        self.reference.clear();
+    }
+
+    /// Where a restoring force of `frozen`'s unit at (q, its loads) records its states,
+    /// once a product has asked for them (a run without tangent vectors records nothing):
+    /// they are the current state from then on, the joint stiffness due from their forces.
+    pub(super) fn recorder(
+        &mut self,
+        frozen: &Frozen,
+        q: &[f64],
+        loads: &JointLoads,
+    ) -> Option<&mut ForceStates> {
+        if !self.recording {
+            return None;
+        }
+        if self.unit != Some(frozen.time) {
+            self.begin(frozen);
+        }
+        self.current.begin(q, loads);
+        self.stiffness_due = true;
+        Some(&mut self.current)
     }
 
     /// N and b of every element, and each limb's ends, at the reference state.
@@ -192,6 +165,12 @@ impl TangentChange {
         true
     }
 
+    /// How many products computed their current state afresh, not from the cache or a
+    /// restoring force's record.
+    pub fn fresh_passes(&self) -> u64 {
+        self.fresh_passes
+    }
+
     /// Every element's entry (limb by limb) and each limb's reference ends.
     pub(super) fn reference(&self) -> (&[ElementChange], &[Option<Ends>]) {
         (&self.elements, &self.reference_ends)
@@ -214,14 +193,31 @@ impl TangentChange {
         if !model.nonlinear {
             return;
         }
+        self.recording = true;
         self.reference_at(frozen, q_ref, loads_ref);
-        let fresh = !self.current.holds(q, loads);
+        let fresh = !self.current.key.holds(q, loads);
         if fresh {
-            self.current_ends.clear();
+            self.fresh_passes += 1;
+            self.current.begin(q, loads);
+            self.current_stiffness.clear();
+        } else if self.stiffness_due {
+            self.current_stiffness.clear();
+            for (i, (limb, ends)) in frozen.limbs.iter().zip(&self.current.ends).enumerate() {
+                self.current_stiffness.push(
+                    limb.joints
+                        .as_ref()
+                        .zip(ends.as_ref())
+                        .map(|(joints, (_, forces))| {
+                            limb.joint_stiffness(joints, forces, &loads[i])
+                        }),
+                );
+            }
         }
+        self.stiffness_due = false;
         let mut k = 0;
         for (i, limb) in frozen.limbs.iter().enumerate() {
             let (first, count) = (k, limb.elements.len());
+            let ForceStates { axial, ends, .. } = &mut self.current;
             // The ends at both states, and J x's quadratic share there (second order).
             let computed = match (fresh, &limb.joints) {
                 (true, Some(joints)) => Some(limb.end_state(joints, q)),
@@ -229,7 +225,7 @@ impl TangentChange {
             };
             let now: Option<&EndState> = match fresh {
                 true => computed.as_ref(),
-                false => self.current_ends[i].as_ref().map(|c| &c.state),
+                false => ends[i].as_ref().map(|(state, _)| state),
             };
             let then = self.reference_ends[i].as_ref().map(|c| &c.state);
             let px = |state: Option<&EndState>, j: usize| match (state, &limb.joints) {
@@ -241,11 +237,10 @@ impl TangentChange {
             let px_now = [px(now, 0), px(now, 1)];
             let px_then = [px(then, 0), px(then, 1)];
             let (mut forces, mut products) = ([[0.0; 6]; 2], [[[0.0; 6]; 2]; 2]);
-            let elements = &mut self.elements;
+            let elements = &self.elements;
             let mut kernel = |e: &FrozenElement, linear: Option<&Vec12>, y: &Vec12| -> Vec12 {
-                let entry = &mut elements[k];
+                let entry = &elements[k];
                 let end = now.and(end_of(k - first, count));
-                k += 1;
                 if let Some(linear) = linear {
                     // The state's N and b in the same pass as the product.
                     let mut delta = *linear;
@@ -258,15 +253,17 @@ impl TangentChange {
                         let f = e.matrices.nonlinear_internal_force(&delta, n, &gd);
                         forces[j] = at_end(&f, j);
                     }
-                    entry.current = AxialState::of(n, &gd);
+                    axial.push(AxialState::of(n, &gd));
                 }
+                let state = &axial[k];
+                k += 1;
                 let Some(j) = end else {
-                    return change_mul(entry, e, y);
+                    return change_mul(state, entry, e, y);
                 };
                 let (mut y_now, mut y_then) = (*y, *y);
                 add_at_end(&mut y_now, j, &px_now[j]);
                 add_at_end(&mut y_then, j, &px_then[j]);
-                let f_now = tangent_mul(&entry.current, entry.ea_l, e, &y_now);
+                let f_now = tangent_mul(state, entry.ea_l, e, &y_now);
                 let f_then = tangent_mul(&entry.reference, entry.ea_l, e, &y_then);
                 products[0][j] = at_end(&f_now, j);
                 products[1][j] = at_end(&f_then, j);
@@ -274,39 +271,31 @@ impl TangentChange {
             };
             if fresh {
                 limb.element_pass([q, x], out, |e, [d, y]| kernel(e, Some(d), y));
+                let joints = limb.joints.as_ref();
+                self.current_stiffness
+                    .push(joints.map(|joints| limb.joint_stiffness(joints, &forces, &loads[i])));
+                ends.push(computed.map(|state| (state, forces)));
             } else {
                 limb.element_pass([x], out, |e, [y]| kernel(e, None, y));
             }
-            if fresh {
-                self.current_ends
-                    .push(
-                        limb.joints
-                            .as_ref()
-                            .zip(computed)
-                            .map(|(joints, state)| Ends {
-                                state,
-                                stiffness: limb.joint_stiffness(joints, &forces, &loads[i]),
-                            }),
-                    );
-            }
-            let (Some(joints), Some(now), Some(then)) =
-                (&limb.joints, &self.current_ends[i], &self.reference_ends[i])
-            else {
+            let (Some(joints), Some((now, _)), Some(stiffness), Some(then)) = (
+                &limb.joints,
+                &self.current.ends[i],
+                &self.current_stiffness[i],
+                &self.reference_ends[i],
+            ) else {
                 continue;
             };
             for j in 0..2 {
                 let f_now = to_global(&limb.frame, &products[0][j]);
                 let f_then = to_global(&limb.frame, &products[1][j]).map(|v| -v);
-                joints[j].add_jacobian_transpose(&now.state.at[j], &f_now, out);
+                joints[j].add_jacobian_transpose(&now.at[j], &f_now, out);
                 joints[j].add_jacobian_transpose(&then.state.at[j], &f_then, out);
                 let s: JointStiffness = std::array::from_fn(|a| {
-                    std::array::from_fn(|b| now.stiffness[j][a][b] - then.stiffness[j][a][b])
+                    std::array::from_fn(|b| stiffness[j][a][b] - then.stiffness[j][a][b])
                 });
                 joints[j].add_contracted_mul(&s, x, out);
             }
-        }
-        if fresh {
-            self.current.set(q, loads);
         }
     }
 }

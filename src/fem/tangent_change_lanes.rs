@@ -10,9 +10,9 @@
 use super::joint::MAX_JOINT_VARS;
 use super::joint_lanes::{Contracted, JointAtLanes, JointLanes, to_global, to_local};
 use super::pass_lanes::LimbLanes;
+use super::states::{Key, StatesLanes};
 use super::system::MechanismSystem;
-use super::tangent_change::Key;
-use super::tangent_change_pass::{EndLanes, StatesLanes, pass};
+use super::tangent_change_pass::{EndLanes, pass};
 use crate::solve::lanes::{LaneVec, Lanes};
 
 /// A second-order limb's ends at one state on lanes (`tangent_change::Ends` per lane, but
@@ -43,6 +43,15 @@ pub struct ChangeLanes<const W: usize> {
     reference_ends: Vec<Option<EndsLanes<W>>>,
     /// Per limb, the current ends' offsets Λ e(q) in the limb frame.
     offsets: Vec<EndLanes<W>>,
+    /// Per limb, the current ends' forces at their end nodes as the restoring force left
+    /// them, their stiffness due from these when `stiffness_due`.
+    forces: Vec<EndLanes<W>>,
+    stiffness_due: bool,
+    /// Whether the restoring force records the current states here (set by the first
+    /// product: a batch without tangent vectors records nothing).
+    recording: bool,
+    /// Products that computed the lanes' current states afresh.
+    fresh_passes: u64,
     /// Lanes whose reference is not yet in the lanes this unit.
     stale: [bool; W],
     q: LaneVec<W>,
@@ -57,22 +66,19 @@ impl<const W: usize> ChangeLanes<W> {
             .iter()
             .map(|e| e.as_ref().map(|_| EndsLanes::ZERO))
             .collect();
-        let zero = StatesLanes {
-            now_b: [[0.0; W]; 12],
-            then_b: [[0.0; W]; 12],
-            now_n: [0.0; W],
-            then_n: [0.0; W],
-            ea_l: [0.0; W],
-        };
         ChangeLanes {
             states: limbs
                 .iter()
-                .map(|l| vec![zero.clone(); l.elements.len()])
+                .map(|l| vec![StatesLanes::ZERO; l.elements.len()])
                 .collect(),
             current: std::array::from_fn(|_| Key::default()),
             current_ends: no_ends.clone(),
             reference_ends: no_ends,
             offsets: vec![[[[0.0; W]; 6]; 2]; limbs.len()],
+            forces: vec![[[[0.0; W]; 6]; 2]; limbs.len()],
+            stiffness_due: false,
+            recording: false,
+            fresh_passes: 0,
             stale: [true; W],
             q: LaneVec::zeros(n),
             x: LaneVec::zeros(n),
@@ -82,8 +88,50 @@ impl<const W: usize> ChangeLanes<W> {
 
     /// A new unit: no state held.
     pub fn invalidate(&mut self) {
-        self.current = std::array::from_fn(|_| Key::default());
+        self.current.iter_mut().for_each(Key::clear);
         self.stale = [true; W];
+    }
+
+    /// How many products computed the lanes' current states afresh, not from the cache
+    /// or a restoring force's record.
+    pub fn fresh_passes(&self) -> u64 {
+        self.fresh_passes
+    }
+
+    /// Whether the restoring force is to record its states ([`Self::record_ends`],
+    /// [`Self::record_keys`]; the elements' into [`Self::states_of`]).
+    pub(super) fn recording(&self) -> bool {
+        self.recording
+    }
+
+    /// Limb i's element states, for a restoring force to record the current ones.
+    pub(super) fn states_of(&mut self, limb: usize) -> &mut [StatesLanes<W>] {
+        &mut self.states[limb]
+    }
+
+    /// Limb i's ends at the restoring force's state: e and H q, Λ e in the limb frame,
+    /// and the end elements' forces at their end nodes.
+    pub(super) fn record_ends(
+        &mut self,
+        limb: usize,
+        at: [JointAtLanes<W>; 2],
+        offsets: EndLanes<W>,
+        forces: EndLanes<W>,
+    ) {
+        if let Some(now) = &mut self.current_ends[limb] {
+            now.at = at;
+        }
+        self.offsets[limb] = offsets;
+        self.forces[limb] = forces;
+    }
+
+    /// After a restoring force recorded every limb at q (lane l system l's state, with
+    /// its end-node loads): the current state of every lane, the joint stiffness due.
+    pub(super) fn record_keys(&mut self, systems: [&MechanismSystem; W], q: &[Lanes<W>]) {
+        for (l, key) in self.current.iter_mut().enumerate() {
+            key.set_from(q.iter().map(|v| v[l]), systems[l].joint_loads());
+        }
+        self.stiffness_due = true;
     }
 
     /// Each reference the lanes do not hold copied in from its system's scalar cache.
@@ -133,8 +181,19 @@ impl<const W: usize> ChangeLanes<W> {
     ) {
         self.take_references(systems, q_ref);
         let which: [bool; W] = std::array::from_fn(|l| x[l].is_some());
+        self.recording = true;
         let fresh =
             (0..W).any(|l| which[l] && !self.current[l].holds(q[l], systems[l].joint_loads()));
+        if !fresh && self.stiffness_due {
+            for (i, (limb, ends)) in limbs.iter().zip(ends).enumerate() {
+                if let (Some(joints), Some(now)) = (ends, &mut self.current_ends[i]) {
+                    now.stiffness = stiffness(limb, joints, i, &self.forces[i], systems);
+                }
+            }
+        }
+        // A fresh pass computes the stiffness from its own forces.
+        self.stiffness_due = false;
+        self.fresh_passes += u64::from(fresh);
         for l in 0..W {
             for (i, v) in self.x.iter_mut().enumerate() {
                 v[l] = x[l].map_or(0.0, |x| x[i]);
@@ -162,7 +221,7 @@ impl<const W: usize> ChangeLanes<W> {
             for (l, key) in self.current.iter_mut().enumerate() {
                 match which[l] {
                     true => key.set(q[l], systems[l].joint_loads()),
-                    false => *key = Key::default(),
+                    false => key.clear(),
                 }
             }
         }
@@ -205,13 +264,7 @@ impl<const W: usize> ChangeLanes<W> {
         let ends = Some((&self.offsets[i], &px));
         let (forces, products) = pass(limb, states, inputs, fresh, ends, &mut self.out);
         if fresh {
-            now.stiffness = std::array::from_fn(|j| {
-                let f = to_global(frame, &forces[j]);
-                let f_net: [Lanes<W>; 6] = std::array::from_fn(|r| {
-                    std::array::from_fn(|l| f[r][l] - systems[l].joint_loads()[i][j][r])
-                });
-                joints[j].contract(&f_net)
-            });
+            now.stiffness = stiffness(limb, joints, i, &forces, systems);
         }
         let out = &mut self.out;
         for (j, end) in joints.iter().enumerate() {
@@ -242,4 +295,22 @@ impl<const W: usize> ChangeLanes<W> {
             }
         }
     }
+}
+
+/// Limb i's joint stiffness `H : f_net` at both ends on lanes from its end elements'
+/// forces there (local), lane l with system l's end-node loads.
+fn stiffness<const W: usize>(
+    limb: &LimbLanes<W>,
+    joints: &[JointLanes<W>; 2],
+    i: usize,
+    forces: &EndLanes<W>,
+    systems: [&MechanismSystem; W],
+) -> [Contracted<W>; 2] {
+    std::array::from_fn(|j| {
+        let f = to_global(&limb.frame, &forces[j]);
+        let f_net: [Lanes<W>; 6] = std::array::from_fn(|r| {
+            std::array::from_fn(|l| f[r][l] - systems[l].joint_loads()[i][j][r])
+        });
+        joints[j].contract(&f_net)
+    })
 }

@@ -7,25 +7,15 @@
 //! Each lane follows the scalar operation order (sums from −0.0, the same groupings), so
 //! lane l is bit for bit the scalar kernel's. [`super::tangent_change_lanes`] drives it.
 
-use super::element::{AXIAL_SELECTOR, GROUPS};
+use super::element::GROUPS;
 use super::ends::{end_of, node_rows};
 use super::pass_lanes::{ElementLanes, LimbLanes, group_mul};
+use super::states::StatesLanes;
 use crate::solve::lanes::Lanes;
 
 type Vec12<const W: usize> = [Lanes<W>; 12];
 /// An end node's six values on W lanes, for each of a limb's two ends.
 pub(super) type EndLanes<const W: usize> = [[Lanes<W>; 6]; 2];
-
-/// One element's N and b at both states, and its EA/L, on W lanes.
-#[derive(Debug, Clone)]
-#[repr(C, align(64))]
-pub(super) struct StatesLanes<const W: usize> {
-    pub(super) now_b: Vec12<W>,
-    pub(super) then_b: Vec12<W>,
-    pub(super) now_n: Lanes<W>,
-    pub(super) then_n: Lanes<W>,
-    pub(super) ea_l: Lanes<W>,
-}
 
 /// One limb's element pass of ΔK in lanes (the scalar `TangentChange::mul` kernel): the
 /// current states from q at a fresh state; with `ends` (the second-order map: each end's
@@ -93,15 +83,10 @@ fn pass_any<const W: usize>(
             }
             let (n, gd) = element.axial_force_and_g_delta(&delta);
             if let Some((j, _)) = end {
-                let f = nonlinear_internal_force(element, &delta, n, &gd);
+                let f = element.internal_force_with(&delta, n, &gd);
                 forces[j] = std::array::from_fn(|r| f[node_rows(j).start + r]);
             }
-            state.now_n = n;
-            for i in 0..12 {
-                for w in 0..W {
-                    state.now_b[i][w] = AXIAL_SELECTOR[i] + gd[i][w];
-                }
-            }
+            state.set_now(n, &gd);
         }
         let y = join(&left_x, &right_x);
         let f = match end {
@@ -156,23 +141,6 @@ fn dot<const W: usize>(a: &Vec12<W>, b: &Vec12<W>) -> Lanes<W> {
         }
     }
     sum
-}
-
-/// The scalar `nonlinear_internal_force`: K_b δ + N (s_ax + Gδ).
-#[inline(always)]
-fn nonlinear_internal_force<const W: usize>(
-    e: &ElementLanes<W>,
-    delta: &Vec12<W>,
-    n: Lanes<W>,
-    gd: &Vec12<W>,
-) -> Vec12<W> {
-    let mut f = group_mul(&e.k_b, &GROUPS[1..], delta);
-    for i in 0..12 {
-        for w in 0..W {
-            f[i][w] += n[w] * (AXIAL_SELECTOR[i] + gd[i][w]);
-        }
-    }
-    f
 }
 
 /// ΔK_e y of an element whose map is the same at both states (the scalar `change_mul`).

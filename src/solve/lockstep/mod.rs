@@ -46,9 +46,10 @@ pub trait LaneSystem<const W: usize>: System + Sized {
     /// After every lane's `begin_unit`: `slot` made to hold this unit's lane data (in
     /// place where it can), or `None` when these systems have no lane kernel.
     fn unit_lanes(slot: &mut Option<Self::UnitLanes>, systems: [&Self; W]);
-    /// `out` = lane l's `restoring_force(q[..][l], d[l])` for every lane.
+    /// `out` = lane l's `restoring_force(q[..][l], d[l])` for every lane (the unit's lane
+    /// data may keep what it computed on the way).
     fn restoring_force_lanes(
-        unit: &Self::UnitLanes,
+        unit: &mut Self::UnitLanes,
         systems: [&Self; W],
         q: &[Lanes<W>],
         d: [Dynamic; W],

@@ -23,7 +23,7 @@ fn restoring_force_lanes<const W: usize, S: LaneSystem<W>>(
     super::gather_next_q(&mut unit.q, lanes);
     let d = std::array::from_fn(|l| lanes[l].coefficients);
     let by_lane: [&S; W] = std::array::from_fn(|l| &*systems[l]);
-    let data = unit.lanes.as_ref().expect("called with a lane kernel");
+    let data = unit.lanes.as_mut().expect("called with a lane kernel");
     S::restoring_force_lanes(data, by_lane, &unit.q, d, &mut unit.out);
     for (l, ws) in lanes.iter_mut().enumerate() {
         if active[l] {
