@@ -68,14 +68,16 @@ impl Key {
 }
 
 /// Whether `a` and `b` hold the same numbers bit for bit (a cache key: the state cached
-/// or another), in blocks without an early exit, so that it vectorises.
+/// or another), compared as their bit patterns in one memory comparison.
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len()
-        && a.chunks(8).zip(b.chunks(8)).all(|(x, y)| {
-            x.iter()
-                .zip(y)
-                .fold(true, |same, (p, q)| same & (p.to_bits() == q.to_bits()))
-        })
+    as_bits(a) == as_bits(b)
+}
+
+/// The bit patterns of `v`, as `f64::to_bits` gives them one by one.
+fn as_bits(v: &[f64]) -> &[u64] {
+    // SAFETY: f64 and u64 have the same size and alignment and every bit pattern is a
+    // valid u64; the slice borrows `v` for its lifetime.
+    unsafe { std::slice::from_raw_parts(v.as_ptr().cast::<u64>(), v.len()) }
 }
 
 /// Every element's state and each limb's ends at one state q (the key), as a force pass
@@ -137,5 +139,23 @@ impl<const W: usize> StatesLanes<W> {
                 self.now_b[i][w] = AXIAL_SELECTOR[i] + gd[i][w];
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::same_bits;
+
+    /// A key compares bit patterns: −0 is not 0, a NaN equals its own bits, and the
+    /// lengths must agree.
+    #[test]
+    fn keys_compare_bit_patterns() {
+        let q = [1.5, -0.0, f64::NAN, 3e-300];
+        assert!(same_bits(&q, &q.clone()));
+        assert!(!same_bits(&q, &[1.5, 0.0, f64::NAN, 3e-300]));
+        assert!(!same_bits(&q, &q[..3]));
+        let mut moved = q;
+        moved[3] = f64::from_bits(moved[3].to_bits() + 1);
+        assert!(!same_bits(&q, &moved));
     }
 }
