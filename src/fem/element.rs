@@ -234,7 +234,7 @@ impl ElementMatrices {
     /// (N, Gδ) of the nonlinear strain ε̄ = (δ_7 − δ_1)/L + δᵀGδ/(2L), Gδ formed once
     /// within G's DOF groups (for N and b = s_ax + Gδ together).
     pub fn axial_force_and_g_delta(&self, delta: &Vec12) -> (f64, Vec12) {
-        let gd = group_mul(&self.g, &GROUPS[2..], delta);
+        let gd = group_mul_from::<2>(&self.g, delta);
         let linear_strain = (delta[6] - delta[0]) / self.element.length;
         let strain = linear_strain + dot(delta, &gd) / (2.0 * self.element.length);
         (self.element.axial_rigidity() * strain, gd)
@@ -247,7 +247,7 @@ impl ElementMatrices {
             let (n, gd) = self.axial_force_and_g_delta(delta);
             return (self.nonlinear_internal_force(delta, n, &gd), n);
         }
-        let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
+        let mut f = group_mul_from::<1>(&self.k_b, delta);
         let n = self.axial_force(delta, false);
         for i in 0..12 {
             f[i] += n * AXIAL_SELECTOR[i];
@@ -258,7 +258,7 @@ impl ElementMatrices {
     /// The nonlinear f_int(δ) = K_b δ + N (s_ax + Gδ) from N and Gδ already computed
     /// ([`Self::axial_force_and_g_delta`]): the same numbers as [`Self::internal_force`].
     pub fn nonlinear_internal_force(&self, delta: &Vec12, n: f64, gd: &Vec12) -> Vec12 {
-        let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
+        let mut f = group_mul_from::<1>(&self.k_b, delta);
         for i in 0..12 {
             f[i] += n * (AXIAL_SELECTOR[i] + gd[i]);
         }
@@ -267,11 +267,11 @@ impl ElementMatrices {
 
     /// K_T(δ) y = K_b y + (EA/L) b (bᵀy) + N G y, b = s_ax + Gδ, without forming K_T.
     pub fn tangent_mul(&self, delta: &Vec12, y: &Vec12, nonlinear: bool) -> Vec12 {
-        let mut out = group_mul(&self.k_b, &GROUPS[1..], y);
+        let mut out = group_mul_from::<1>(&self.k_b, y);
         let ea_l = self.element.axial_rigidity() / self.element.length;
         if nonlinear {
             let (n, gd) = self.axial_force_and_g_delta(delta);
-            let gy = group_mul(&self.g, &GROUPS[2..], y);
+            let gy = group_mul_from::<2>(&self.g, y);
             let b: Vec12 = std::array::from_fn(|i| AXIAL_SELECTOR[i] + gd[i]);
             let by = dot(&b, y);
             for i in 0..12 {
@@ -345,15 +345,33 @@ impl Coupling {
     }
 }
 
-/// `m v` for an `m` with entries only within `groups`.
-pub fn group_mul(m: &Mat12, groups: &[&[usize]], v: &Vec12) -> Vec12 {
+/// `m v` for an `m` with entries only within `GROUPS[FIRST..]` (0: M_e, K_L; 1: K_b;
+/// 2: G): each entry summed over its group in the group's order from −0.0 (what the lane
+/// kernels repeat), the indices known at compile time.
+#[inline(always)]
+pub fn group_mul_from<const FIRST: usize>(m: &Mat12, v: &Vec12) -> Vec12 {
     let mut out = [0.0; 12];
-    for group in groups {
-        for &i in *group {
-            out[i] = group.iter().map(|&j| m[i][j] * v[j]).sum();
-        }
+    if FIRST == 0 {
+        group_part(m, [0, 6], v, &mut out);
     }
+    if FIRST <= 1 {
+        group_part(m, [3, 9], v, &mut out);
+    }
+    group_part(m, [1, 5, 7, 11], v, &mut out);
+    group_part(m, [2, 4, 8, 10], v, &mut out);
     out
+}
+
+/// `out[i] = Σ_j m[i][j] v[j]` over one group's indices, in their order.
+#[inline(always)]
+fn group_part<const N: usize>(m: &Mat12, group: [usize; N], v: &Vec12, out: &mut Vec12) {
+    for i in group {
+        let mut sum = -0.0;
+        for j in group {
+            sum += m[i][j] * v[j];
+        }
+        out[i] = sum;
+    }
 }
 
 pub fn mat_vec(m: &Mat12, v: &Vec12) -> Vec12 {
@@ -366,4 +384,38 @@ pub fn dot(a: &Vec12, b: &Vec12) -> f64 {
 
 pub fn add(a: &Mat12, b: &Mat12) -> Mat12 {
     std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] + b[i][j]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{GROUP_OF, Mat12, group_mul_from, mat_vec};
+    use crate::rng::SplitMix64;
+
+    /// A matrix with entries only within the groups from `first` on, and a vector.
+    fn grouped(first: usize, rng: &mut SplitMix64) -> (Mat12, [f64; 12]) {
+        let mut m = [[0.0; 12]; 12];
+        for i in 0..12 {
+            for j in 0..12 {
+                if GROUP_OF[i] == GROUP_OF[j] && GROUP_OF[i] >= first {
+                    m[i][j] = 2.0 * rng.next_f64() - 1.0;
+                }
+            }
+        }
+        (m, std::array::from_fn(|_| 2.0 * rng.next_f64() - 1.0))
+    }
+
+    /// The grouped product is the full product of a grouped matrix: the same nonzero
+    /// terms in the same ascending order (a zero term adds nothing), so equal values.
+    #[test]
+    fn grouped_products_are_the_full_products() {
+        let mut rng = SplitMix64::new(3);
+        for _ in 0..20 {
+            let (m, v) = grouped(0, &mut rng);
+            assert_eq!(group_mul_from::<0>(&m, &v), mat_vec(&m, &v));
+            let (m, v) = grouped(1, &mut rng);
+            assert_eq!(group_mul_from::<1>(&m, &v), mat_vec(&m, &v));
+            let (m, v) = grouped(2, &mut rng);
+            assert_eq!(group_mul_from::<2>(&m, &v), mat_vec(&m, &v));
+        }
+    }
 }

@@ -2,7 +2,7 @@
 //! positions, matrices and map, and how its matrices are assembled onto the system
 //! (interior elements by frame products, the others through their map; MODEL.md §5).
 
-use super::element::{Coupling, ElementMatrices, GROUPS, Mat12, Vec12, group_mul};
+use super::element::{Coupling, ElementMatrices, Mat12, Vec12, group_mul_from};
 use super::element_map::ElementMap;
 use super::interior::{self, FrameProducts};
 use crate::solve::matrix::Accumulate;
@@ -31,8 +31,8 @@ pub struct FrozenElement {
 impl FrozenElement {
     /// `f += (d_m M_e + d_k K_L) y`: the element's share of D = a0 M + a1 C.
     pub fn add_dynamic(&self, d: Dynamic, y: &Vec12, f: &mut Vec12) {
-        let m = group_mul(&self.mass, &GROUPS, y);
-        let k = group_mul(&self.matrices.k_l, &GROUPS, y);
+        let m = group_mul_from::<0>(&self.mass, y);
+        let k = group_mul_from::<0>(&self.matrices.k_l, y);
         for i in 0..12 {
             f[i] += d.d_m * m[i] + d.d_k * k[i];
         }

@@ -3,7 +3,7 @@
 //! is `M_e w_e` with `w_e = g_e − δ̈_r,e` its nodes' accelerations in the limb frame; the
 //! pistons' hidden lumped masses and the platform add theirs.
 
-use super::element::{GROUPS, Vec12, group_mul};
+use super::element::{Vec12, group_mul_from};
 use super::ends::{JointLoads, at_end, end_of};
 use super::joint::to_global;
 use super::limb::{FrozenElement, FrozenLimb, Part};
@@ -25,7 +25,7 @@ impl MechanismModel {
             let (count, second_order) = (limb.elements.len(), limb.joints.is_some());
             let mut k = 0;
             limb.element_pass([], out, |e, []| {
-                let f = group_mul(&e.mass, &GROUPS, &element_accelerations(limb, e, motion, g));
+                let f = group_mul_from::<0>(&e.mass, &element_accelerations(limb, e, motion, g));
                 if let (true, Some(j)) = (second_order, end_of(k, count)) {
                     ends[j] = to_global(&limb.frame, &at_end(&f, j));
                 }

@@ -14,7 +14,7 @@
 //! the joint stiffness H : f_net moves with q and with the load. Each state keeps its end
 //! state and joint stiffness with its own end-node loads (part of its cache key).
 
-use super::element::{AXIAL_SELECTOR, GROUPS, Vec12, dot, group_mul};
+use super::element::{AXIAL_SELECTOR, Vec12, dot, group_mul_from};
 use super::ends::{EndState, JointLoads, JointStiffness, add_at_end, at_end, end_of};
 use super::joint::{to_global, to_local};
 use super::limb::FrozenElement;
@@ -64,7 +64,7 @@ fn axial_state(e: &FrozenElement, delta: &Vec12) -> AxialState {
 /// ΔK_e y of an element whose map is the same at both states (K_b cancels).
 fn change_mul(now: &AxialState, entry: &ElementChange, e: &FrozenElement, y: &Vec12) -> Vec12 {
     let then = &entry.reference;
-    let gy = group_mul(&e.matrices.g, &GROUPS[2..], y);
+    let gy = group_mul_from::<2>(&e.matrices.g, y);
     let (by, by_ref) = (entry.ea_l * dot(&now.b, y), entry.ea_l * dot(&then.b, y));
     let dn = now.n - then.n;
     std::array::from_fn(|i| dn * gy[i] + (by * now.b[i] - by_ref * then.b[i]))
@@ -72,8 +72,8 @@ fn change_mul(now: &AxialState, entry: &ElementChange, e: &FrozenElement, y: &Ve
 
 /// K_T,e y = K_b y + N G y + (EA/L) b (bᵀy) at one state.
 fn tangent_mul(state: &AxialState, ea_l: f64, e: &FrozenElement, y: &Vec12) -> Vec12 {
-    let mut out = group_mul(&e.matrices.k_b, &GROUPS[1..], y);
-    let gy = group_mul(&e.matrices.g, &GROUPS[2..], y);
+    let mut out = group_mul_from::<1>(&e.matrices.k_b, y);
+    let gy = group_mul_from::<2>(&e.matrices.g, y);
     let by = ea_l * dot(&state.b, y);
     for i in 0..12 {
         out[i] += state.n * gy[i] + by * state.b[i];
