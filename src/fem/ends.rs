@@ -11,26 +11,14 @@ use std::ops::Range;
 
 use super::element::{Coupling, Mat12, Vec12};
 use super::element_map::ElementMap;
-use super::joint::{JointAt, JointQuadratic, MAX_JOINT_VARS, to_global, to_local};
+use super::joint::{JointQuadratic, MAX_JOINT_VARS, to_global, to_local};
 use super::limb::{Accumulate, FrozenLimb};
 use super::states::{AxialState, ForceStates};
-use crate::mechanism::geometry::LIMBS;
+pub use super::states::{EndState, JointLoads};
 use crate::solve::system::Dynamic;
-
-/// The limb's own load vector Q_i (MODEL.md §6) at its two end nodes, global (u, θ):
-/// `[limb][0]` node 0, `[limb][1]` node N. Only what the joint map's quadratic part
-/// multiplies: the load's share `(H_i q)ᵀ Q_i` of `Q(q) = Σ J_iᵀ Q_i + R_0ᵀ Q_0`.
-pub type JointLoads = [[[f64; 6]; 2]; LIMBS];
 
 /// The joint stiffness `H : f` of one end over its variables.
 pub type JointStiffness = [[f64; MAX_JOINT_VARS]; MAX_JOINT_VARS];
-
-/// A limb's ends at one state q: e and H q, and Λ e in the limb frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EndState {
-    pub at: [JointAt; 2],
-    pub offset: [[f64; 6]; 2],
-}
 
 /// Which end element k of `count` is: 0 (element 0, its first node), 1 (the last
 /// element, its second node) or neither.

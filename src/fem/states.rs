@@ -11,8 +11,22 @@
 //! of computing it again.
 
 use super::element::{AXIAL_SELECTOR, Vec12};
-use super::ends::{EndState, JointLoads};
+use super::joint::JointAt;
+use crate::mechanism::geometry::LIMBS;
 use crate::solve::lanes::Lanes;
+
+/// The limb's own load vector Q_i (MODEL.md §6) at its two end nodes, global (u, θ):
+/// `[limb][0]` node 0, `[limb][1]` node N. Only what the joint map's quadratic part
+/// multiplies: the load's share `(H_i q)ᵀ Q_i` of `Q(q) = Σ J_iᵀ Q_i + R_0ᵀ Q_0`. Part of
+/// a state's key: the joint stiffness `H : f_net` moves with it.
+pub type JointLoads = [[[f64; 6]; 2]; LIMBS];
+
+/// A limb's ends at one state q: e and H q, and Λ e in the limb frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EndState {
+    pub at: [JointAt; 2],
+    pub offset: [[f64; 6]; 2],
+}
 
 /// One element's axial force and b at one state.
 #[derive(Debug, Clone, Copy)]
