@@ -5,11 +5,13 @@
 //! Index loops mirror the formulas of MODEL.md, so `needless_range_loop` is allowed here.
 #![allow(clippy::needless_range_loop)]
 
+pub mod algebra;
 pub mod assembly_lanes;
 pub mod buckling;
 pub mod damping;
 pub mod dofs;
 pub mod element;
+pub mod element_lanes;
 pub mod element_map;
 pub mod ends;
 pub mod force_lanes;

@@ -6,7 +6,8 @@
 //! root are correctly rounded in either; `hypot` is the scalar call per lane), so every
 //! value is bit for bit the case's own.
 
-use super::pass_lanes::{ElementLanes, LimbLanes};
+use super::element_lanes::ElementLanes;
+use super::pass_lanes::LimbLanes;
 use super::stress::ElementStress;
 use crate::solve::lanes::Lanes;
 

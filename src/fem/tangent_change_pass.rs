@@ -8,8 +8,9 @@
 //! lane l is bit for bit the scalar kernel's. [`super::tangent_change_lanes`] drives it.
 
 use super::element::GROUPS;
+use super::element_lanes::{ElementLanes, group_mul};
 use super::ends::{end_of, node_rows};
-use super::pass_lanes::{ElementLanes, LimbLanes, group_mul};
+use super::pass_lanes::LimbLanes;
 use super::states::StatesLanes;
 use crate::solve::lanes::Lanes;
 
