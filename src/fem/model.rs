@@ -272,27 +272,28 @@ impl MechanismModel {
         loads: &JointLoads,
         d: Dynamic,
         out: &mut [f64],
-        mut states: Option<&mut ForceStates>,
+        states: Option<&mut ForceStates>,
     ) {
         out.fill(0.0);
+        // Only a nonlinear state has an N and b to record (ΔK = 0 when linear).
+        let mut states = states.filter(|_| self.nonlinear);
         for (i, limb) in frozen.limbs.iter().enumerate() {
             let states = states.as_deref_mut();
             match &limb.joints {
                 Some(joints) => limb.add_force(joints, q, &loads[i], Some(d), out, states),
                 None => {
-                    let nonlinear = self.nonlinear;
                     let mut axial = states.map(|s| {
                         s.ends.push(None);
                         &mut s.axial
                     });
                     limb.element_pass([q], out, |e, [delta]| {
-                        let mut f = match (nonlinear, axial.as_deref_mut()) {
-                            (true, Some(axial)) => {
+                        let mut f = match axial.as_deref_mut() {
+                            Some(axial) => {
                                 let (n, gd) = e.matrices.axial_force_and_g_delta(delta);
                                 axial.push(AxialState::of(n, &gd));
                                 e.matrices.nonlinear_internal_force(delta, n, &gd)
                             }
-                            _ => e.matrices.internal_force(delta, nonlinear).0,
+                            None => e.matrices.internal_force(delta, self.nonlinear).0,
                         };
                         e.add_dynamic(d, delta, &mut f);
                         f
