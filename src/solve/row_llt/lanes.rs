@@ -33,6 +33,15 @@ fn dot<const W: usize>(a: &[Lanes<W>], b: &[Lanes<W>]) -> Lanes<W> {
     sum
 }
 
+/// `w − l x` per lane, as one value: the backward solve's update of an entry. Written
+/// whole so that the compiler keeps each entry one vector operation and store (a loop over
+/// the entries' lanes had its tail entries stored lane by lane, and the next row's vector
+/// load of them then waited for those stores to retire instead of forwarding).
+#[inline(always)]
+fn minus_product<const W: usize>(w: Lanes<W>, l: Lanes<W>, x: Lanes<W>) -> Lanes<W> {
+    std::array::from_fn(|k| w[k] - l[k] * x[k])
+}
+
 /// The numeric factors of W matrices on one [`RowLltStructure`].
 #[derive(Debug)]
 pub struct RowLltLanes<const W: usize> {
@@ -157,9 +166,7 @@ impl<const W: usize> RowLltLanes<W> {
             for r in &s.runs[s.run_ptr[i] as usize..s.run_ptr[i + 1] as usize] {
                 let (c, p, len) = (r.col as usize, r.pos as usize, r.len as usize);
                 for (wk, lk) in w[c..c + len].iter_mut().zip(&l[p..p + len]) {
-                    for k in 0..W {
-                        wk[k] -= lk[k] * x[k];
-                    }
+                    *wk = minus_product(*wk, *lk, x);
                 }
             }
         }
