@@ -122,8 +122,38 @@ impl<const W: usize> MechanismLanes<W> {
 
     /// `out = f_int(q) − (Q(q) − Q) + D q` per lane, lane l with system l's frozen unit,
     /// end-node loads and `d[l]`; once the tangent's products ask, the elements' states
-    /// and the ends recorded at q for them ([`super::states`]).
+    /// and the ends recorded at q for them ([`super::states`]). On x86-64 with AVX2 the
+    /// whole force is compiled for it (its ends' lane terms too, not only the element
+    /// pass; no FMA, so the same bits).
     pub fn restoring_force(
+        &mut self,
+        systems: [&MechanismSystem; W],
+        q: &[Lanes<W>],
+        d: [Dynamic; W],
+        out: &mut [Lanes<W>],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.restoring_force_avx2(systems, q, d, out) };
+        }
+        self.restoring_force_any(systems, q, d, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn restoring_force_avx2(
+        &mut self,
+        systems: [&MechanismSystem; W],
+        q: &[Lanes<W>],
+        d: [Dynamic; W],
+        out: &mut [Lanes<W>],
+    ) {
+        self.restoring_force_any(systems, q, d, out)
+    }
+
+    #[inline(always)]
+    fn restoring_force_any(
         &mut self,
         systems: [&MechanismSystem; W],
         q: &[Lanes<W>],
@@ -214,6 +244,7 @@ impl<const W: usize> MechanismLanes<W> {
     }
 
     /// `out += d_m M_lumped q` per lane (the scalar `lumped_mass_mul`'s order).
+    #[inline(always)]
     fn add_lumped_mass(&self, d_m: Lanes<W>, x: &[Lanes<W>], out: &mut [Lanes<W>]) {
         for (i, dofs) in self.hidden_dofs.iter().enumerate() {
             for &h in dofs {

@@ -170,8 +170,40 @@ impl<const W: usize> ChangeLanes<W> {
 
     /// `out[l] = (K_T(q[l]) − K_T(q_ref[l])) x[l]` for every lane whose `x[l]` and
     /// `out[l]` are given, with lane l's frozen unit (`limbs` its lanes) and end-node
-    /// loads, bit for bit lane l's `tangent_change_mul`.
+    /// loads, bit for bit lane l's `tangent_change_mul`. On x86-64 with AVX2 the whole
+    /// product is compiled for it (its per-end lane terms too, not only the pass; no FMA,
+    /// so the same bits).
     pub fn mul(
+        &mut self,
+        unit: (&[LimbLanes<W>], &[Option<[JointLanes<W>; 2]>]),
+        systems: [&MechanismSystem; W],
+        states: ([&[f64]; W], [&[f64]; W]),
+        x: [Option<&[f64]>; W],
+        out: [Option<&mut [f64]>; W],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { self.mul_avx2(unit, systems, states, x, out) };
+        }
+        self.mul_any(unit, systems, states, x, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn mul_avx2(
+        &mut self,
+        unit: (&[LimbLanes<W>], &[Option<[JointLanes<W>; 2]>]),
+        systems: [&MechanismSystem; W],
+        states: ([&[f64]; W], [&[f64]; W]),
+        x: [Option<&[f64]>; W],
+        out: [Option<&mut [f64]>; W],
+    ) {
+        self.mul_any(unit, systems, states, x, out)
+    }
+
+    #[inline(always)]
+    fn mul_any(
         &mut self,
         (limbs, ends): (&[LimbLanes<W>], &[Option<[JointLanes<W>; 2]>]),
         systems: [&MechanismSystem; W],
@@ -229,6 +261,7 @@ impl<const W: usize> ChangeLanes<W> {
 
     /// Limb i's element pass and, under the second-order map (`joints`), its end terms,
     /// in lanes (`self.q` holds the state when `fresh`, `self.x` the directions).
+    #[inline(always)]
     fn limb(
         &mut self,
         limb: &LimbLanes<W>,
@@ -299,6 +332,7 @@ impl<const W: usize> ChangeLanes<W> {
 
 /// Limb i's joint stiffness `H : f_net` at both ends on lanes from its end elements'
 /// forces there (local), lane l with system l's end-node loads.
+#[inline(always)]
 fn stiffness<const W: usize>(
     limb: &LimbLanes<W>,
     joints: &[JointLanes<W>; 2],
