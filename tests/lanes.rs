@@ -486,3 +486,61 @@ fn the_lane_element_stresses_give_each_case_its_own_bits_with_either_joint_map()
         assert!(systems[0].observed().borrow().at(&q[0]).is_none());
     }
 }
+
+/// The step's load Q(t) by the lane kernel (`fem::load_lanes`): each lane given is bit for
+/// bit its system's own `load` (each case its own trajectory, masses and frame), and keeps
+/// the same end-node loads, with either joint map and at two times of the unit; a lane not
+/// given is not written and keeps its end-node loads.
+#[test]
+fn the_lane_load_gives_each_case_its_own_bits_with_either_joint_map() {
+    use kedsweep::fem::force_lanes::MechanismLanes;
+    use kedsweep::fem::model::JointMap;
+    use kedsweep::solve::lockstep::LaneSystem;
+    for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
+        let (mut systems, mut alone) = (loaded_systems(map), loaded_systems(map));
+        let n = systems[0].n_dof();
+        let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
+        let mut lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
+        for (t, given) in [(0.3705, [true; W]), (0.3713, [true, false, true, true])] {
+            let mut out = vec![vec![f64::NAN; n]; W];
+            let kept_before = systems[1].joint_loads().to_owned();
+            let mut outs = out.iter_mut();
+            let outs: [Option<&mut [f64]>; W] = std::array::from_fn(|w| {
+                let o = outs.next().expect("W vectors");
+                given[w].then_some(&mut o[..])
+            });
+            let mut each = systems.iter_mut();
+            let by_lane = std::array::from_fn(|_| each.next().expect("W systems"));
+            let done = <MechanismSystem as LaneSystem<W>>::load_lanes(&mut lanes, by_lane, t, outs);
+            assert!(done, "a nonlinear mesh has the lane kernel");
+            for w in 0..W {
+                if !given[w] {
+                    assert!(
+                        out[w].iter().all(|v| v.is_nan()),
+                        "{map:?}: lane {w} not written"
+                    );
+                    assert_eq!(systems[w].joint_loads(), &kept_before, "{map:?}: kept");
+                    continue;
+                }
+                let mut own = vec![0.0; n];
+                alone[w].load(t, &mut own);
+                assert_eq!(bits(&out[w]), bits(&own), "{map:?}, t = {t}: lane {w}'s Q");
+                let (lane, own) = (systems[w].joint_loads(), alone[w].joint_loads());
+                let flat = |j: &kedsweep::fem::ends::JointLoads| -> Vec<u64> {
+                    j.iter().flatten().flatten().map(|x| x.to_bits()).collect()
+                };
+                assert_eq!(
+                    flat(lane),
+                    flat(own),
+                    "{map:?}, t = {t}: lane {w}'s end loads"
+                );
+                if map == JointMap::SecondOrder {
+                    assert!(
+                        flat(own).iter().any(|&b| b != 0),
+                        "the second-order map has end loads"
+                    );
+                }
+            }
+        }
+    }
+}

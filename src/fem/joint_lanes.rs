@@ -138,10 +138,11 @@ impl<const W: usize> JointLanes<W> {
         })
     }
 
-    /// `H : f` over z (`JointQuadratic::contract` per lane).
+    /// `H : f` over z (`JointQuadratic::contract` per lane) into `s`, in place (a
+    /// returned value was built on the stack and copied).
     #[inline(always)]
-    pub fn contract(&self, f: &[Lanes<W>; 6]) -> Contracted<W> {
-        let mut s = [[[0.0; W]; MAX_JOINT_VARS]; MAX_JOINT_VARS];
+    pub fn contract_into(&self, f: &[Lanes<W>; 6], s: &mut Contracted<W>) {
+        *s = [[[0.0; W]; MAX_JOINT_VARS]; MAX_JOINT_VARS];
         for r in self.rows.0..self.rows.1 {
             for j in 0..self.n {
                 for k in 0..self.n {
@@ -151,7 +152,6 @@ impl<const W: usize> JointLanes<W> {
                 }
             }
         }
-        s
     }
 
     /// `(H z)ᵀ f` over the variables (`JointQuadratic::jacobian_transpose` per lane).

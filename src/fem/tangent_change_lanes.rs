@@ -219,7 +219,14 @@ impl<const W: usize> ChangeLanes<W> {
         if !fresh && self.stiffness_due {
             for (i, (limb, ends)) in limbs.iter().zip(ends).enumerate() {
                 if let (Some(joints), Some(now)) = (ends, &mut self.current_ends[i]) {
-                    now.stiffness = stiffness(limb, joints, i, &self.forces[i], systems);
+                    stiffness(
+                        limb,
+                        joints,
+                        i,
+                        &self.forces[i],
+                        systems,
+                        &mut now.stiffness,
+                    );
                 }
             }
         }
@@ -297,7 +304,7 @@ impl<const W: usize> ChangeLanes<W> {
         let ends = Some((&self.offsets[i], &px));
         let (forces, products) = pass(limb, states, inputs, fresh, ends, &mut self.out);
         if fresh {
-            now.stiffness = stiffness(limb, joints, i, &forces, systems);
+            stiffness(limb, joints, i, &forces, systems, &mut now.stiffness);
         }
         let out = &mut self.out;
         for (j, end) in joints.iter().enumerate() {
@@ -331,7 +338,7 @@ impl<const W: usize> ChangeLanes<W> {
 }
 
 /// Limb i's joint stiffness `H : f_net` at both ends on lanes from its end elements'
-/// forces there (local), lane l with system l's end-node loads.
+/// forces there (local), lane l with system l's end-node loads, into `into`.
 #[inline(always)]
 fn stiffness<const W: usize>(
     limb: &LimbLanes<W>,
@@ -339,12 +346,13 @@ fn stiffness<const W: usize>(
     i: usize,
     forces: &EndLanes<W>,
     systems: [&MechanismSystem; W],
-) -> [Contracted<W>; 2] {
-    std::array::from_fn(|j| {
+    into: &mut [Contracted<W>; 2],
+) {
+    for (j, into) in into.iter_mut().enumerate() {
         let f = to_global(&limb.frame, &forces[j]);
         let f_net: [Lanes<W>; 6] = std::array::from_fn(|r| {
             std::array::from_fn(|l| f[r][l] - systems[l].joint_loads()[i][j][r])
         });
-        joints[j].contract(&f_net)
-    })
+        joints[j].contract_into(&f_net, into);
+    }
 }
