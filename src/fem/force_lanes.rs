@@ -16,7 +16,7 @@ use super::stress_lanes::StressLanes;
 use super::system::MechanismSystem;
 use super::tangent_change_lanes::ChangeLanes;
 use crate::mechanism::geometry::LIMBS;
-use crate::solve::lanes::{LaneVec, Lanes};
+use crate::solve::lanes::Lanes;
 use crate::solve::lockstep::LaneSystem;
 use crate::solve::lockstep::unit::LaneMatrix;
 use crate::solve::system::Dynamic;
@@ -38,9 +38,6 @@ pub struct MechanismLanes<const W: usize> {
     platform_inertia: [[Lanes<W>; 3]; 3],
     /// One limb's element forces and stresses on lanes for the observers (`fem::stress_lanes`).
     locals: Vec<StressLanes<W>>,
-    /// The load on lanes and one limb's element accelerations (`fem::load_lanes`).
-    load: LaneVec<W>,
-    accelerations: Vec<[Lanes<W>; 12]>,
 }
 
 impl<const W: usize> MechanismLanes<W> {
@@ -73,8 +70,6 @@ impl<const W: usize> MechanismLanes<W> {
             platform_mass: [0.0; W],
             platform_inertia: [[[0.0; W]; 3]; 3],
             locals: Vec::new(),
-            load: LaneVec::zeros(first.model.n_dof()),
-            accelerations: Vec::new(),
         };
         lanes.refresh(systems).then_some(lanes)
     }
@@ -205,13 +200,6 @@ impl<const W: usize> MechanismLanes<W> {
         self.add_lumped_mass(d.map(|d| d.d_m), q, out);
     }
 
-    /// The limbs, and the load's lane buffers ([`Self::load`]).
-    pub(super) fn load_parts(
-        &mut self,
-    ) -> (&[LimbLanes<W>], &mut [Lanes<W>], &mut Vec<[Lanes<W>; 12]>) {
-        (&self.limbs, &mut self.load, &mut self.accelerations)
-    }
-
     /// The tangent refinement's lane products that computed their state afresh
     /// ([`ChangeLanes::fresh_passes`]).
     pub fn tangent_change_fresh_passes(&self) -> u64 {
@@ -323,16 +311,6 @@ impl<const W: usize> LaneSystem<W> for MechanismSystem {
             ..
         } = unit;
         change.mul((limbs, ends), systems, states, x, out);
-        true
-    }
-
-    fn load_lanes(
-        unit: &mut MechanismLanes<W>,
-        systems: [&mut Self; W],
-        t: f64,
-        out: [Option<&mut [f64]>; W],
-    ) -> bool {
-        unit.load(systems, t, out);
         true
     }
 

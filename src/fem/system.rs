@@ -82,12 +82,6 @@ impl MechanismSystem {
         &self.loads
     }
 
-    /// The end-node loads of a load its lanes computed (`fem::load_lanes`), as `load`
-    /// keeps them.
-    pub(super) fn keep_joint_loads(&mut self, loads: JointLoads) {
-        self.loads = loads;
-    }
-
     /// Notes that the K_T just assembled (outside `tangent`: the lockstep assembly) used
     /// this unit's end-node loads, as `tangent` does.
     pub(super) fn note_tangent_loads(&self) {

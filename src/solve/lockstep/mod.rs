@@ -12,7 +12,6 @@
 //! ΔK products in lanes); a twin does not yet, and its cases run alone.
 
 pub mod factor;
-pub mod lane_system;
 pub mod newton;
 pub mod products;
 pub mod tangents;
@@ -22,12 +21,12 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use self::factor::LaneFactor;
-pub use self::lane_system::LaneSystem;
 use self::products::UnitMatrices;
 pub use self::tangents::LaneTangents;
-use self::unit::UnitAssembly;
+use self::unit::{LaneMatrix, UnitAssembly};
 use super::constants::NewmarkConstants;
 use super::lanes::LaneVec;
+use super::lanes::Lanes;
 use super::matrix::{Pattern, SymMatrix};
 use super::newmark::{end_step, linear_finite, start, unit_due, unit_failed};
 use super::outcome::{Observer, Outcome};
@@ -35,7 +34,63 @@ use super::rider::Rider;
 use super::settings::NewmarkSettings;
 use super::stats::IntegrationStats;
 use super::step::{effective_load_and_predictor, linear_finish, linear_right_hand_side};
+use super::system::{Dynamic, System};
 use super::workspace::Workspace;
+
+/// A system whose lockstep batches compute the Newton restoring force in lanes
+/// (the scalar `System::restoring_force` of each lane, bit for bit); a system without a
+/// lane kernel returns `None` from `unit_lanes` and each lane runs its own.
+pub trait LaneSystem<const W: usize>: System + Sized {
+    /// What the lane kernel needs of one time unit's frozen systems.
+    type UnitLanes;
+    /// After every lane's `begin_unit`: `slot` made to hold this unit's lane data (in
+    /// place where it can), or `None` when these systems have no lane kernel.
+    fn unit_lanes(slot: &mut Option<Self::UnitLanes>, systems: [&Self; W]);
+    /// `out` = lane l's `restoring_force(q[..][l], d[l])` for every lane (the unit's lane
+    /// data may keep what it computed on the way).
+    fn restoring_force_lanes(
+        unit: &mut Self::UnitLanes,
+        systems: [&Self; W],
+        q: &[Lanes<W>],
+        d: [Dynamic; W],
+        out: &mut [Lanes<W>],
+    );
+    /// Lane l of `mass`, `linear`, `tangent` += lane l's M, K_L and K_T(q[l]) for every
+    /// lane, with every entry's additions in the scalar assembly's order (after every
+    /// lane's `begin_unit` and `unit_lanes`); false, nothing added, when these systems
+    /// have no lane kernel for it (each lane then assembles its own).
+    fn assemble_unit_lanes(
+        _unit: &mut Self::UnitLanes,
+        _systems: [&Self; W],
+        _q: [&[f64]; W],
+        _matrices: (LaneMatrix<'_, W>, LaneMatrix<'_, W>, LaneMatrix<'_, W>),
+    ) -> bool {
+        false
+    }
+    /// `out[l]` = lane l's `tangent_change_mul(q[l], q_ref[l], x[l])` for every lane with
+    /// `x[l]` and `out[l]` given (`states` = (q, q_ref)); false when these systems have no
+    /// lane kernel for it (each lane then runs its own).
+    fn tangent_change_lanes(
+        _unit: &mut Self::UnitLanes,
+        _systems: [&Self; W],
+        _states: ([&[f64]; W], [&[f64]; W]),
+        _x: [Option<&[f64]>; W],
+        _out: [Option<&mut [f64]>; W],
+    ) -> bool {
+        false
+    }
+    /// Before the observers that [`Observer::reads_prepared`] see the converged states
+    /// (lane l of `q` for each `live[l]`): what they read of each system, prepared in
+    /// lanes (the mechanism: every element's N and stresses, which the sweep's recorder
+    /// keeps extremes of). Nothing by default.
+    fn prepare_observation_lanes(
+        _unit: &mut Self::UnitLanes,
+        _systems: [&Self; W],
+        _q: &[Lanes<W>],
+        _live: [bool; W],
+    ) {
+    }
+}
 
 /// A unit's lane kernel data and its lane vectors.
 pub struct UnitForces<const W: usize, S: LaneSystem<W>> {
@@ -43,32 +98,6 @@ pub struct UnitForces<const W: usize, S: LaneSystem<W>> {
     lanes: Option<S::UnitLanes>,
     q: LaneVec<W>,
     out: LaneVec<W>,
-}
-
-/// Every live lane's load Q(t) into its `ws.load`: by the systems' lane kernel, else
-/// each lane's own.
-fn load<const W: usize, S: LaneSystem<W>>(
-    systems: &mut [&mut S; W],
-    lanes: &mut [&mut Workspace; W],
-    forces: &mut UnitForces<W, S>,
-    live: [bool; W],
-    t: f64,
-) {
-    if let Some(unit) = forces.lanes.as_mut() {
-        let mut l = 0;
-        let out = lanes.each_mut().map(|ws| {
-            let this = l;
-            l += 1;
-            live[this].then(|| &mut ws.load[..])
-        });
-        let by_lane = systems.each_mut().map(|s| &mut **s);
-        if S::load_lanes(unit, by_lane, t, out) {
-            return;
-        }
-    }
-    for l in (0..W).filter(|&l| live[l]) {
-        systems[l].load(t, &mut lanes[l].load);
-    }
 }
 
 /// `q` = every lane's iterate `ws.next.q`, lane by lane.
@@ -235,7 +264,9 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
             }
         }
         let live: [bool; W] = std::array::from_fn(|l| ended[l].is_none());
-        load(&mut systems, &mut lanes, &mut forces, live, t_next);
+        for l in (0..W).filter(|&l| live[l]) {
+            systems[l].load(t_next, &mut lanes[l].load);
+        }
         if riding {
             batch.tangent_right_hand_sides(&mut tangents, &k, live);
         }
