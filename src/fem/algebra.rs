@@ -5,10 +5,18 @@
 pub type Mat12 = [[f64; 12]; 12];
 pub type Vec12 = [f64; 12];
 
+/// The axial DOFs (u1, u2), the torsion DOFs (θx1, θx2), and the two bending planes
+/// v–θz and w–θy: the element's DOF groups, as arrays for the products with their indices
+/// known at compile time ([`group_mul_from`]).
+const AXIAL: [usize; 2] = [0, 6];
+const TORSION: [usize; 2] = [3, 9];
+const BENDING_V: [usize; 4] = [1, 5, 7, 11];
+const BENDING_W: [usize; 4] = [2, 4, 8, 10];
+
 /// The element's DOF groups: axial (u1, u2), torsion (θx1, θx2), bending v–θz and
 /// bending w–θy. K_L, M_e and G have entries only within a group (G only in the two
 /// bending ones).
-pub const GROUPS: [&[usize]; 4] = [&[0, 6], &[3, 9], &[1, 5, 7, 11], &[2, 4, 8, 10]];
+pub const GROUPS: [&[usize]; 4] = [&AXIAL, &TORSION, &BENDING_V, &BENDING_W];
 
 /// The group index of each local DOF in [`GROUPS`].
 pub const GROUP_OF: [usize; 12] = [0, 2, 3, 1, 3, 2, 0, 2, 3, 1, 3, 2];
@@ -43,13 +51,13 @@ impl Coupling {
 pub fn group_mul_from<const FIRST: usize>(m: &Mat12, v: &Vec12) -> Vec12 {
     let mut out = [0.0; 12];
     if FIRST == 0 {
-        group_part(m, [0, 6], v, &mut out);
+        group_part(m, AXIAL, v, &mut out);
     }
     if FIRST <= 1 {
-        group_part(m, [3, 9], v, &mut out);
+        group_part(m, TORSION, v, &mut out);
     }
-    group_part(m, [1, 5, 7, 11], v, &mut out);
-    group_part(m, [2, 4, 8, 10], v, &mut out);
+    group_part(m, BENDING_V, v, &mut out);
+    group_part(m, BENDING_W, v, &mut out);
     out
 }
 
