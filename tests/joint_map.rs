@@ -427,7 +427,7 @@ fn tangent_and_twin<S: System>(
         TwinSettings {
             renorm_steps,
             transient,
-            d0: 1e-8,
+            d0: TWIN_D0,
             seed: seed ^ 0x7457_494e,
         },
     );
@@ -445,14 +445,21 @@ fn tangent_and_twin<S: System>(
     (tangents.estimate().unwrap(), twin.estimate().unwrap())
 }
 
+/// The twin's separation here, relative to the state's norm: 4e−8, not MODEL.md's default
+/// 1e−8. On this slender case a 1e−8 twin is at its round-off limit: its estimate over
+/// [2, 3] s moved from −1.182 to −1.279 1/s between d0 = 1e−8 and 1.01e−8 (0.98 % and
+/// 9.2 % from the tangent's −1.171), and by 8 % when the element's D was pre-summed (a
+/// round-off-level change of the restoring force: 5e−18 of its norm). At 4e−8 the seeds
+/// 11, 23 and 37 stay within 3.3 % of the tangent with either sum (measured 2026-12-24).
+const TWIN_D0: f64 = 4e-8;
+
 /// End to end through the integrator: the tangent method (K_T, the ΔK refinement with
-/// each state's end-node loads) against the twin trajectory (a 1e−8 copy stepped by the
-/// nonlinear residual alone) on the slender mechanism (eq21, d = 10 mm, static start),
-/// over [2, 3] s. The twin starts ten steps after the tangent vector, so the two sample
-/// the finite-time exponent of slightly different directions: over this window the
-/// tangent's estimate moves by 40 % from seed to seed (−0.80 … −1.15 1/s for seeds 11,
-/// 23, 37) while tangent and twin differ by 0.6–3.2 % (first-order map, seed 11: 0.55 %);
-/// 5 % is asserted. This is a coarse check; the sharp ones are the finite-difference and
+/// each state's end-node loads) against the twin trajectory (a [`TWIN_D0`] copy stepped by
+/// the nonlinear residual alone) on the slender mechanism (eq21, d = 10 mm, static
+/// start), over [2, 3] s. The twin starts ten steps after the tangent vector, so the two
+/// sample the finite-time exponent of slightly different directions: over this window
+/// the tangent's estimate moves by 40 % from seed to seed (−0.81 … −1.17 1/s for seeds
+/// 11, 23, 37) while tangent and twin differ by 0.6–3.3 %; 5 % is asserted. This is a coarse check; the sharp ones are the finite-difference and
 /// assembled-matrix tests above. (A tangent from the first-order map on the second-order
 /// residual cannot even serve Newton here: the static start and, from rest, the run at
 /// 0.69 s fail.)

@@ -172,11 +172,15 @@ fn the_lane_restoring_force_gives_each_case_its_own_bits_with_either_joint_map()
     use kedsweep::fem::model::JointMap;
     use kedsweep::solve::system::Dynamic;
     for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
-        let systems = loaded_systems(map);
+        let mut systems = loaded_systems(map);
         let n = systems[0].n_dof();
         let (q, q_lanes) = displacements(n, 11, 1e-3);
         let d: [Dynamic; W] =
             std::array::from_fn(|w| Dynamic::new(4e8, 2e4 + w as f64, (0.5, 1e-5)));
+        // Each system's elements pre-sum its own D, as the integrators say it.
+        for (s, d) in systems.iter_mut().zip(d) {
+            s.set_dynamic(d);
+        }
         let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
         let mut lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
         let mut out_lanes = vec![[0.0; W]; n];
@@ -312,7 +316,10 @@ fn lane_products_on_recorded_states_are_each_cases_fresh_product() {
         let (q_ref, _) = displacements(n, 5, 1e-3);
         let pattern = Arc::new(Pattern::from_entries(n, systems[0].structure()));
         let mut load = vec![0.0; n];
+        let d: [Dynamic; W] =
+            std::array::from_fn(|w| Dynamic::new(4e8, 2e4 + w as f64, (0.5, 1e-5)));
         for (w, s) in systems.iter_mut().chain(fresh.iter_mut()).enumerate() {
+            s.set_dynamic(d[w % W]);
             s.begin_unit(0.37);
             s.load(0.37, &mut load);
             let mut sink = SymMatrix::zeros_like_pattern(&pattern, false);
@@ -323,8 +330,6 @@ fn lane_products_on_recorded_states_are_each_cases_fresh_product() {
         let mut lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
         let (x, _) = displacements(n, 40, 1.0);
         lane_change(&mut lanes, by_lane, (&q_ref, &q_ref), &x); // turns the recording on
-        let d: [Dynamic; W] =
-            std::array::from_fn(|w| Dynamic::new(4e8, 2e4 + w as f64, (0.5, 1e-5)));
         let dummy = SymMatrix::zeros_like_pattern(&pattern, false);
         for seed in [41, 42] {
             let (q, q_lanes) = displacements(n, seed, 1e-3);

@@ -220,6 +220,12 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
         let mut r = vec![0.0; n];
         model.restoring_force(&frozen, &q, &loads, d, &mut r, None);
         assert_close("f_int + D q", &r, &restoring_ref, 1e-12);
+        // The same with every element's D_e and K_b + D_e pre-summed for d, as a run's
+        // units have them (`System::set_dynamic`).
+        let mut presummed = frozen.clone();
+        presummed.presum(d);
+        model.restoring_force(&presummed, &q, &loads, d, &mut r, None);
+        assert_close("f_int + D q, pre-summed", &r, &restoring_ref, 1e-12);
 
         // Axial forces from the node gathers against A_e.
         let axial: Vec<f64> = model.axial_forces(&frozen, &q).concat();
@@ -229,6 +235,46 @@ fn element_passes_match_the_element_maps_and_the_assembled_matrices() {
             .collect();
         assert_close("N", &axial, &axial_ref, 1e-12);
     }
+}
+
+/// The restoring force f_int(q) − (Q(q) − Q) + D q of the second-order joint map (its
+/// end elements apply f_int to δ + Λ e(q) and D to the linear δ) with the elements' D_e
+/// and K_b + D_e pre-summed, against the same force summed term by term: the same terms
+/// in another order, so equal to round-off (1e−14 of the largest entry asserted; 5e−18
+/// of the norm measured), where a term of D_e or K_b missed or counted twice moves it by
+/// more than 1e−6. For another D than the pre-summed one the force is the summed one
+/// bit for bit.
+#[test]
+fn the_pre_summed_restoring_force_is_the_summed_one() {
+    let c = case("[mechanism]\ndiameter = 0.010\n");
+    let model = MechanismModel::new(&c.mechanism().unwrap());
+    assert!(model.second_order());
+    let pose = model.pose(0.43);
+    let frozen = model.freeze(&pose);
+    let loads = model.joint_loads(&frozen, &pose);
+    let n = model.n_dof();
+    let q = uniform(&mut SplitMix64::new(17), n, 2e-3);
+    let d = Dynamic::new(4e8, 2e4, (1.2, 3e-5));
+    let force = |frozen: &Frozen, d: Dynamic| {
+        let mut r = vec![0.0; n];
+        model.restoring_force(frozen, &q, &loads, d, &mut r, None);
+        r
+    };
+    let summed = force(&frozen, d);
+    let mut presummed = frozen.clone();
+    presummed.presum(d);
+    assert_close("pre-summed", &force(&presummed, d), &summed, 1e-14);
+    assert_ne!(
+        force(&presummed, d),
+        summed,
+        "the pre-summed path ran (its rounding differs somewhere)"
+    );
+    let other = Dynamic::new(4e8, 2.1e4, (1.2, 3e-5));
+    assert_eq!(
+        force(&presummed, other),
+        force(&frozen, other),
+        "another D: summed"
+    );
 }
 
 /// K_T(q) x element by element through A_e.

@@ -14,9 +14,13 @@ type Vec12<const W: usize> = [Lanes<W>; 12];
 pub(super) struct ElementLanes<const W: usize> {
     pub(super) k_b: [[Lanes<W>; 12]; 12],
     pub(super) g: [[Lanes<W>; 12]; 12],
-    /// M_e and K_L, for the element's share of D (the restoring force).
+    /// M_e and K_L (the unit's assembly).
     pub(super) mass: [[Lanes<W>; 12]; 12],
     pub(super) k_l: [[Lanes<W>; 12]; 12],
+    /// D_e = d_m M_e + d_k K_L and K_b + D_e as each lane's element pre-summed them
+    /// (the restoring force: `super::frozen_element::Presummed`).
+    pub(super) dynamic: [[Lanes<W>; 12]; 12],
+    pub(super) restoring: [[Lanes<W>; 12]; 12],
     pub(super) length: Lanes<W>,
     pub(super) axial_rigidity: Lanes<W>,
     /// A, the outer radius c, E and G, for the stresses (`fem::stress_lanes`).
@@ -67,6 +71,24 @@ impl<const W: usize> ElementLanes<W> {
         gd: &Vec12<W>,
     ) -> Vec12<W> {
         let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
+        for i in 0..12 {
+            for w in 0..W {
+                f[i][w] += n[w] * (AXIAL_SELECTOR[i] + gd[i][w]);
+            }
+        }
+        f
+    }
+
+    /// f_int(δ) + D_e δ = (K_b + D_e) δ + N (s_ax + Gδ) from N and Gδ per lane, for δ the
+    /// linear map's (the scalar `FrozenElement::restoring_force` pre-summed).
+    #[inline(always)]
+    pub(super) fn restoring_force_with(
+        &self,
+        delta: &Vec12<W>,
+        n: Lanes<W>,
+        gd: &Vec12<W>,
+    ) -> Vec12<W> {
+        let mut f = group_mul(&self.restoring, &GROUPS, delta);
         for i in 0..12 {
             for w in 0..W {
                 f[i][w] += n[w] * (AXIAL_SELECTOR[i] + gd[i][w]);

@@ -99,17 +99,23 @@ impl FrozenLimb {
             }
             // internal_force's own two parts, N and Gδ kept when recording.
             let (n, gd) = e.matrices.axial_force_and_g_delta(&delta);
-            let mut f = e.matrices.nonlinear_internal_force(&delta, n, &gd);
             if let Some(states) = states.as_deref_mut() {
                 states.axial.push(AxialState::of(n, &gd));
             }
-            if let Some(j) = end {
-                end_forces[j] = at_end(&f, j);
+            match (end, dynamic) {
+                // δ is the linear map's: f_int and D in one product where pre-summed.
+                (None, Some(d)) => e.restoring_force(d, &delta, n, &gd),
+                _ => {
+                    let mut f = e.matrices.nonlinear_internal_force(&delta, n, &gd);
+                    if let Some(j) = end {
+                        end_forces[j] = at_end(&f, j);
+                    }
+                    if let Some(d) = dynamic {
+                        e.add_dynamic(d, linear, &mut f);
+                    }
+                    f
+                }
             }
-            if let Some(d) = dynamic {
-                e.add_dynamic(d, linear, &mut f);
-            }
-            f
         });
         for j in 0..2 {
             let f_net = self.net_force(&end_forces[j], &loads[j]);

@@ -161,12 +161,19 @@ impl<const W: usize> MechanismLanes<W> {
         out: &mut [Lanes<W>],
     ) {
         out.fill([0.0; W]);
-        let d_lanes = (d.map(|d| d.d_m), d.map(|d| d.d_k));
+        // The element passes apply the D each lane's elements pre-summed: it must be d.
+        for (system, d) in systems.iter().zip(&d) {
+            assert_eq!(
+                system.dynamic(),
+                Some(*d),
+                "a lane's elements pre-summed another D"
+            );
+        }
         let recording = self.change.recording();
         for (i, limb) in self.limbs.iter().enumerate() {
             let states = recording.then(|| self.change.states_of(i));
             let Some(ends) = &self.ends[i] else {
-                limb.add_restoring_force(q, None, d_lanes, out, states);
+                limb.add_restoring_force(q, None, out, states);
                 continue;
             };
             // Each lane's ends at q: e(z) and H z, and e in the limb frame.
@@ -176,7 +183,7 @@ impl<const W: usize> MechanismLanes<W> {
                 to_local(frame, &at[0].offset),
                 to_local(frame, &at[1].offset),
             ];
-            let end_forces = limb.add_restoring_force(q, Some(&offsets), d_lanes, out, states);
+            let end_forces = limb.add_restoring_force(q, Some(&offsets), out, states);
             for (j, end) in ends.iter().enumerate() {
                 let global = to_global(frame, &end_forces[j]);
                 let f_net: [Lanes<W>; 6] = std::array::from_fn(|r| {

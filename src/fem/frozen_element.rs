@@ -2,7 +2,7 @@
 //! positions, matrices and map, and how its matrices are assembled onto the system
 //! (interior elements by frame products, the others through their map; MODEL.md §5).
 
-use super::element::{Coupling, ElementMatrices, Mat12, Vec12, group_mul_from};
+use super::element::{AXIAL_SELECTOR, Coupling, ElementMatrices, Mat12, Vec12, group_mul_from};
 use super::element_map::ElementMap;
 use super::interior::{self, FrameProducts};
 use crate::solve::matrix::Accumulate;
@@ -26,11 +26,79 @@ pub struct FrozenElement {
     pub map: ElementMap,
     /// Both nodes free: `A` is the limb frame on each 3-vector ([`interior`]).
     pub interior: bool,
+    /// D_e and K_b + D_e summed for the run's D ([`FrozenElement::presum`]); none until
+    /// then and again whenever the element's matrices change.
+    pub presummed: Option<Presummed>,
+}
+
+/// An element's linear restoring matrices for one D = d_m M + d_k K_L (MODEL.md §8: D
+/// acts on the linear map's δ), summed once per unit instead of at every Newton residual:
+/// D_e = d_m M_e + d_k K_L and K_b + D_e, both within the element's DOF groups.
+#[derive(Debug, Clone)]
+pub struct Presummed {
+    pub d: Dynamic,
+    pub dynamic: Mat12,
+    /// K_b + D_e: with N (s_ax + Gδ) the whole f_int(δ) + D_e δ where D acts on δ itself.
+    pub restoring: Mat12,
+}
+
+impl Presummed {
+    /// All zero, for no D.
+    pub const ZERO: Presummed = Presummed {
+        d: Dynamic { d_m: 0.0, d_k: 0.0 },
+        dynamic: [[0.0; 12]; 12],
+        restoring: [[0.0; 12]; 12],
+    };
 }
 
 impl FrozenElement {
+    /// Sums D_e and K_b + D_e for `d`, unless they are held for it already.
+    pub fn presum(&mut self, d: Dynamic) {
+        if self.presummed.as_ref().is_some_and(|p| p.d == d) {
+            return;
+        }
+        let (m, k) = (&self.mass, &self.matrices);
+        let dynamic: Mat12 =
+            std::array::from_fn(|i| std::array::from_fn(|j| d.d_m * m[i][j] + d.d_k * k.k_l[i][j]));
+        let restoring =
+            std::array::from_fn(|i| std::array::from_fn(|j| k.k_b[i][j] + dynamic[i][j]));
+        self.presummed = Some(Presummed {
+            d,
+            dynamic,
+            restoring,
+        });
+    }
+
+    /// The pre-summed matrices, when they are for `d`.
+    fn presummed_for(&self, d: Dynamic) -> Option<&Presummed> {
+        self.presummed.as_ref().filter(|p| p.d == d)
+    }
+
+    /// The nonlinear `f_int(δ) + D_e δ` from N and Gδ already computed, for an element whose
+    /// δ is the linear map's (D acts on the same vector): `(K_b + D_e) δ + N (s_ax + Gδ)`
+    /// in one group product when pre-summed for `d`.
+    pub fn restoring_force(&self, d: Dynamic, delta: &Vec12, n: f64, gd: &Vec12) -> Vec12 {
+        let Some(p) = self.presummed_for(d) else {
+            let mut f = self.matrices.nonlinear_internal_force(delta, n, gd);
+            self.add_dynamic(d, delta, &mut f);
+            return f;
+        };
+        let mut f = group_mul_from::<0>(&p.restoring, delta);
+        for i in 0..12 {
+            f[i] += n * (AXIAL_SELECTOR[i] + gd[i]);
+        }
+        f
+    }
+
     /// `f += (d_m M_e + d_k K_L) y`: the element's share of D = a0 M + a1 C.
     pub fn add_dynamic(&self, d: Dynamic, y: &Vec12, f: &mut Vec12) {
+        if let Some(p) = self.presummed_for(d) {
+            let m = group_mul_from::<0>(&p.dynamic, y);
+            for i in 0..12 {
+                f[i] += m[i];
+            }
+            return;
+        }
         let m = group_mul_from::<0>(&self.mass, y);
         let k = group_mul_from::<0>(&self.matrices.k_l, y);
         for i in 0..12 {

@@ -283,12 +283,14 @@ pub fn refreeze(
                 mass: element.mass(),
                 map: ElementMap::empty(),
                 interior: kinds[k] == NodeDofs::Free && kinds[k + 1] == NodeDofs::Free,
+                presummed: None,
             });
         }
         let e = &mut frozen.elements[k];
         if e.matrices.element != element {
             e.matrices = ElementMatrices::new(element);
             e.mass = element.mass();
+            e.presummed = None;
         }
         (e.part, e.node_positions) = (part, node_positions);
         fill_element_map(&mut e.map, &first, &second, &frame);

@@ -287,16 +287,16 @@ impl MechanismModel {
                         &mut s.axial
                     });
                     limb.element_pass([q], out, |e, [delta]| {
-                        let mut f = match axial.as_deref_mut() {
-                            Some(axial) => {
-                                let (n, gd) = e.matrices.axial_force_and_g_delta(delta);
-                                axial.push(AxialState::of(n, &gd));
-                                e.matrices.nonlinear_internal_force(delta, n, &gd)
-                            }
-                            None => e.matrices.internal_force(delta, self.nonlinear).0,
-                        };
-                        e.add_dynamic(d, delta, &mut f);
-                        f
+                        if !self.nonlinear {
+                            let mut f = e.matrices.internal_force(delta, false).0;
+                            e.add_dynamic(d, delta, &mut f);
+                            return f;
+                        }
+                        let (n, gd) = e.matrices.axial_force_and_g_delta(delta);
+                        if let Some(axial) = axial.as_deref_mut() {
+                            axial.push(AxialState::of(n, &gd));
+                        }
+                        e.restoring_force(d, delta, n, &gd)
                     })
                 }
             }
@@ -347,5 +347,12 @@ pub struct Frozen {
 impl Frozen {
     pub fn elements(&self) -> impl Iterator<Item = &limb::FrozenElement> {
         self.limbs.iter().flat_map(|l| l.elements.iter())
+    }
+
+    /// Every element's D_e and K_b + D_e for `d` ([`limb::FrozenElement::presum`]).
+    pub fn presum(&mut self, d: Dynamic) {
+        for e in self.limbs.iter_mut().flat_map(|l| l.elements.iter_mut()) {
+            e.presum(d);
+        }
     }
 }

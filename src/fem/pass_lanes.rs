@@ -10,6 +10,7 @@
 use super::element::GROUPS;
 use super::element_lanes::{ElementLanes, group_mul};
 use super::ends::{end_of, node_rows};
+use super::frozen_element::Presummed;
 use super::limb::FrozenLimb;
 use super::pass::{LocalNode, MAX_NODE_COLS};
 use super::states::StatesLanes;
@@ -65,6 +66,8 @@ impl<const W: usize> LimbLanes<W> {
                     g: [zero; 12],
                     mass: [zero; 12],
                     k_l: [zero; 12],
+                    dynamic: [zero; 12],
+                    restoring: [zero; 12],
                     length: [0.0; W],
                     axial_rigidity: [0.0; W],
                     area: [0.0; W],
@@ -114,6 +117,9 @@ impl<const W: usize> LimbLanes<W> {
             }
             for (e, from) in self.elements.iter_mut().zip(&limb.elements) {
                 let m = &from.matrices;
+                // Not pre-summed (no D said yet): zeros, which the restoring force, the
+                // only reader, refuses (`MechanismLanes::restoring_force` checks each D).
+                let p = from.presummed.as_ref().unwrap_or(&Presummed::ZERO);
                 // Only the entries within a DOF group: the lane kernels read no others
                 // (`group_mul`), and they are 40 of 144 (the rest stay zero).
                 for group in GROUPS {
@@ -123,6 +129,8 @@ impl<const W: usize> LimbLanes<W> {
                             e.g[i][j][w] = m.g[i][j];
                             e.mass[i][j][w] = from.mass[i][j];
                             e.k_l[i][j][w] = m.k_l[i][j];
+                            e.dynamic[i][j][w] = p.dynamic[i][j];
+                            e.restoring[i][j][w] = p.restoring[i][j];
                         }
                     }
                 }
@@ -239,7 +247,8 @@ impl<const W: usize> LimbLanes<W> {
         self.scatter(&self.nodes[self.elements.len()], &carry, out);
     }
 
-    /// `out += Σ_e A_eᵀ (f_int,e(δ_e) + (d_m M_e + d_k K_L) A_e q)` on every lane: the
+    /// `out += Σ_e A_eᵀ (f_int,e(δ_e) + D_e A_e q)` on every lane (D_e = d_m M_e + d_k K_L
+    /// as each lane's element pre-summed it): the
     /// element part of the restoring force ([`super::model::MechanismModel::
     /// restoring_force`]), δ_e = A_e q plus `ends.offsets[j]` (limb frame) at the end
     /// nodes under the second-order joint map; returns the end elements' local forces at
@@ -249,16 +258,15 @@ impl<const W: usize> LimbLanes<W> {
         &self,
         q: &[Lanes<W>],
         ends: Option<&[[Lanes<W>; 6]; 2]>,
-        d: (Lanes<W>, Lanes<W>),
         out: &mut [Lanes<W>],
         states: Option<&mut [StatesLanes<W>]>,
     ) -> [[Lanes<W>; 6]; 2] {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2 (checked just above).
-            return unsafe { self.add_restoring_force_avx2(q, ends, d, out, states) };
+            return unsafe { self.add_restoring_force_avx2(q, ends, out, states) };
         }
-        self.add_restoring_force_any(q, ends, d, out, states)
+        self.add_restoring_force_any(q, ends, out, states)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -267,11 +275,10 @@ impl<const W: usize> LimbLanes<W> {
         &self,
         q: &[Lanes<W>],
         ends: Option<&[[Lanes<W>; 6]; 2]>,
-        d: (Lanes<W>, Lanes<W>),
         out: &mut [Lanes<W>],
         states: Option<&mut [StatesLanes<W>]>,
     ) -> [[Lanes<W>; 6]; 2] {
-        self.add_restoring_force_any(q, ends, d, out, states)
+        self.add_restoring_force_any(q, ends, out, states)
     }
 
     #[inline(always)]
@@ -279,7 +286,6 @@ impl<const W: usize> LimbLanes<W> {
         &self,
         q: &[Lanes<W>],
         ends: Option<&[[Lanes<W>; 6]; 2]>,
-        (d_m, d_k): (Lanes<W>, Lanes<W>),
         out: &mut [Lanes<W>],
         mut states: Option<&mut [StatesLanes<W>]>,
     ) -> [[Lanes<W>; 6]; 2] {
@@ -302,20 +308,25 @@ impl<const W: usize> LimbLanes<W> {
                 }
             }
             let (n, gd) = element.axial_force_and_g_delta(&delta);
-            let mut f = element.internal_force_with(&delta, n, &gd);
             if let Some(states) = states.as_deref_mut() {
                 states[e].set_now(n, &gd);
             }
-            if let Some((j, _)) = end {
-                end_forces[j] = std::array::from_fn(|i| f[node_rows(j).start + i]);
-            }
-            let m = group_mul(&element.mass, &GROUPS, &linear);
-            let k = group_mul(&element.k_l, &GROUPS, &linear);
-            for i in 0..12 {
-                for w in 0..W {
-                    f[i][w] += d_m[w] * m[i][w] + d_k[w] * k[i][w];
+            // The scalar `FrozenElement::restoring_force` where δ is the linear map's,
+            // f_int and then D_e on the linear δ at an end element.
+            let f = match end {
+                None => element.restoring_force_with(&delta, n, &gd),
+                Some((j, _)) => {
+                    let mut f = element.internal_force_with(&delta, n, &gd);
+                    end_forces[j] = std::array::from_fn(|i| f[node_rows(j).start + i]);
+                    let m = group_mul(&element.dynamic, &GROUPS, &linear);
+                    for i in 0..12 {
+                        for w in 0..W {
+                            f[i][w] += m[i][w];
+                        }
+                    }
+                    f
                 }
-            }
+            };
             let node_force: [Lanes<W>; 6] =
                 std::array::from_fn(|i| std::array::from_fn(|w| carry[i][w] + f[i][w]));
             self.scatter(&self.nodes[e], &node_force, out);

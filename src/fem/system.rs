@@ -38,6 +38,9 @@ pub struct MechanismSystem {
     /// a_M (1/s) and a_K (s) of C = a_M M + a_K K_L.
     pub a_m: f64,
     pub a_k: f64,
+    /// The integrator's D, once it has said ([`System::set_dynamic`]): every unit's
+    /// elements pre-sum it.
+    dynamic: Option<Dynamic>,
 }
 
 impl MechanismSystem {
@@ -71,11 +74,17 @@ impl MechanismSystem {
             scratch: vec![0.0; model_n_dof],
             a_m,
             a_k,
+            dynamic: None,
         }
     }
 }
 
 impl MechanismSystem {
+    /// The D its elements pre-sum, once the integrator has said it.
+    pub fn dynamic(&self) -> Option<Dynamic> {
+        self.dynamic
+    }
+
     /// Each limb's load at its end nodes at the last load time (what the restoring force
     /// of the second-order joint map subtracts).
     pub fn joint_loads(&self) -> &JointLoads {
@@ -142,9 +151,17 @@ impl System for MechanismSystem {
         self.model.nonlinear
     }
 
+    fn set_dynamic(&mut self, d: Dynamic) {
+        self.dynamic = Some(d);
+        self.frozen.presum(d);
+    }
+
     fn begin_unit(&mut self, t: f64) {
         let pose = self.model.pose(t);
         self.model.refreeze(&mut self.frozen, &pose);
+        if let Some(d) = self.dynamic {
+            self.frozen.presum(d);
+        }
         self.loads = self.model.load(&self.frozen, &pose, &mut self.scratch);
         self.tangent_change.get_mut().invalidate();
         self.observed.get_mut().invalidate();

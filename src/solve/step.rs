@@ -27,6 +27,7 @@ pub(super) fn assemble_unit<S: System>(
     t: f64,
     k: &NewmarkConstants,
 ) {
+    system.set_dynamic(Dynamic::new(k.a[0], k.a[1], system.rayleigh()));
     system.begin_unit(t);
     assemble_unit_matrices(system, ws, k);
 }

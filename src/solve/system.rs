@@ -30,6 +30,10 @@ pub trait System {
     fn nonlinear(&self) -> bool;
     /// Freezes the configuration of the time unit starting at `t`.
     fn begin_unit(&mut self, t: f64);
+    /// The D = d_m M + d_k K_L the integrator's Newton residuals will pass
+    /// ([`System::restoring_force`]), said before each unit: a system may sum its parts
+    /// once per unit. By default nothing.
+    fn set_dynamic(&mut self, _d: Dynamic) {}
     /// `sink += M` (frozen).
     fn mass(&self, sink: &mut SymMatrix);
     /// `sink += K_L` (frozen), the linear stiffness that Rayleigh damping uses.

@@ -111,6 +111,8 @@ impl<const W: usize> Batch<W> {
         for l in (0..W).filter(|&l| live[l]) {
             let ws = &mut *lanes[l];
             ws.next.q.copy_from_slice(&ws.state.q);
+            let rayleigh = systems[l].rayleigh();
+            systems[l].set_dynamic(Dynamic::new(k.a[0], k.a[1], rayleigh));
             systems[l].begin_unit(t);
         }
         let nonlinear = systems[0].nonlinear();
