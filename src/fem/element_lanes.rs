@@ -3,8 +3,9 @@
 //! scalar [`super::element::ElementMatrices`] order of operations (sums from −0.0, left to
 //! right), so that every lane is bit for bit its case's scalar kernel.
 
-use super::element::{AXIAL_SELECTOR, GROUPS};
+use super::element::{AXIAL_SELECTOR, BeamElement, GROUPS};
 use crate::solve::lanes::Lanes;
+use crate::solve::system::Dynamic;
 
 type Vec12<const W: usize> = [Lanes<W>; 12];
 
@@ -28,6 +29,10 @@ pub(super) struct ElementLanes<const W: usize> {
     pub(super) outer_radius: Lanes<W>,
     pub(super) youngs_modulus: Lanes<W>,
     pub(super) shear_modulus: Lanes<W>,
+    /// The element and D each lane's values were copied from: all of the above are
+    /// functions of them, so a refresh skips a lane whose pair is unchanged (a cylinder
+    /// element's, every unit).
+    pub(super) copied: [Option<(BeamElement, Option<Dynamic>)>; W],
 }
 
 /// `m v` on the entries within `groups`, per lane (the scalar `group_mul_from`'s order:

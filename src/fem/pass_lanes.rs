@@ -74,6 +74,7 @@ impl<const W: usize> LimbLanes<W> {
                     outer_radius: [0.0; W],
                     youngs_modulus: [0.0; W],
                     shear_modulus: [0.0; W],
+                    copied: [None; W],
                 };
                 first.elements.len()
             ],
@@ -117,6 +118,11 @@ impl<const W: usize> LimbLanes<W> {
             }
             for (e, from) in self.elements.iter_mut().zip(&limb.elements) {
                 let m = &from.matrices;
+                let copied = Some((m.element, from.presummed.as_ref().map(|p| p.d)));
+                if e.copied[w] == copied {
+                    continue;
+                }
+                e.copied[w] = copied;
                 // Not pre-summed (no D said yet): zeros, which the restoring force, the
                 // only reader, refuses (`MechanismLanes::restoring_force` checks each D).
                 let p = from.presummed.as_ref().unwrap_or(&Presummed::ZERO);
