@@ -1,6 +1,7 @@
 //! One beam element's matrices on W lanes (`[f64; W]`, a case per lane) and its kernels:
-//! the group products, N and Gδ, and the nonlinear internal force, each lane in the
-//! scalar [`super::element::ElementMatrices`] order of operations (sums from −0.0, left to
+//! the group products, N and Gδ, the nonlinear internal force and the restoring force
+//! with D pre-summed, each lane in the scalar [`super::element::ElementMatrices`] /
+//! [`super::frozen_element::FrozenElement`] order of operations (sums from −0.0, left to
 //! right), so that every lane is bit for bit its case's scalar kernel.
 
 use super::element::{AXIAL_SELECTOR, BeamElement, GROUPS};

@@ -1,6 +1,8 @@
 //! One element of a limb frozen for a time unit: its part (cylinder or piston), node
-//! positions, matrices and map, and how its matrices are assembled onto the system
-//! (interior elements by frame products, the others through their map; MODEL.md §5).
+//! positions, matrices and map, how its matrices are assembled onto the system
+//! (interior elements by frame products, the others through their map; MODEL.md §5), and
+//! its share of the Newton restoring force with D = d_m M + d_k K_L summed into its
+//! matrices once per unit.
 
 use super::element::{AXIAL_SELECTOR, Coupling, ElementMatrices, Mat12, Vec12, group_mul_from};
 use super::element_map::ElementMap;
