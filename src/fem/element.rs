@@ -211,6 +211,20 @@ pub struct ElementMatrices {
 }
 
 impl ElementMatrices {
+    /// [`Self::new`]'s values written in place (a unit's refreeze of an element whose
+    /// length changed: no 4.6 kB temporary moved in).
+    pub fn refill(&mut self, element: BeamElement) {
+        let [axial, bending, torsion] = element.stiffness_parts();
+        for i in 0..12 {
+            for j in 0..12 {
+                self.k_b[i][j] = bending[i][j] + torsion[i][j];
+                self.k_l[i][j] = self.k_b[i][j] + axial[i][j];
+            }
+        }
+        self.g = element.geometric();
+        self.element = element;
+    }
+
     pub fn new(element: BeamElement) -> Self {
         let [axial, bending, torsion] = element.stiffness_parts();
         let k_b = add(&bending, &torsion);

@@ -28,9 +28,9 @@ pub struct FrozenElement {
     pub map: ElementMap,
     /// Both nodes free: `A` is the limb frame on each 3-vector ([`interior`]).
     pub interior: bool,
-    /// D_e and K_b + D_e summed for the run's D ([`FrozenElement::presum`]); none until
-    /// then and again whenever the element's matrices change.
-    pub presummed: Option<Presummed>,
+    /// D_e and K_b + D_e summed for the run's D ([`FrozenElement::presum`]), in place:
+    /// for no D until then and again whenever the element's matrices change.
+    pub presummed: Presummed,
 }
 
 /// An element's linear restoring matrices for one D = d_m M + d_k K_L (MODEL.md §8: D
@@ -38,42 +38,41 @@ pub struct FrozenElement {
 /// D_e = d_m M_e + d_k K_L and K_b + D_e, both within the element's DOF groups.
 #[derive(Debug, Clone)]
 pub struct Presummed {
-    pub d: Dynamic,
+    /// The D they are summed for; none: not summed (the matrices mean nothing).
+    pub d: Option<Dynamic>,
     pub dynamic: Mat12,
     /// K_b + D_e: with N (s_ax + Gδ) the whole f_int(δ) + D_e δ where D acts on δ itself.
     pub restoring: Mat12,
 }
 
 impl Presummed {
-    /// All zero, for no D.
+    /// Not summed, all zero.
     pub const ZERO: Presummed = Presummed {
-        d: Dynamic { d_m: 0.0, d_k: 0.0 },
+        d: None,
         dynamic: [[0.0; 12]; 12],
         restoring: [[0.0; 12]; 12],
     };
 }
 
 impl FrozenElement {
-    /// Sums D_e and K_b + D_e for `d`, unless they are held for it already.
+    /// Sums D_e and K_b + D_e for `d` in place, unless they are held for it already.
     pub fn presum(&mut self, d: Dynamic) {
-        if self.presummed.as_ref().is_some_and(|p| p.d == d) {
+        if self.presummed.d == Some(d) {
             return;
         }
-        let (m, k) = (&self.mass, &self.matrices);
-        let dynamic: Mat12 =
-            std::array::from_fn(|i| std::array::from_fn(|j| d.d_m * m[i][j] + d.d_k * k.k_l[i][j]));
-        let restoring =
-            std::array::from_fn(|i| std::array::from_fn(|j| k.k_b[i][j] + dynamic[i][j]));
-        self.presummed = Some(Presummed {
-            d,
-            dynamic,
-            restoring,
-        });
+        let (m, k, p) = (&self.mass, &self.matrices, &mut self.presummed);
+        for i in 0..12 {
+            for j in 0..12 {
+                p.dynamic[i][j] = d.d_m * m[i][j] + d.d_k * k.k_l[i][j];
+                p.restoring[i][j] = k.k_b[i][j] + p.dynamic[i][j];
+            }
+        }
+        p.d = Some(d);
     }
 
     /// The pre-summed matrices, when they are for `d`.
     fn presummed_for(&self, d: Dynamic) -> Option<&Presummed> {
-        self.presummed.as_ref().filter(|p| p.d == d)
+        (self.presummed.d == Some(d)).then_some(&self.presummed)
     }
 
     /// The nonlinear `f_int(δ) + D_e δ` from N and Gδ already computed, for an element whose

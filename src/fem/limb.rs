@@ -6,7 +6,7 @@
 use super::dofs::{DofLayout, NodeDofs};
 use super::element::{BeamElement, ElementMatrices, Section, Vec12};
 pub use super::element_map::{ElementMap, MAX_ELEMENT_COLS};
-pub use super::frozen_element::{FrozenElement, Part};
+pub use super::frozen_element::{FrozenElement, Part, Presummed};
 use super::interior::FrameProducts;
 use super::joint::{self, JointQuadratic};
 use super::pass::{self, LocalNode};
@@ -283,14 +283,14 @@ pub fn refreeze(
                 mass: element.mass(),
                 map: ElementMap::empty(),
                 interior: kinds[k] == NodeDofs::Free && kinds[k + 1] == NodeDofs::Free,
-                presummed: None,
+                presummed: Presummed::ZERO,
             });
         }
         let e = &mut frozen.elements[k];
         if e.matrices.element != element {
-            e.matrices = ElementMatrices::new(element);
+            e.matrices.refill(element);
             e.mass = element.mass();
-            e.presummed = None;
+            e.presummed.d = None;
         }
         (e.part, e.node_positions) = (part, node_positions);
         fill_element_map(&mut e.map, &first, &second, &frame);

@@ -118,14 +118,17 @@ impl<const W: usize> LimbLanes<W> {
             }
             for (e, from) in self.elements.iter_mut().zip(&limb.elements) {
                 let m = &from.matrices;
-                let copied = Some((m.element, from.presummed.as_ref().map(|p| p.d)));
+                let copied = Some((m.element, from.presummed.d));
                 if e.copied[w] == copied {
                     continue;
                 }
                 e.copied[w] = copied;
                 // Not pre-summed (no D said yet): zeros, which the restoring force, the
                 // only reader, refuses (`MechanismLanes::restoring_force` checks each D).
-                let p = from.presummed.as_ref().unwrap_or(&Presummed::ZERO);
+                let p = match from.presummed.d {
+                    Some(_) => &from.presummed,
+                    None => &Presummed::ZERO,
+                };
                 // Only the entries within a DOF group: the lane kernels read no others
                 // (`group_mul`), and they are 40 of 144 (the rest stay zero).
                 for group in GROUPS {
