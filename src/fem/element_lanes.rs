@@ -59,6 +59,18 @@ pub(super) fn group_mul<const W: usize>(
     out
 }
 
+/// `f + N (s_ax + Gδ)` per lane: the nonlinear internal force's axial part added to a
+/// group product.
+#[inline(always)]
+fn plus_axial_part<const W: usize>(mut f: Vec12<W>, n: Lanes<W>, gd: &Vec12<W>) -> Vec12<W> {
+    for i in 0..12 {
+        for w in 0..W {
+            f[i][w] += n[w] * (AXIAL_SELECTOR[i] + gd[i][w]);
+        }
+    }
+    f
+}
+
 impl<const W: usize> ElementLanes<W> {
     /// f_int(δ) = K_b δ + N (s_ax + Gδ), N = EA (ε_lin + δᵀGδ / 2L), per lane.
     #[inline(always)]
@@ -76,13 +88,7 @@ impl<const W: usize> ElementLanes<W> {
         n: Lanes<W>,
         gd: &Vec12<W>,
     ) -> Vec12<W> {
-        let mut f = group_mul(&self.k_b, &GROUPS[1..], delta);
-        for i in 0..12 {
-            for w in 0..W {
-                f[i][w] += n[w] * (AXIAL_SELECTOR[i] + gd[i][w]);
-            }
-        }
-        f
+        plus_axial_part(group_mul(&self.k_b, &GROUPS[1..], delta), n, gd)
     }
 
     /// f_int(δ) + D_e δ = (K_b + D_e) δ + N (s_ax + Gδ) from N and Gδ per lane, for δ the
@@ -94,13 +100,7 @@ impl<const W: usize> ElementLanes<W> {
         n: Lanes<W>,
         gd: &Vec12<W>,
     ) -> Vec12<W> {
-        let mut f = group_mul(&self.restoring, &GROUPS, delta);
-        for i in 0..12 {
-            for w in 0..W {
-                f[i][w] += n[w] * (AXIAL_SELECTOR[i] + gd[i][w]);
-            }
-        }
-        f
+        plus_axial_part(group_mul(&self.restoring, &GROUPS, delta), n, gd)
     }
 
     /// N and Gδ per lane (the scalar `axial_force_and_g_delta`).
