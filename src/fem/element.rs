@@ -210,9 +210,19 @@ pub struct ElementMatrices {
     pub g: Mat12,
 }
 
+/// `f + N (s_ax + Gδ)`: the nonlinear internal force's axial part added to a group
+/// product (K_b δ, or (K_b + D_e) δ with D pre-summed).
+#[inline]
+pub fn plus_axial_part(mut f: Vec12, n: f64, gd: &Vec12) -> Vec12 {
+    for i in 0..12 {
+        f[i] += n * (AXIAL_SELECTOR[i] + gd[i]);
+    }
+    f
+}
+
 impl ElementMatrices {
-    /// [`Self::new`]'s values written in place (a unit's refreeze of an element whose
-    /// length changed: no 4.6 kB temporary moved in).
+    /// K_b = bending + torsion, K_L = K_b + axial and G of `element`, written in place (a
+    /// unit's refreeze of an element whose length changed: no 4.6 kB temporary moved in).
     pub fn refill(&mut self, element: BeamElement) {
         let [axial, bending, torsion] = element.stiffness_parts();
         for i in 0..12 {
@@ -226,14 +236,14 @@ impl ElementMatrices {
     }
 
     pub fn new(element: BeamElement) -> Self {
-        let [axial, bending, torsion] = element.stiffness_parts();
-        let k_b = add(&bending, &torsion);
-        ElementMatrices {
+        let mut matrices = ElementMatrices {
             element,
-            k_l: add(&k_b, &axial),
-            k_b,
-            g: element.geometric(),
-        }
+            k_l: [[0.0; 12]; 12],
+            k_b: [[0.0; 12]; 12],
+            g: [[0.0; 12]; 12],
+        };
+        matrices.refill(element);
+        matrices
     }
 
     /// Axial force N = EA ε̄, N (tension positive); the same arithmetic as
@@ -273,11 +283,7 @@ impl ElementMatrices {
     /// The nonlinear f_int(δ) = K_b δ + N (s_ax + Gδ) from N and Gδ already computed
     /// ([`Self::axial_force_and_g_delta`]): the same numbers as [`Self::internal_force`].
     pub fn nonlinear_internal_force(&self, delta: &Vec12, n: f64, gd: &Vec12) -> Vec12 {
-        let mut f = group_mul_from::<1>(&self.k_b, delta);
-        for i in 0..12 {
-            f[i] += n * (AXIAL_SELECTOR[i] + gd[i]);
-        }
-        f
+        plus_axial_part(group_mul_from::<1>(&self.k_b, delta), n, gd)
     }
 
     /// K_T(δ) y = K_b y + (EA/L) b (bᵀy) + N G y, b = s_ax + Gδ, without forming K_T.

@@ -4,7 +4,7 @@
 //! its share of the Newton restoring force with D = d_m M + d_k K_L summed into its
 //! matrices once per unit.
 
-use super::element::{AXIAL_SELECTOR, Coupling, ElementMatrices, Mat12, Vec12, group_mul_from};
+use super::element::{Coupling, ElementMatrices, Mat12, Vec12, group_mul_from, plus_axial_part};
 use super::element_map::ElementMap;
 use super::interior::{self, FrameProducts};
 use crate::solve::matrix::Accumulate;
@@ -84,11 +84,7 @@ impl FrozenElement {
             self.add_dynamic(d, delta, &mut f);
             return f;
         };
-        let mut f = group_mul_from::<0>(&p.restoring, delta);
-        for i in 0..12 {
-            f[i] += n * (AXIAL_SELECTOR[i] + gd[i]);
-        }
-        f
+        plus_axial_part(group_mul_from::<0>(&p.restoring, delta), n, gd)
     }
 
     /// `f += (d_m M_e + d_k K_L) y`: the element's share of D = a0 M + a1 C.

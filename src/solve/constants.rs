@@ -2,6 +2,8 @@
 //! combinations every stepped quantity goes through: Step 5's right-hand-side vectors and
 //! Step 7's kinematic update — shared by the integrator, the tangent vectors and the twin.
 
+use super::system::Dynamic;
+
 /// The integration constants a0…a7 of Step 3, for step dt and γ = λ1, β = λ2.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewmarkConstants {
@@ -9,6 +11,12 @@ pub struct NewmarkConstants {
 }
 
 impl NewmarkConstants {
+    /// D = a0 M + a1 C = d_m M + d_k K_L for a system's Rayleigh (a_M, a_K): what every
+    /// unit's K*, Newton residual and pre-summed element matrices use.
+    pub fn dynamic(&self, rayleigh: (f64, f64)) -> Dynamic {
+        Dynamic::new(self.a[0], self.a[1], rayleigh)
+    }
+
     pub fn new(dt: f64, gamma: f64, beta: f64) -> Self {
         NewmarkConstants {
             a: [

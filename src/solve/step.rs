@@ -8,7 +8,7 @@ use super::outcome::Outcome;
 use super::refactorise::{MODIFIED_SOLVES, Moment, refactorisation};
 use super::rider::Pending;
 use super::stats::IntegrationStats;
-use super::system::{Dynamic, System};
+use super::system::System;
 use super::vector::norm;
 use super::workspace::Workspace;
 
@@ -27,7 +27,7 @@ pub(super) fn assemble_unit<S: System>(
     t: f64,
     k: &NewmarkConstants,
 ) {
-    system.set_dynamic(Dynamic::new(k.a[0], k.a[1], system.rayleigh()));
+    system.set_dynamic(k.dynamic(system.rayleigh()));
     system.begin_unit(t);
     assemble_unit_matrices(system, ws, k);
 }
@@ -45,7 +45,7 @@ pub(super) fn assemble_unit_matrices<S: System>(
     let (a_m, a_k) = system.rayleigh();
     ws.damping.assign_sum(a_m, &ws.mass, a_k, &ws.linear);
     ws.dynamic.assign_sum(k.a[0], &ws.mass, k.a[1], &ws.damping);
-    ws.coefficients = Dynamic::new(k.a[0], k.a[1], (a_m, a_k));
+    ws.coefficients = k.dynamic((a_m, a_k));
     ws.rayleigh = (a_m, a_k);
     refresh_effective(system, ws);
 }

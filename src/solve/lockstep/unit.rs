@@ -13,7 +13,6 @@ use crate::solve::factor::{LltError, LltKind};
 use crate::solve::lanes::{LaneVec, Lanes};
 use crate::solve::matrix::{LowerTriangle, Pattern, SymMatrix};
 use crate::solve::step::assemble_unit_matrices;
-use crate::solve::system::Dynamic;
 use crate::solve::workspace::Workspace;
 
 use super::products::interleave_values;
@@ -112,7 +111,7 @@ impl<const W: usize> Batch<W> {
             let ws = &mut *lanes[l];
             ws.next.q.copy_from_slice(&ws.state.q);
             let rayleigh = systems[l].rayleigh();
-            systems[l].set_dynamic(Dynamic::new(k.a[0], k.a[1], rayleigh));
+            systems[l].set_dynamic(k.dynamic(rayleigh));
             systems[l].begin_unit(t);
         }
         let nonlinear = systems[0].nonlinear();
@@ -184,7 +183,7 @@ impl<const W: usize> Batch<W> {
             write_back(&self.assembly.dynamic, l, &mut ws.dynamic);
             write_back(&self.assembly.tangent, l, &mut ws.tangent);
             write_back(effective, l, &mut ws.effective);
-            ws.coefficients = Dynamic::new(a0, a1, rayleigh[l]);
+            ws.coefficients = k.dynamic(rayleigh[l]);
             ws.rayleigh = rayleigh[l];
             ws.factored_at.copy_from_slice(&ws.next.q);
         }
