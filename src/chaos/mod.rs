@@ -7,6 +7,7 @@ pub mod convergence;
 pub mod dimension;
 pub mod label;
 pub mod lines;
+pub mod log_sum;
 pub mod neighbours;
 pub mod period;
 pub mod rosenstein;

@@ -127,11 +127,13 @@ impl<'a> Tree<'a> {
     /// The nearest valid neighbour of point `q` (an index into `times`).
     fn nearest(&self, q: usize, theiler: usize) -> Option<usize> {
         let mut best = None;
-        self.visit(0, q, theiler, &mut best);
+        let mut offsets = vec![0.0; self.dimension];
+        self.visit(0, q, theiler, &mut best, &mut offsets);
         best.map(|(p, _)| p)
     }
 
-    fn visit(&self, node: usize, q: usize, theiler: usize, best: &mut Best) {
+    /// Visits `node`, whose cell is at least `offsets[k]` away from q in each coordinate k.
+    fn visit(&self, node: usize, q: usize, theiler: usize, best: &mut Best, offsets: &mut [f64]) {
         match self.nodes[node] {
             Node::Bucket { lo, hi } => {
                 for &p in &self.order[lo..hi] {
@@ -150,11 +152,18 @@ impl<'a> Tree<'a> {
                 } else {
                     (above, below)
                 };
-                self.visit(near, q, theiler, best);
+                self.visit(near, q, theiler, best, offsets);
+                // The far cell's distance from q, Σ_k offset_k² in k order: every point
+                // there has |a_k − b_k| ≥ |offset_k| in each coordinate, so by monotone
+                // rounding its distance (the same sum of larger terms) is at least this.
+                let previous = offsets[axis];
+                offsets[axis] = gap;
+                let far_distance = offsets.iter().fold(0.0, |d, o| d + o * o);
                 // NaN gaps (a NaN coordinate) visit both sides, as the scan compares all.
-                if !best.is_some_and(|(_, d)| gap * gap > d) {
-                    self.visit(far, q, theiler, best);
+                if !best.is_some_and(|(_, d)| far_distance > d) {
+                    self.visit(far, q, theiler, best, offsets);
                 }
+                offsets[axis] = previous;
             }
         }
     }

@@ -1,13 +1,14 @@
 //! The largest Lyapunov exponent from a scalar series (Rosenstein, Collins & De Luca
 //! 1993): delay embedding, each point's nearest neighbour outside a Theiler window of one
 //! mean period (`neighbours`: a k-d tree, exact), the mean log-divergence of the pairs
-//! against time, and the slope of its linear part. The fit region is chosen from the
+//! against time (`log_sum`), and the slope of its linear part. The fit region is chosen from the
 //! curve itself: from where it has risen 10 % to where it has risen 70 % of the way from
 //! its start to its saturation, and is reported (a finite-time slope of a curve that has
 //! not saturated is not an exponent).
 
 use ndarray::ArrayView1;
 
+use super::log_sum::{self, LogSums};
 use super::spectrum::mean_frequency;
 
 /// What the estimate found.
@@ -43,7 +44,7 @@ pub fn rosenstein(x: ArrayView1<f64>, dt: f64, dimension: usize) -> Option<Rosen
     let stride = points.div_ceil(6000);
     let coord = |i: usize, k: usize| x[i + k * delay];
     let horizon = (4 * period).min(points / 4);
-    let mut logs = vec![LogSum::default(); horizon];
+    let mut logs = LogSums::new(horizon);
     let references: Vec<usize> = (0..points).step_by(stride).collect();
     let neighbours = super::neighbours::nearest(&references, dimension, coord, period);
     // The pair's squared differences sample by sample, once: the distance at separation i
@@ -53,8 +54,8 @@ pub fn rosenstein(x: ArrayView1<f64>, dt: f64, dimension: usize) -> Option<Rosen
     let samples = x.to_vec();
     let (mut squares, mut distances) = (Vec::new(), Vec::new());
     for (pair, (&a, neighbour)) in references.iter().zip(neighbours).enumerate() {
-        if pair % LogSum::FACTORS == 0 {
-            logs.iter_mut().for_each(LogSum::renormalise);
+        if pair % log_sum::FACTORS == 0 {
+            logs.renormalise();
         }
         let Some(b) = neighbour else {
             continue;
@@ -78,14 +79,10 @@ pub fn rosenstein(x: ArrayView1<f64>, dt: f64, dimension: usize) -> Option<Rosen
                 *d += s;
             }
         }
-        for (log, &d) in logs[..len].iter_mut().zip(&distances) {
-            if d > 0.0 {
-                log.add(d);
-            }
-        }
+        logs.add_positive(&distances);
     }
     // The mean of ln(distance) = ½ ln(d) over the pairs at each separation.
-    let divergence: Vec<f64> = logs.iter().map(|l| 0.5 * l.mean()).collect();
+    let divergence: Vec<f64> = logs.means().map(|mean| 0.5 * mean).collect();
     let (start, end) = fit_region(&divergence)?;
     let (ts, ys): (Vec<f64>, Vec<f64>) = (start..=end)
         .map(|i| (i as f64 * dt, divergence[i]))
@@ -98,80 +95,6 @@ pub fn rosenstein(x: ArrayView1<f64>, dt: f64, dimension: usize) -> Option<Rosen
         delay,
         divergence,
     })
-}
-
-/// Σ ln d over positive d, kept as their product's exponent and mantissa: the exponents
-/// (integers) add exactly, the mantissas (each in [1, 2)) multiply, and every
-/// [`LogSum::FACTORS`] factors the product's own exponent moves into the sum, so one `ln`
-/// serves thousands of terms instead of one each (the divergence curve: 4 M terms on a
-/// 5,000-sample series, 11 of its 28 ms in the `ln`s). Round-off: ≈ FACTORS·ε
-/// relative in the product between renormalisations, i.e. ≈ 1e−13 absolute in a sum of
-/// thousands of logarithms of magnitude ~20 — the size of a running sum's own rounding.
-#[derive(Debug, Clone, Copy)]
-struct LogSum {
-    mantissa: f64,
-    exponent: i64,
-    count: usize,
-}
-
-impl Default for LogSum {
-    fn default() -> Self {
-        LogSum {
-            mantissa: 1.0,
-            exponent: 0,
-            count: 0,
-        }
-    }
-}
-
-impl LogSum {
-    /// Factors between renormalisations: the mantissa stays below 2^FACTORS.
-    const FACTORS: usize = 512;
-    const MANTISSA_BITS: u64 = (1 << 52) - 1;
-    const ONE: u64 = 0x3ff << 52;
-
-    /// `d`'s exponent and mantissa in [1, 2) (d > 0 and finite).
-    fn split(d: f64) -> (i64, f64) {
-        if d < f64::MIN_POSITIVE {
-            // Subnormal: scale it into the normal range first (exactly).
-            let (e, m) = Self::split(d * 2f64.powi(64));
-            return (e - 64, m);
-        }
-        let bits = d.to_bits();
-        (
-            (bits >> 52) as i64 - 1023,
-            f64::from_bits(bits & Self::MANTISSA_BITS | Self::ONE),
-        )
-    }
-
-    /// Adds ln d (d > 0; an infinite d makes the sum infinite, as ln would).
-    fn add(&mut self, d: f64) {
-        self.count += 1;
-        if d.is_finite() {
-            let (e, m) = Self::split(d);
-            self.exponent += e;
-            self.mantissa *= m;
-        } else {
-            self.mantissa = f64::INFINITY;
-        }
-    }
-
-    /// Moves the mantissa's exponent into the integer sum.
-    fn renormalise(&mut self) {
-        if self.mantissa.is_finite() {
-            let (e, m) = Self::split(self.mantissa);
-            self.exponent += e;
-            self.mantissa = m;
-        }
-    }
-
-    /// The mean of the logarithms added; NaN when none was.
-    fn mean(&self) -> f64 {
-        if self.count == 0 {
-            return f64::NAN;
-        }
-        (self.mantissa.ln() + self.exponent as f64 * std::f64::consts::LN_2) / self.count as f64
-    }
 }
 
 /// The first lag at which the autocorrelation falls below 1 − 1/e (at most one period).
@@ -241,37 +164,6 @@ pub(crate) mod tests {
             r.lle_per_s, r.fit_start_s, r.fit_end_s, r.delay
         );
         assert!((r.lle_per_s / 0.906 - 1.0).abs() < 0.15, "{}", r.lle_per_s);
-    }
-
-    #[test]
-    fn the_log_sum_is_the_sum_of_logarithms_to_round_off() {
-        // 20,000 terms over 600 decades (subnormals included), mean ≈ −25. Both sums
-        // carry round-off of ≈ √n·ε ≈ 1e−14 relative (n·ε ≈ 4e−12 at worst); seen:
-        // 2e−15. A lost factor, exponent or renormalisation would be off by ≥ 1e−5.
-        let mut rng = crate::rng::SplitMix64::new(5);
-        let mut log = LogSum::default();
-        let mut direct = 0.0;
-        for i in 0..20_000 {
-            // At least every FACTORS terms, as the curve's loop does; more often at random.
-            if i % LogSum::FACTORS == 0 || rng.next_f64() < 1.0 / 300.0 {
-                log.renormalise();
-            }
-            let d = 10f64
-                .powf(-310.0 + 600.0 * rng.next_f64())
-                .max(f64::from_bits(1));
-            log.add(d);
-            direct += d.ln();
-        }
-        let mean = direct / 20_000.0;
-        assert!(
-            (log.mean() - mean).abs() <= 1e-12 * mean.abs(),
-            "{} vs {mean}",
-            log.mean()
-        );
-        assert!(LogSum::default().mean().is_nan());
-        let mut inf = LogSum::default();
-        inf.add(f64::INFINITY);
-        assert_eq!(inf.mean(), f64::INFINITY);
     }
 
     #[test]
