@@ -320,8 +320,11 @@ fn cached_tangent_change_matches_the_element_maps() {
             }
             let x = random(1.0);
             system.tangent_change_mul(q, q_ref, &x, &mut cached, &mut work);
-            let now = tangent_reference(&system.model, &system.frozen, q, &x);
-            let then = tangent_reference(&system.model, &system.frozen, q_ref, &x);
+            // The unit frozen afresh: every element's map filled (a unit re-frozen in
+            // place keeps only the interior elements' columns).
+            let fresh = system.model.freeze(&system.model.pose(unit));
+            let now = tangent_reference(&system.model, &fresh, q, &x);
+            let then = tangent_reference(&system.model, &fresh, q_ref, &x);
             if !nonlinear {
                 assert!(cached.iter().all(|&v| v == 0.0), "linear: ΔK = 0");
                 continue;
@@ -342,7 +345,8 @@ fn cached_tangent_change_matches_the_element_maps() {
 
 /// A unit frozen in place over an earlier one (the integrator's path) is the unit frozen
 /// afresh: M, K_L and f_int bitwise equal (the same arithmetic; the element matrices kept
-/// where the length did not change are the ones a fresh freeze computes).
+/// where the length did not change are the ones a fresh freeze computes), and so are the
+/// maps it keeps.
 #[test]
 fn refreeze_in_place_equals_a_fresh_freeze() {
     let model = MechanismModel::new(&case("").mechanism().unwrap());
@@ -369,6 +373,16 @@ fn refreeze_in_place_equals_a_fresh_freeze() {
     model.internal_force(&fresh, &q, &loads, &mut f);
     model.internal_force(&reused, &q, &loads, &mut g);
     assert_eq!(f, g);
+    // The maps: every element's columns; the values of the end elements' (read through
+    // their maps) but not of the interior ones' (read through their nodes' frames).
+    for (a, b) in fresh.elements().zip(reused.elements()) {
+        assert_eq!(a.map.cols[..a.map.n], b.map.cols[..b.map.n]);
+        assert!(a.map.indexed, "a fresh freeze fills every map");
+        assert_eq!(b.map.indexed, !b.interior);
+        if !b.interior {
+            assert!(a.map.a == b.map.a && a.map.counts == b.map.counts);
+        }
+    }
 }
 
 /// The per-unit assembly (interior elements by frame outer products, the others through

@@ -23,6 +23,10 @@ pub struct ElementMap {
     /// (local row, value) of the non-zeros of each column; `counts[c]` of them.
     pub entries: [[(usize, f64); MAX_COLUMN_ENTRIES]; MAX_ELEMENT_COLS],
     pub counts: [usize; MAX_ELEMENT_COLS],
+    /// Whether `a`, `entries` and `counts` hold A. An interior element's map keeps only
+    /// its columns (`cols`, `n`): its element passes and assembly go through its nodes'
+    /// frames, so a unit does not rebuild a map no one reads.
+    pub indexed: bool,
 }
 
 impl ElementMap {
@@ -30,8 +34,16 @@ impl ElementMap {
         &self.entries[c][..self.counts[c]]
     }
 
+    fn check_indexed(&self) {
+        assert!(
+            self.indexed,
+            "an interior element's map holds only its columns (its values go through the nodes' frames)"
+        );
+    }
+
     /// Fills `entries` from `a`.
     pub(super) fn index_columns(&mut self) {
+        self.indexed = true;
         for c in 0..self.n {
             self.counts[c] = 0;
             for r in 0..12 {
@@ -49,6 +61,7 @@ impl ElementMap {
 
     /// The element's local displacement from the system vector.
     pub fn local(&self, q: &[f64]) -> [f64; 12] {
+        self.check_indexed();
         let mut delta = [0.0; 12];
         for c in 0..self.n {
             let x = q[self.cols[c]];
@@ -61,6 +74,7 @@ impl ElementMap {
 
     /// `out[cols] += Aᵀ f`.
     pub fn scatter_force(&self, f: &[f64; 12], out: &mut [f64]) {
+        self.check_indexed();
         for c in 0..self.n {
             out[self.cols[c]] += self.column(c).iter().map(|&(r, v)| v * f[r]).sum::<f64>();
         }
@@ -74,6 +88,7 @@ impl ElementMap {
         coupling: Coupling,
         sink: &mut A,
     ) {
+        self.check_indexed();
         let n = self.n;
         // KA by the columns of A, then Aᵀ(KA) by the columns of A again.
         let mut ka = [[0.0; 12]; MAX_ELEMENT_COLS];
@@ -103,6 +118,7 @@ impl ElementMap {
             a: [[0.0; MAX_ELEMENT_COLS]; 12],
             entries: [[(0, 0.0); MAX_COLUMN_ENTRIES]; MAX_ELEMENT_COLS],
             counts: [0; MAX_ELEMENT_COLS],
+            indexed: false,
         }
     }
 }

@@ -163,9 +163,26 @@ fn node_map(layout: &DofLayout, limb: usize, node: usize, frame: &[V3; 3], offse
     m
 }
 
-/// The element map A = Λ [R_k; R_k+1] of the element between nodes k and k + 1.
+/// The element map A = Λ [R_k; R_k+1] of the element between nodes k and k + 1, or only
+/// its columns when not `values` (an interior element: its passes and assembly go through
+/// the nodes' frames, and its columns never change).
 /// (Filled in place: the map is 3.5 kB, and a unit re-freezes every element's.)
-fn fill_element_map(map: &mut ElementMap, first: &NodeMap, second: &NodeMap, frame: &[V3; 3]) {
+fn fill_element_map(
+    map: &mut ElementMap,
+    first: &NodeMap,
+    second: &NodeMap,
+    frame: &[V3; 3],
+    values: bool,
+) {
+    if !values {
+        map.indexed = false;
+        map.n = 0;
+        for nm in [first, second] {
+            map.cols[map.n..map.n + nm.n].copy_from_slice(&nm.cols[..nm.n]);
+            map.n += nm.n;
+        }
+        return;
+    }
     map.n = 0;
     for row in map.a.iter_mut() {
         row.fill(0.0);
@@ -218,13 +235,22 @@ pub fn freeze(
         joint_offset: [0.0; 3],
         joints: None,
     };
-    refreeze(&mut frozen, layout, limb, motion, sections, second_order);
+    fill(
+        &mut frozen,
+        layout,
+        limb,
+        motion,
+        sections,
+        second_order,
+        true,
+    );
     frozen
 }
 
 /// Re-freezes `frozen` (limb `limb`, frozen before) at `motion`, in place: frames and
 /// maps anew, element matrices only where the element's length changed (the cylinder's
-/// never does), no allocation after the first time.
+/// never does), no allocation after the first time. The interior elements' maps keep only
+/// their columns ([`ElementMap::indexed`]); a fresh [`freeze`] fills every map.
 pub fn refreeze(
     frozen: &mut FrozenLimb,
     layout: &DofLayout,
@@ -232,6 +258,19 @@ pub fn refreeze(
     motion: &LimbMotion,
     sections: &LimbSections,
     second_order: bool,
+) {
+    fill(frozen, layout, limb, motion, sections, second_order, false);
+}
+
+/// Freezes `frozen` in place; the interior elements' map values too when `interior_maps`.
+fn fill(
+    frozen: &mut FrozenLimb,
+    layout: &DofLayout,
+    limb: usize,
+    motion: &LimbMotion,
+    sections: &LimbSections,
+    second_order: bool,
+    interior_maps: bool,
 ) {
     let (n_c, n_p) = (layout.cylinder_elements, layout.piston_elements);
     let l_c = sections.cylinder_length;
@@ -293,7 +332,8 @@ pub fn refreeze(
             e.presummed.d = None;
         }
         (e.part, e.node_positions) = (part, node_positions);
-        fill_element_map(&mut e.map, &first, &second, &frame);
+        let values = interior_maps || !e.interior;
+        fill_element_map(&mut e.map, &first, &second, &frame, values);
         first = second;
     }
     let hidden = sections.piston_length - exposed;

@@ -145,11 +145,19 @@ pub fn modes_and_frequencies(
 /// Fractions of ½φᵀK_Lφ in the elements' axial, bending and torsion parts.
 pub fn strain_energy_split(frozen: &Frozen, shape: &[f64]) -> [f64; 3] {
     let mut parts = [0.0; 3];
-    for e in frozen.elements() {
-        let delta = e.map.local(shape);
-        for (part, k) in parts.iter_mut().zip(e.matrices.element.stiffness_parts()) {
-            *part += 0.5 * super::element::dot(&delta, &super::element::mat_vec(&k, &delta));
-        }
+    // δ_e = A_e φ, linear (a mode is a small motion: no second-order offsets).
+    for limb in &frozen.limbs {
+        super::pass::visit_locals(
+            &limb.frame,
+            &limb.nodes,
+            &limb.elements,
+            shape,
+            |e, delta| {
+                for (part, k) in parts.iter_mut().zip(e.matrices.element.stiffness_parts()) {
+                    *part += 0.5 * super::element::dot(delta, &super::element::mat_vec(&k, delta));
+                }
+            },
+        );
     }
     let total: f64 = parts.iter().sum();
     if total > 0.0 {
