@@ -4,7 +4,8 @@
 //! as one lane pass (`RowLltLanes`, `LimbLanes`) against 4 sequential scalar calls of the
 //! same kernels (`RowLlt`, `FrozenLimb::element_pass`), and against one case's scalar
 //! kernels with its data warm (×4: the conservative comparison). Both give the same bits (tests/
-//! lanes.rs). One core. `cargo bench --bench lanes`.
+//! lanes.rs). Also the tangent refinement's ΔK product, lanes against the cases in turn
+//! (`tangent_change_four_cases`). One core. `cargo bench --bench lanes`.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -216,4 +217,75 @@ fn lanes_width<const WIDTH: usize>(bencher: Bencher) {
             limb.add_internal_force(&q, &mut out);
         }
     });
+}
+
+/// The tangent refinement's ΔK x = (K_T(q) − K_T(q_ref)) x (second-order joint map) for
+/// the four go/no-go cases at one state, cached as on a converged step (N, b and the ends
+/// at both states known; only the products are timed): each case's
+/// `tangent_change_mul` in turn against one lane product (`ChangeLanes::mul`). The two
+/// give the same bits (tests/lanes.rs).
+#[divan::bench(args = ["scalar, in turn", "lanes"], sample_count = 1000, sample_size = 10)]
+fn tangent_change_four_cases(bencher: Bencher, variant: &str) {
+    use kedsweep::fem::force_lanes::MechanismLanes;
+    use kedsweep::solve::lockstep::LaneSystem;
+    let f = fixture();
+    let n = f.q[0].len();
+    let mut systems: Vec<MechanismSystem> = fixture_models()
+        .iter()
+        .map(|model| MechanismSystem::with_rayleigh(model.clone(), (0.0, 0.0)))
+        .collect();
+    let mut load = vec![0.0; n];
+    let q_ref: Vec<Vec<f64>> = f.q[..W]
+        .iter()
+        .map(|q| q.iter().map(|v| 0.5 * v).collect())
+        .collect();
+    for (w, s) in systems.iter_mut().enumerate() {
+        s.begin_unit(0.5);
+        s.load(0.5, &mut load);
+        let pattern = Arc::new(Pattern::from_entries(n, s.structure()));
+        let mut sink = SymMatrix::zeros_like_pattern(&pattern, false);
+        s.tangent(&q_ref[w], &mut sink); // the reference's loads
+        s.load(0.5001, &mut load);
+    }
+    let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
+    let mut lanes = MechanismLanes::<W>::of(by_lane).expect("one mesh");
+    let x = &f.b[..W];
+    let (mut out, mut work) = (vec![vec![0.0; n]; W], vec![0.0; n]);
+    let mut product = |out: &mut [Vec<f64>]| match variant {
+        "lanes" => {
+            let states = (
+                std::array::from_fn(|w| &f.q[w][..]),
+                std::array::from_fn(|w| &q_ref[w][..]),
+            );
+            let xs = std::array::from_fn(|w| Some(&x[w][..]));
+            let mut outs = out.iter_mut();
+            let outs = std::array::from_fn(|_| Some(&mut outs.next().expect("W outputs")[..]));
+            <MechanismSystem as LaneSystem<W>>::tangent_change_lanes(
+                &mut lanes, by_lane, states, xs, outs,
+            );
+        }
+        _ => {
+            for w in 0..W {
+                by_lane[w].tangent_change_mul(&f.q[w], &q_ref[w], &x[w], &mut out[w], &mut work);
+            }
+        }
+    };
+    product(&mut out); // the states computed once: what follows is cached
+    bencher.bench_local(|| product(&mut out));
+}
+
+/// The go/no-go cases' models (as `fixture`'s systems are built from).
+fn fixture_models() -> &'static [MechanismModel] {
+    static MODELS: std::sync::OnceLock<Vec<MechanismModel>> = std::sync::OnceLock::new();
+    MODELS.get_or_init(|| {
+        let study = Study::from_text(
+            Path::new("lanes.toml"),
+            "name = \"lanes\"\n[[case]]\ndiameter = 0.012\n[[case]]\ndiameter = 0.02\n[[case]]\ndiameter = 0.031\nmaterial = \"aluminium\"\n[[case]]\ndiameter = 0.04\n".into(),
+            &LoadOptions::default(),
+        )
+        .expect("a valid study");
+        (0..W)
+            .map(|w| MechanismModel::new(&study.cases[w].mechanism().expect("a mechanism")))
+            .collect()
+    })
 }
