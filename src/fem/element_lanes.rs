@@ -5,7 +5,7 @@
 //! right), so that every lane is bit for bit its case's scalar kernel.
 
 use super::element::{AXIAL_SELECTOR, BeamElement, GROUPS};
-use crate::solve::lanes::Lanes;
+use crate::solve::lanes::{Lanes, array_of};
 use crate::solve::system::Dynamic;
 
 type Vec12<const W: usize> = [Lanes<W>; 12];
@@ -113,7 +113,7 @@ impl<const W: usize> ElementLanes<W> {
                 dot[w] += delta[i][w] * gd[i][w];
             }
         }
-        let n = std::array::from_fn(|w| {
+        let n = array_of(|w| {
             let length = self.length[w];
             let linear_strain = (delta[6][w] - delta[0][w]) / length;
             let strain = linear_strain + dot[w] / (2.0 * length);

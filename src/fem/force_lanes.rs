@@ -16,7 +16,7 @@ use super::stress_lanes::StressLanes;
 use super::system::MechanismSystem;
 use super::tangent_change_lanes::ChangeLanes;
 use crate::mechanism::geometry::LIMBS;
-use crate::solve::lanes::Lanes;
+use crate::solve::lanes::{Lanes, array_of};
 use crate::solve::lockstep::LaneSystem;
 use crate::solve::lockstep::unit::LaneMatrix;
 use crate::solve::system::Dynamic;
@@ -186,9 +186,8 @@ impl<const W: usize> MechanismLanes<W> {
             let end_forces = limb.add_restoring_force(q, Some(&offsets), out, states);
             for (j, end) in ends.iter().enumerate() {
                 let global = to_global(frame, &end_forces[j]);
-                let f_net: [Lanes<W>; 6] = std::array::from_fn(|r| {
-                    std::array::from_fn(|l| global[r][l] - systems[l].joint_loads()[i][j][r])
-                });
+                let f_net: [Lanes<W>; 6] =
+                    array_of(|r| array_of(|l| global[r][l] - systems[l].joint_loads()[i][j][r]));
                 let terms = end.jacobian_transpose(&at[j], &f_net);
                 for v in 0..end.n {
                     let o = &mut out[end.cols[v]];

@@ -6,7 +6,7 @@
 //! are bit for bit case l's own (docs/LOCKSTEP.md, rule 2).
 
 use super::joint::{JointQuadratic, MAX_JOINT_VARS};
-use crate::solve::lanes::Lanes;
+use crate::solve::lanes::{Lanes, array_of};
 
 /// One end's quadratic part on W lanes.
 #[derive(Debug, Clone)]
@@ -82,7 +82,7 @@ impl<const W: usize> JointLanes<W> {
     /// e and H z at the state `q` (`JointQuadratic::at` per lane).
     #[inline(always)]
     pub fn at(&self, q: &[Lanes<W>]) -> JointAtLanes<W> {
-        let z: [Lanes<W>; MAX_JOINT_VARS] = std::array::from_fn(|j| {
+        let z: [Lanes<W>; MAX_JOINT_VARS] = array_of(|j| {
             if j < self.n {
                 q[self.cols[j]]
             } else {
@@ -114,7 +114,7 @@ impl<const W: usize> JointLanes<W> {
     /// z = `x[cols]` (`JointQuadratic::vars` per lane).
     #[inline(always)]
     pub fn vars(&self, x: &[Lanes<W>]) -> [Lanes<W>; MAX_JOINT_VARS] {
-        std::array::from_fn(|j| {
+        array_of(|j| {
             if j < self.n {
                 x[self.cols[j]]
             } else {
@@ -127,7 +127,7 @@ impl<const W: usize> JointLanes<W> {
     #[inline(always)]
     pub fn jacobian_mul(&self, at: &JointAtLanes<W>, x: &[Lanes<W>]) -> [Lanes<W>; 6] {
         let y = self.vars(x);
-        std::array::from_fn(|r| {
+        array_of(|r| {
             let mut sum = [-0.0; W];
             for j in 0..self.n {
                 for w in 0..W {
@@ -161,7 +161,7 @@ impl<const W: usize> JointLanes<W> {
         at: &JointAtLanes<W>,
         f: &[Lanes<W>; 6],
     ) -> [Lanes<W>; MAX_JOINT_VARS] {
-        std::array::from_fn(|j| {
+        array_of(|j| {
             let mut sum = [-0.0; W];
             for r in self.rows.0..self.rows.1 {
                 for w in 0..W {
@@ -179,7 +179,7 @@ pub fn to_local<const W: usize>(
     frame: &[[Lanes<W>; 3]; 3],
     global: &[Lanes<W>; 6],
 ) -> [Lanes<W>; 6] {
-    std::array::from_fn(|i| {
+    array_of(|i| {
         let (block, r) = (3 * (i / 3), i % 3);
         let mut sum = [-0.0; W];
         for m in 0..3 {
@@ -197,7 +197,7 @@ pub fn to_global<const W: usize>(
     frame: &[[Lanes<W>; 3]; 3],
     local: &[Lanes<W>; 6],
 ) -> [Lanes<W>; 6] {
-    std::array::from_fn(|i| {
+    array_of(|i| {
         let (block, m) = (3 * (i / 3), i % 3);
         let mut sum = [-0.0; W];
         for r in 0..3 {

@@ -14,7 +14,7 @@ use super::frozen_element::Presummed;
 use super::limb::FrozenLimb;
 use super::pass::{LocalNode, MAX_NODE_COLS};
 use super::states::StatesLanes;
-use crate::solve::lanes::Lanes;
+use crate::solve::lanes::{Lanes, array_of};
 
 /// One node's map on W lanes (on a cache line, as the other lane types: see
 /// `solve::lanes::LaneVec`).
@@ -173,7 +173,7 @@ impl<const W: usize> LimbLanes<W> {
                 }
                 out
             }
-            NodeLanes::Joint { cols, n, r } => std::array::from_fn(|row| {
+            NodeLanes::Joint { cols, n, r } => array_of(|row| {
                 let mut sum = [-0.0; W];
                 for c in 0..*n {
                     for w in 0..W {
@@ -247,8 +247,7 @@ impl<const W: usize> LimbLanes<W> {
             d[..6].copy_from_slice(&left);
             d[6..].copy_from_slice(&right);
             let f = element.internal_force(&d);
-            let node_force: [Lanes<W>; 6] =
-                std::array::from_fn(|i| std::array::from_fn(|w| carry[i][w] + f[i][w]));
+            let node_force: [Lanes<W>; 6] = array_of(|i| array_of(|w| carry[i][w] + f[i][w]));
             self.scatter(&self.nodes[e], &node_force, out);
             carry.copy_from_slice(&f[6..]);
             left = right;
@@ -326,7 +325,7 @@ impl<const W: usize> LimbLanes<W> {
                 None => element.restoring_force_with(&delta, n, &gd),
                 Some((j, _)) => {
                     let mut f = element.internal_force_with(&delta, n, &gd);
-                    end_forces[j] = std::array::from_fn(|i| f[node_rows(j).start + i]);
+                    end_forces[j] = array_of(|i| f[node_rows(j).start + i]);
                     let m = group_mul(&element.dynamic, &GROUPS, &linear);
                     for i in 0..12 {
                         for w in 0..W {
@@ -336,8 +335,7 @@ impl<const W: usize> LimbLanes<W> {
                     f
                 }
             };
-            let node_force: [Lanes<W>; 6] =
-                std::array::from_fn(|i| std::array::from_fn(|w| carry[i][w] + f[i][w]));
+            let node_force: [Lanes<W>; 6] = array_of(|i| array_of(|w| carry[i][w] + f[i][w]));
             self.scatter(&self.nodes[e], &node_force, out);
             carry.copy_from_slice(&f[6..]);
             left = right;

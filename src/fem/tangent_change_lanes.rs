@@ -13,7 +13,7 @@ use super::pass_lanes::LimbLanes;
 use super::states::{Key, StatesLanes};
 use super::system::MechanismSystem;
 use super::tangent_change_pass::{EndLanes, pass};
-use crate::solve::lanes::{LaneVec, Lanes};
+use crate::solve::lanes::{LaneVec, Lanes, array_of};
 
 /// A second-order limb's ends at one state on lanes (`tangent_change::Ends` per lane, but
 /// for the offsets, which the pass reads at the current state only: `ChangeLanes::offsets`).
@@ -309,7 +309,8 @@ impl<const W: usize> ChangeLanes<W> {
         let out = &mut self.out;
         for (j, end) in joints.iter().enumerate() {
             let f_now = to_global(frame, &products[0][j]);
-            let f_then = to_global(frame, &products[1][j]).map(|v| v.map(|x| -x));
+            let global_then = to_global(frame, &products[1][j]);
+            let f_then: [Lanes<W>; 6] = array_of(|r| array_of(|w| -global_then[r][w]));
             for (at, f) in [(&now.at[j], &f_now), (&then.at[j], &f_then)] {
                 let terms = end.jacobian_transpose(at, f);
                 for v in 0..end.n {
@@ -350,9 +351,8 @@ fn stiffness<const W: usize>(
 ) {
     for (j, into) in into.iter_mut().enumerate() {
         let f = to_global(&limb.frame, &forces[j]);
-        let f_net: [Lanes<W>; 6] = std::array::from_fn(|r| {
-            std::array::from_fn(|l| f[r][l] - systems[l].joint_loads()[i][j][r])
-        });
+        let f_net: [Lanes<W>; 6] =
+            array_of(|r| array_of(|l| f[r][l] - systems[l].joint_loads()[i][j][r]));
         joints[j].contract_into(&f_net, into);
     }
 }

@@ -12,7 +12,7 @@ use super::element_lanes::{ElementLanes, group_mul};
 use super::ends::{end_of, node_rows};
 use super::pass_lanes::LimbLanes;
 use super::states::StatesLanes;
-use crate::solve::lanes::Lanes;
+use crate::solve::lanes::{Lanes, array_of};
 
 type Vec12<const W: usize> = [Lanes<W>; 12];
 /// An end node's six values on W lanes, for each of a limb's two ends.
@@ -85,7 +85,7 @@ fn pass_any<const W: usize>(
             let (n, gd) = element.axial_force_and_g_delta(&delta);
             if let Some((j, _)) = end {
                 let f = element.internal_force_with(&delta, n, &gd);
-                forces[j] = std::array::from_fn(|r| f[node_rows(j).start + r]);
+                forces[j] = array_of(|r| f[node_rows(j).start + r]);
             }
             state.set_now(n, &gd);
         }
@@ -99,13 +99,12 @@ fn pass_any<const W: usize>(
                 let f_now = tangent_mul(&state.now_b, state.now_n, state.ea_l, element, &y_now);
                 let f_then = tangent_mul(&state.then_b, state.then_n, state.ea_l, element, &y_then);
                 for (p, f) in products.iter_mut().zip([&f_now, &f_then]) {
-                    p[j] = std::array::from_fn(|r| f[node_rows(j).start + r]);
+                    p[j] = array_of(|r| f[node_rows(j).start + r]);
                 }
-                std::array::from_fn(|r| std::array::from_fn(|w| f_now[r][w] - f_then[r][w]))
+                array_of(|r| array_of(|w| f_now[r][w] - f_then[r][w]))
             }
         };
-        let node_force: [Lanes<W>; 6] =
-            std::array::from_fn(|i| std::array::from_fn(|w| carry[i][w] + f[i][w]));
+        let node_force: [Lanes<W>; 6] = array_of(|i| array_of(|w| carry[i][w] + f[i][w]));
         limb.scatter(&limb.nodes[e], &node_force, out);
         carry.copy_from_slice(&f[6..]);
         (left_q, left_x) = (right_q, right_x);

@@ -10,6 +10,32 @@
 /// W values, one per lane.
 pub type Lanes<const W: usize> = [f64; W];
 
+/// A value with an all-zero constant, for [`array_of`]: f64 and arrays of them.
+pub trait Zeroed: Copy {
+    const ZERO: Self;
+}
+
+impl Zeroed for f64 {
+    const ZERO: f64 = 0.0;
+}
+
+impl<T: Zeroed, const N: usize> Zeroed for [T; N] {
+    const ZERO: Self = [T::ZERO; N];
+}
+
+/// `[f(0), f(1), …]`, as `std::array::from_fn`, but always inlined with `f` into its
+/// caller: the lane kernels' AVX2 builds called `from_fn`'s out-of-line baseline-x86
+/// instances (5.5 % of the paper study's time under perf, each call a `vzeroupper`
+/// and a stalled reload of its result). The same values in the same order.
+#[inline(always)]
+pub fn array_of<T: Zeroed, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T; N] {
+    let mut out = [T::ZERO; N];
+    for (i, v) in out.iter_mut().enumerate() {
+        *v = f(i);
+    }
+    out
+}
+
 /// A cache line of f64s.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
