@@ -235,42 +235,29 @@ pub fn freeze(
         joint_offset: [0.0; 3],
         joints: None,
     };
-    fill(
+    refreeze(
         &mut frozen,
         layout,
         limb,
         motion,
         sections,
-        second_order,
-        true,
+        (second_order, true),
     );
     frozen
 }
 
 /// Re-freezes `frozen` (limb `limb`, frozen before) at `motion`, in place: frames and
 /// maps anew, element matrices only where the element's length changed (the cylinder's
-/// never does), no allocation after the first time. The interior elements' maps keep only
-/// their columns ([`ElementMap::indexed`]); a fresh [`freeze`] fills every map.
+/// never does), no allocation after the first time. Unless `interior_maps`, the interior
+/// elements' maps keep only their columns ([`ElementMap::indexed`]: what a unit needs);
+/// [`freeze`] fills every map.
 pub fn refreeze(
     frozen: &mut FrozenLimb,
     layout: &DofLayout,
     limb: usize,
     motion: &LimbMotion,
     sections: &LimbSections,
-    second_order: bool,
-) {
-    fill(frozen, layout, limb, motion, sections, second_order, false);
-}
-
-/// Freezes `frozen` in place; the interior elements' map values too when `interior_maps`.
-fn fill(
-    frozen: &mut FrozenLimb,
-    layout: &DofLayout,
-    limb: usize,
-    motion: &LimbMotion,
-    sections: &LimbSections,
-    second_order: bool,
-    interior_maps: bool,
+    (second_order, interior_maps): (bool, bool),
 ) {
     let (n_c, n_p) = (layout.cylinder_elements, layout.piston_elements);
     let l_c = sections.cylinder_length;

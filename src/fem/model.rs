@@ -161,7 +161,7 @@ impl MechanismModel {
                 i,
                 &pose.limbs[i],
                 &self.sections,
-                second_order,
+                (second_order, false),
             );
         }
         frozen.time = pose.time;
