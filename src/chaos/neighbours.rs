@@ -27,8 +27,10 @@ pub fn nearest(
     theiler: usize,
 ) -> Vec<Option<usize>> {
     let tree = Tree::build(points, dimension, &coordinate);
+    // The search's per-coordinate offsets, back to zeros after each query.
+    let mut offsets = vec![0.0; dimension];
     (0..points.len())
-        .map(|q| tree.nearest(q, theiler).map(|p| points[p]))
+        .map(|q| tree.nearest(q, theiler, &mut offsets).map(|p| points[p]))
         .collect()
 }
 
@@ -124,11 +126,11 @@ impl<'a> Tree<'a> {
         index
     }
 
-    /// The nearest valid neighbour of point `q` (an index into `times`).
-    fn nearest(&self, q: usize, theiler: usize) -> Option<usize> {
+    /// The nearest valid neighbour of point `q` (an index into `times`); `offsets` holds
+    /// `dimension` zeros, and does again on return.
+    fn nearest(&self, q: usize, theiler: usize, offsets: &mut [f64]) -> Option<usize> {
         let mut best = None;
-        let mut offsets = vec![0.0; self.dimension];
-        self.visit(0, q, theiler, &mut best, &mut offsets);
+        self.visit(0, q, theiler, &mut best, offsets);
         best.map(|(p, _)| p)
     }
 

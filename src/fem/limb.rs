@@ -241,7 +241,8 @@ pub fn freeze(
         limb,
         motion,
         sections,
-        (second_order, true),
+        second_order,
+        true,
     );
     frozen
 }
@@ -257,7 +258,8 @@ pub fn refreeze(
     limb: usize,
     motion: &LimbMotion,
     sections: &LimbSections,
-    (second_order, interior_maps): (bool, bool),
+    second_order: bool,
+    interior_maps: bool,
 ) {
     let (n_c, n_p) = (layout.cylinder_elements, layout.piston_elements);
     let l_c = sections.cylinder_length;

@@ -161,7 +161,8 @@ impl MechanismModel {
                 i,
                 &pose.limbs[i],
                 &self.sections,
-                (second_order, false),
+                second_order,
+                false,
             );
         }
         frozen.time = pose.time;
