@@ -289,3 +289,27 @@ fn fixture_models() -> &'static [MechanismModel] {
             .collect()
     })
 }
+
+/// The lockstep Newton's first solve and the tangent's first solve of four cases: two lane
+/// solves, or one paired lane solve (`RowLltLanes::solve_two`, what the batch does).
+#[divan::bench(args = ["two solves", "one paired solve"], sample_count = 1000, sample_size = 10)]
+fn lanes_first_solves(bencher: Bencher, variant: &str) {
+    let f = fixture();
+    let s = &f.structure;
+    let values = interleave(&f.values);
+    let b = interleave::<W>(&f.b);
+    let mut factor = RowLltLanes::<W>::new(s);
+    factor.factorise(s, &values).expect("SPD");
+    let (mut x, mut y) = (b.clone(), b.clone());
+    bencher.bench_local(|| {
+        x.copy_from_slice(&b);
+        y.copy_from_slice(&b);
+        if variant == "two solves" {
+            factor.solve(s, &mut x);
+            factor.solve(s, &mut y);
+        } else {
+            factor.solve_two(s, &mut x, &mut y);
+        }
+    });
+}
+

@@ -123,7 +123,15 @@ fn the_lane_factorisation_and_solve_give_each_matrix_its_own_bits() {
         .map(|_| (0..n).map(|_| rng.next_f64() - 0.5).collect())
         .collect();
     let mut b_lanes: Vec<[f64; W]> = (0..n).map(|i| std::array::from_fn(|w| b[w][i])).collect();
+    let original = b_lanes.clone();
     lanes.solve(&s, &mut b_lanes);
+    // The paired solve (Newton's and the tangent's first): each of its two right-hand
+    // sides bit for bit its own solve, here the same b beside b reversed in order.
+    let (mut first, mut second) = (
+        original.clone(),
+        original.iter().rev().copied().collect::<Vec<_>>(),
+    );
+    lanes.solve_two(&s, &mut first, &mut second);
     for w in 0..W {
         let mut scalar = RowLlt::new(&s);
         scalar.factorise(&s, &values[w]).expect("SPD");
@@ -131,6 +139,12 @@ fn the_lane_factorisation_and_solve_give_each_matrix_its_own_bits() {
         scalar.solve(&s, &mut x);
         let lane: Vec<f64> = b_lanes.iter().map(|v| v[w]).collect();
         assert_eq!(bits(&lane), bits(&x), "lane {w}");
+        let paired: Vec<f64> = first.iter().map(|v| v[w]).collect();
+        assert_eq!(bits(&paired), bits(&x), "lane {w}, first of a pair");
+        let mut y: Vec<f64> = b[w].iter().rev().copied().collect();
+        scalar.solve(&s, &mut y);
+        let paired: Vec<f64> = second.iter().map(|v| v[w]).collect();
+        assert_eq!(bits(&paired), bits(&y), "lane {w}, second of a pair");
     }
     // A lane that is not positive definite is named.
     let mut bad = lane_values.clone();
@@ -491,3 +505,4 @@ fn the_lane_element_stresses_give_each_case_its_own_bits_with_either_joint_map()
         assert!(systems[0].observed().borrow().at(&q[0]).is_none());
     }
 }
+

@@ -58,6 +58,11 @@ impl Pending<'_> {
         *self.state = Prepared::RightHandSide;
     }
 
+    /// Whether `x` holds the right-hand side, formed and not yet solved.
+    pub fn awaits_solve(&self) -> bool {
+        *self.state == Prepared::RightHandSide
+    }
+
     /// Marks `x` solved.
     pub fn solved(&mut self) {
         debug_assert_eq!(*self.state, Prepared::RightHandSide);

@@ -181,6 +181,13 @@ impl Tangents {
             &mut self.work2,
         );
         self.prepared = Prepared::Combinations;
+        self.pending()
+    }
+
+    /// The first vector's step as [`Self::prepare_first`] left it, for an integrator that
+    /// solves it beside its own first solve after forming its right-hand side elsewhere
+    /// (the lockstep Newton, `solve::lockstep::newton`).
+    pub(super) fn pending(&mut self) -> Pending<'_> {
         Pending {
             u: &self.work,
             w: &self.work2,

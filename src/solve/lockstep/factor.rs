@@ -19,6 +19,8 @@ pub struct LaneFactor<const W: usize> {
     factor: RowLltLanes<W>,
     values: LaneVec<W>,
     rhs: LaneVec<W>,
+    /// The second right-hand sides of a paired solve ([`Self::solve_paired`]).
+    rhs2: LaneVec<W>,
     /// Lanes whose solves go to their own workspace's slot until the next unit.
     pub own: [bool; W],
 }
@@ -30,6 +32,7 @@ impl<const W: usize> LaneFactor<W> {
             symbolic,
             values: LaneVec::zeros(nnz),
             rhs: LaneVec::zeros(n),
+            rhs2: LaneVec::zeros(n),
             own: [false; W],
         }
     }
@@ -142,28 +145,77 @@ impl<const W: usize> LaneFactor<W> {
         }
     }
 
+    /// [`Self::solve`], and beside it the vectors `second[l]` of the lanes that solve in
+    /// lanes (the tangent's first solve with Newton's, as the scalar step pairs them):
+    /// one sweep over the factor for both, each result bit for bit its own solve. Returns
+    /// which second vectors were solved (not those of a lane on its own slot).
+    pub fn solve_paired(
+        &mut self,
+        lanes: &mut [&mut Workspace; W],
+        which: [bool; W],
+        vector: impl Fn(&mut Workspace) -> &mut Vec<f64>,
+        mut second: [Option<&mut [f64]>; W],
+    ) -> [bool; W] {
+        let paired: [bool; W] =
+            std::array::from_fn(|l| which[l] && !self.own[l] && second[l].is_some());
+        if !paired.contains(&true) {
+            self.solve(lanes, which, vector);
+            return paired;
+        }
+        let own = self.own;
+        let mut l = 0;
+        let mut firsts = lanes.each_mut().map(|ws| {
+            let this = l;
+            l += 1;
+            (which[this] && !own[this]).then(|| &mut vector(ws)[..])
+        });
+        for (l, v) in second.iter_mut().enumerate() {
+            if !paired[l] {
+                *v = None;
+            }
+        }
+        interleave(&firsts, &mut self.rhs);
+        interleave(&second, &mut self.rhs2);
+        self.factor
+            .solve_two(&self.symbolic.rows, &mut self.rhs, &mut self.rhs2);
+        deinterleave(&self.rhs, &mut firsts);
+        deinterleave(&self.rhs2, &mut second);
+        for (l, ws) in lanes.iter_mut().enumerate() {
+            if which[l] && self.own[l] {
+                let mut v = std::mem::take(vector(ws));
+                ws.factor.solve(&mut v);
+                *vector(ws) = v;
+            }
+        }
+        paired
+    }
+
     /// The lane solve of every given vector (lanes not given solve zeros, unread).
     fn solve_in_lanes(&mut self, mut vectors: [Option<&mut [f64]>; W]) {
         if vectors.iter().all(Option::is_none) {
             return;
         }
-        for (l, v) in vectors.iter().enumerate() {
-            match v {
-                Some(b) => self
-                    .rhs
-                    .iter_mut()
-                    .zip(b.iter())
-                    .for_each(|(r, b)| r[l] = *b),
-                None => self.rhs.iter_mut().for_each(|r| r[l] = 0.0),
-            }
-        }
+        interleave(&vectors, &mut self.rhs);
         self.factor.solve(&self.symbolic.rows, &mut self.rhs);
-        for (l, v) in vectors.iter_mut().enumerate() {
-            if let Some(b) = v {
-                b.iter_mut()
-                    .zip(self.rhs.iter())
-                    .for_each(|(b, r)| *b = r[l]);
-            }
+        deinterleave(&self.rhs, &mut vectors);
+    }
+}
+
+/// Lane l of `rhs` = `vectors[l]`, zeros where none is given.
+fn interleave<const W: usize>(vectors: &[Option<&mut [f64]>; W], rhs: &mut LaneVec<W>) {
+    for (l, v) in vectors.iter().enumerate() {
+        match v {
+            Some(b) => rhs.iter_mut().zip(b.iter()).for_each(|(r, b)| r[l] = *b),
+            None => rhs.iter_mut().for_each(|r| r[l] = 0.0),
+        }
+    }
+}
+
+/// Each given `vectors[l]` = lane l of `rhs`.
+fn deinterleave<const W: usize>(rhs: &LaneVec<W>, vectors: &mut [Option<&mut [f64]>; W]) {
+    for (l, v) in vectors.iter_mut().enumerate() {
+        if let Some(b) = v {
+            b.iter_mut().zip(rhs.iter()).for_each(|(b, r)| *b = r[l]);
         }
     }
 }

@@ -296,6 +296,7 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
                 live,
                 floors,
                 &mut stats,
+                &mut tangents,
                 t_next,
             );
             for l in 0..W {

@@ -6,7 +6,7 @@
 //! refactorises its own slot and solves there until the unit ends.
 
 use super::factor::LaneFactor;
-use super::{LaneSystem, UnitForces};
+use super::{LaneSystem, LaneTangents, UnitForces};
 use crate::solve::outcome::Outcome;
 use crate::solve::stats::IntegrationStats;
 use crate::solve::step::{newton_refactorisation, newton_residual, newton_update, residual_test};
@@ -35,7 +35,9 @@ fn restoring_force_lanes<const W: usize, S: LaneSystem<W>>(
 }
 
 /// Newton from each live lane's predictor (`ws.next.q`) with its residual floor; per lane
-/// the solves taken or how the step failed (`None` for a lane not live).
+/// the solves taken or how the step failed (`None` for a lane not live). A lane's tangent
+/// right-hand side formed before the step is solved beside its first Newton solve, and
+/// put back to be solved after the step when its lane refactorises (the scalar `newton`).
 #[allow(clippy::too_many_arguments)]
 pub fn newton<const W: usize, S: LaneSystem<W>>(
     systems: &[&mut S; W],
@@ -45,6 +47,7 @@ pub fn newton<const W: usize, S: LaneSystem<W>>(
     live: [bool; W],
     floors: [f64; W],
     stats: &mut [IntegrationStats; W],
+    tangents: &mut LaneTangents<W>,
     t: f64,
 ) -> [Option<Result<u32, Outcome>>; W] {
     let mut results = [const { None }; W];
@@ -70,6 +73,9 @@ pub fn newton<const W: usize, S: LaneSystem<W>>(
                     match newton_refactorisation(system, ws, solves[l], &mut stats[l], t) {
                         Ok(refactorised) => {
                             factor.own[l] |= refactorised;
+                            if let (true, Some(tangent)) = (refactorised, tangents[l].as_mut()) {
+                                tangent.pending().unsolve();
+                            }
                             None
                         }
                         Err(outcome) => Some(Err(outcome)),
@@ -85,7 +91,20 @@ pub fn newton<const W: usize, S: LaneSystem<W>>(
         if !active.iter().any(|&a| a) {
             return results;
         }
-        factor.solve(lanes, active, |ws| &mut ws.residual);
+        let mut l = 0;
+        let mut pending = tangents.each_mut().map(|tangent| {
+            let first = active[l] && solves[l] == 0;
+            l += 1;
+            let tangent = tangent.as_deref_mut().filter(|_| first)?;
+            Some(tangent.pending()).filter(|p| p.awaits_solve())
+        });
+        let second = pending.each_mut().map(|p| p.as_mut().map(|p| &mut p.x[..]));
+        let paired = factor.solve_paired(lanes, active, |ws| &mut ws.residual, second);
+        for (p, paired) in pending.iter_mut().zip(paired) {
+            if let (Some(p), true) = (p, paired) {
+                p.solved();
+            }
+        }
         for l in 0..W {
             if active[l] {
                 solves[l] += 1;
