@@ -313,3 +313,40 @@ fn lanes_first_solves(bencher: Bencher, variant: &str) {
     });
 }
 
+/// A step's load Q(t) of four cases (the go/no-go's models in the unit from 0.5 s): each
+/// system's `load` in turn against one lane load (`LaneSystem::load_lanes`, the same bits:
+/// tests/lanes.rs).
+#[divan::bench(args = ["scalar, in turn", "lanes"], sample_count = 1000, sample_size = 10)]
+fn load_four_cases(bencher: Bencher, variant: &str) {
+    use kedsweep::fem::force_lanes::MechanismLanes;
+    use kedsweep::solve::lockstep::LaneSystem;
+    let mut systems: Vec<MechanismSystem> = fixture_models()
+        .iter()
+        .map(|model| MechanismSystem::with_rayleigh(model.clone(), (0.0, 0.0)))
+        .collect();
+    let n = systems[0].n_dof();
+    for s in systems.iter_mut() {
+        s.begin_unit(0.5);
+    }
+    let mut lanes = {
+        let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
+        MechanismLanes::<W>::of(by_lane).expect("one mesh")
+    };
+    let mut out = vec![vec![0.0; n]; W];
+    let mut batch = systems.iter_mut();
+    let mut batch: [&mut MechanismSystem; W] =
+        std::array::from_fn(|_| batch.next().expect("W systems"));
+    bencher.bench_local(|| match variant {
+        "lanes" => {
+            let mut outs = out.iter_mut();
+            let outs = std::array::from_fn(|_| Some(&mut outs.next().expect("W outputs")[..]));
+            <MechanismSystem as LaneSystem<W>>::load_lanes(&mut lanes, &mut batch, 0.5003, outs)
+        }
+        _ => {
+            for (s, out) in batch.iter_mut().zip(out.iter_mut()) {
+                s.load(0.5003, out);
+            }
+            true
+        }
+    });
+}

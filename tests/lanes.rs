@@ -506,3 +506,53 @@ fn the_lane_element_stresses_give_each_case_its_own_bits_with_either_joint_map()
     }
 }
 
+/// The load Q(t) of the lockstep integrator's steps, with either joint map: each lane bit
+/// for bit its system's own `load` at that time, Q and the end-node loads the system keeps
+/// (four models of different diameters and platform masses, a time within the unit).
+#[test]
+fn the_lane_load_gives_each_case_its_own_bits_with_either_joint_map() {
+    use kedsweep::fem::force_lanes::MechanismLanes;
+    use kedsweep::fem::model::JointMap;
+    use kedsweep::solve::lockstep::LaneSystem;
+    for map in [JointMap::SecondOrder, JointMap::FirstOrder] {
+        let mut systems = loaded_systems(map);
+        let n = systems[0].n_dof();
+        let t = 0.3707;
+        let mut alone = loaded_systems(map);
+        let expected: Vec<(Vec<f64>, _)> = alone
+            .iter_mut()
+            .map(|s| {
+                let mut q = vec![0.0; n];
+                s.load(t, &mut q);
+                (q, *s.joint_loads())
+            })
+            .collect();
+        let by_lane: [&MechanismSystem; W] = std::array::from_fn(|w| &systems[w]);
+        let mut unit = MechanismLanes::<W>::of(by_lane).expect("one mesh");
+        let mut outs = vec![vec![f64::NAN; n]; W];
+        let mut batch: Vec<&mut MechanismSystem> = systems.iter_mut().collect();
+        let mut batch: [&mut MechanismSystem; W] = std::array::from_fn(|_| batch.remove(0));
+        let mut slices = outs.iter_mut();
+        let given: [Option<&mut [f64]>; W] =
+            std::array::from_fn(|_| Some(&mut slices.next().unwrap()[..]));
+        assert!(<MechanismSystem as LaneSystem<W>>::load_lanes(
+            &mut unit, &mut batch, t, given
+        ));
+        for w in 0..W {
+            assert_eq!(
+                bits(&outs[w]),
+                bits(&expected[w].0),
+                "{map:?}: Q of lane {w}"
+            );
+            let kept = batch[w].joint_loads();
+            assert!(
+                kept == &expected[w].1,
+                "{map:?}: end-node loads of lane {w}"
+            );
+        }
+        assert_ne!(outs[0][n - 1].to_bits(), outs[3][n - 1].to_bits());
+        if map == JointMap::SecondOrder {
+            assert!(expected[1].1.iter().flatten().flatten().any(|&v| v != 0.0));
+        }
+    }
+}

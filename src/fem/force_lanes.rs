@@ -16,7 +16,8 @@ use super::stress_lanes::StressLanes;
 use super::system::MechanismSystem;
 use super::tangent_change_lanes::ChangeLanes;
 use crate::mechanism::geometry::LIMBS;
-use crate::solve::lanes::{Lanes, array_of};
+use crate::mechanism::kinematics::Pose;
+use crate::solve::lanes::{LaneVec, Lanes, array_of};
 use crate::solve::lockstep::LaneSystem;
 use crate::solve::lockstep::unit::LaneMatrix;
 use crate::solve::system::Dynamic;
@@ -24,7 +25,7 @@ use crate::solve::system::Dynamic;
 /// A unit's frozen mechanisms of one mesh as lanes.
 #[derive(Debug, Clone)]
 pub struct MechanismLanes<const W: usize> {
-    limbs: Vec<LimbLanes<W>>,
+    pub(super) limbs: Vec<LimbLanes<W>>,
     /// The tangent refinement's ΔK caches (`fem::tangent_change_lanes`).
     change: ChangeLanes<W>,
     /// The unit assembly's positions (`fem::assembly_lanes`).
@@ -38,6 +39,9 @@ pub struct MechanismLanes<const W: usize> {
     platform_inertia: [[Lanes<W>; 3]; 3],
     /// One limb's element forces and stresses on lanes for the observers (`fem::stress_lanes`).
     locals: Vec<StressLanes<W>>,
+    /// One limb's element accelerations on lanes, and the load Q (`fem::load_lanes`).
+    pub(super) accelerations: Vec<[Lanes<W>; 12]>,
+    load: LaneVec<W>,
 }
 
 impl<const W: usize> MechanismLanes<W> {
@@ -70,6 +74,8 @@ impl<const W: usize> MechanismLanes<W> {
             platform_mass: [0.0; W],
             platform_inertia: [[[0.0; W]; 3]; 3],
             locals: Vec::new(),
+            accelerations: Vec::new(),
+            load: LaneVec::zeros(first.model.n_dof()),
         };
         lanes.refresh(systems).then_some(lanes)
     }
@@ -317,6 +323,25 @@ impl<const W: usize> LaneSystem<W> for MechanismSystem {
             ..
         } = unit;
         change.mul((limbs, ends), systems, states, x, out);
+        true
+    }
+
+    fn load_lanes(
+        unit: &mut MechanismLanes<W>,
+        systems: &mut [&mut Self; W],
+        t: f64,
+        mut out: [Option<&mut [f64]>; W],
+    ) -> bool {
+        let poses: [Pose; W] = std::array::from_fn(|l| systems[l].model.pose(t));
+        let mut q = std::mem::replace(&mut unit.load, LaneVec::zeros(0));
+        let loads = unit.load(systems.each_ref().map(|s| &**s), poses.each_ref(), &mut q);
+        for (l, out) in out.iter_mut().enumerate() {
+            if let Some(out) = out {
+                out.iter_mut().zip(q.iter()).for_each(|(o, v)| *o = v[l]);
+                systems[l].set_joint_loads(loads[l]);
+            }
+        }
+        unit.load = q;
         true
     }
 

@@ -54,7 +54,7 @@ impl MechanismModel {
 
     /// The platform's load: its translational share m (g − a) and the moment
     /// I_A α + ω × I_A ω that Q takes away from its rotations.
-    fn platform_load(&self, frozen: &Frozen, pose: &Pose) -> (V3, V3) {
+    pub(super) fn platform_load(&self, frozen: &Frozen, pose: &Pose) -> (V3, V3) {
         let (g, pm, i_a) = (self.gravity, &pose.platform, &frozen.platform_inertia);
         let force = std::array::from_fn(|k| self.platform_mass * (g[k] - pm.acceleration[k]));
         let moment = vec3::add(
@@ -89,7 +89,7 @@ fn element_accelerations(
 }
 
 /// The hidden lumped mass's load at the piston's hidden DOFs: (DOF, m_h (g − a)).
-fn hidden_load(limb: &FrozenLimb, motion: &LimbMotion, g: V3) -> [(usize, f64); 3] {
+pub(super) fn hidden_load(limb: &FrozenLimb, motion: &LimbMotion, g: V3) -> [(usize, f64); 3] {
     let a = motion.piston_acceleration(limb.hidden_position);
     std::array::from_fn(|k| (limb.hidden_dofs[k], limb.hidden_mass * (g[k] - a[k])))
 }

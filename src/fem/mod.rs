@@ -21,6 +21,7 @@ pub mod joint;
 pub mod joint_lanes;
 pub mod limb;
 pub mod load;
+pub mod load_lanes;
 pub mod map_lanes;
 pub mod modal;
 pub mod model;

@@ -91,6 +91,12 @@ impl MechanismSystem {
         &self.loads
     }
 
+    /// The end-node loads of a load computed for this system elsewhere (the lockstep
+    /// batch's lane load, `fem::load_lanes`), as `System::load` keeps them.
+    pub(super) fn set_joint_loads(&mut self, loads: JointLoads) {
+        self.loads = loads;
+    }
+
     /// Notes that the K_T just assembled (outside `tangent`: the lockstep assembly) used
     /// this unit's end-node loads, as `tangent` does.
     pub(super) fn note_tangent_loads(&self) {

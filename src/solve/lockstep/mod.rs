@@ -79,6 +79,17 @@ pub trait LaneSystem<const W: usize>: System + Sized {
     ) -> bool {
         false
     }
+    /// `out[l]` = lane l's `load(t)` for every lane with `out[l]` given, as each system's
+    /// own `load` gives it and keeps what it keeps of it; false when these systems have
+    /// no lane kernel for it (each lane then computes its own).
+    fn load_lanes(
+        _unit: &mut Self::UnitLanes,
+        _systems: &mut [&mut Self; W],
+        _t: f64,
+        _out: [Option<&mut [f64]>; W],
+    ) -> bool {
+        false
+    }
     /// Before the observers that [`Observer::reads_prepared`] see the converged states
     /// (lane l of `q` for each `live[l]`): what they read of each system, prepared in
     /// lanes (the mechanism: every element's N and stresses, which the sweep's recorder
@@ -264,8 +275,16 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
             }
         }
         let live: [bool; W] = std::array::from_fn(|l| ended[l].is_none());
-        for l in (0..W).filter(|&l| live[l]) {
-            systems[l].load(t_next, &mut lanes[l].load);
+        let mut l = 0;
+        let loads = lanes.each_mut().map(|ws| {
+            l += 1;
+            live[l - 1].then_some(&mut ws.load[..])
+        });
+        let in_lanes = forces.lanes.as_mut();
+        if !in_lanes.is_some_and(|unit| S::load_lanes(unit, &mut systems, t_next, loads)) {
+            for l in (0..W).filter(|&l| live[l]) {
+                systems[l].load(t_next, &mut lanes[l].load);
+            }
         }
         if riding {
             batch.tangent_right_hand_sides(&mut tangents, &k, live);
