@@ -30,6 +30,10 @@ pub(super) struct ElementLanes<const W: usize> {
     pub(super) outer_radius: Lanes<W>,
     pub(super) youngs_modulus: Lanes<W>,
     pub(super) shear_modulus: Lanes<W>,
+    /// Its nodes' distances from the base joint and whether it is piston material, for
+    /// the load's rigid accelerations (`fem::load_lanes`; written every unit).
+    pub(super) node_positions: [Lanes<W>; 2],
+    pub(super) piston: [bool; W],
     /// The element and D each lane's values were copied from: all of the above are
     /// functions of them, so a refresh skips a lane whose pair is unchanged (a cylinder
     /// element's, every unit).

@@ -6,10 +6,9 @@
 //! integrator's per-step load, docs/LOCKSTEP.md).
 
 use super::element::GROUPS;
-use super::element_lanes::group_mul;
+use super::element_lanes::{ElementLanes, group_mul};
 use super::ends::{JointLoads, end_of, node_rows};
 use super::force_lanes::MechanismLanes;
-use super::frozen_element::{FrozenElement, Part};
 use super::joint::to_global;
 use super::load::hidden_load;
 use super::pass_lanes::LimbLanes;
@@ -98,21 +97,16 @@ impl<const W: usize> MotionLanes<W> {
         m
     }
 
-    /// `w = g_e − δ̈_r,e` of element `elements[l]` of each lane in the limb frame `frame`:
+    /// `w = g_e − δ̈_r,e` of the element `e` on every lane, in the limb frame `frame`:
     /// the scalar `element_accelerations`, each lane in its order of operations
     /// (a = s ë, plus l̈ e + 2 l̇ ė on the piston; then g − a in the frame).
     #[inline(always)]
-    fn element_accelerations(
-        &self,
-        frame: &[[Lanes<W>; 3]; 3],
-        elements: [&FrozenElement; W],
-    ) -> Vec12<W> {
+    fn element_accelerations(&self, frame: &[[Lanes<W>; 3]; 3], e: &ElementLanes<W>) -> Vec12<W> {
         let mut w = [[0.0; W]; 12];
         for node in 0..2 {
             let mut v = [[0.0; W]; 3];
             for l in 0..W {
-                let s = elements[l].node_positions[node];
-                let piston = elements[l].part == Part::Piston;
+                let (s, piston) = (e.node_positions[node][l], e.piston[l]);
                 for k in 0..3 {
                     let a = s * self.axis_acceleration[k][l];
                     let a = if piston { a + self.piston[k][l] } else { a };
@@ -147,10 +141,9 @@ impl<const W: usize> MechanismLanes<W> {
             let count = self.limbs[i].elements.len();
             self.accelerations.resize(count, [[0.0; W]; 12]);
             let motion = MotionLanes::of(i, systems, poses);
-            let frame = &self.limbs[i].frame;
-            for (e, w) in self.accelerations.iter_mut().enumerate() {
-                let elements = systems.map(|s| &s.frozen.limbs[i].elements[e]);
-                *w = motion.element_accelerations(frame, elements);
+            let limb = &self.limbs[i];
+            for (w, e) in self.accelerations.iter_mut().zip(&limb.elements) {
+                *w = motion.element_accelerations(&limb.frame, e);
             }
             let ends = self.limbs[i].add_element_loads(&self.accelerations, out);
             for (l, system) in systems.iter().enumerate() {

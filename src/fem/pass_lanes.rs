@@ -10,7 +10,7 @@
 use super::element::GROUPS;
 use super::element_lanes::{ElementLanes, group_mul};
 use super::ends::{end_of, node_rows};
-use super::frozen_element::Presummed;
+use super::frozen_element::{Part, Presummed};
 use super::limb::FrozenLimb;
 use super::pass::{LocalNode, MAX_NODE_COLS};
 use super::states::StatesLanes;
@@ -74,6 +74,8 @@ impl<const W: usize> LimbLanes<W> {
                     outer_radius: [0.0; W],
                     youngs_modulus: [0.0; W],
                     shear_modulus: [0.0; W],
+                    node_positions: [[0.0; W]; 2],
+                    piston: [false; W],
                     copied: [None; W],
                 };
                 first.elements.len()
@@ -117,6 +119,9 @@ impl<const W: usize> LimbLanes<W> {
                 }
             }
             for (e, from) in self.elements.iter_mut().zip(&limb.elements) {
+                e.node_positions[0][w] = from.node_positions[0];
+                e.node_positions[1][w] = from.node_positions[1];
+                e.piston[w] = from.part == Part::Piston;
                 let m = &from.matrices;
                 let copied = Some((m.element, from.presummed.d));
                 if e.copied[w] == copied {
