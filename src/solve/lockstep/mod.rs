@@ -4,7 +4,7 @@
 //! the scalar integrator's own code ([`crate::solve::newmark`], [`crate::solve::step`]);
 //! what the lanes share is done once for W cases with every value a lane: the unit's
 //! assembly (`unit`, by the system's lane kernel) and K* factorisation, the Newton and
-//! linear solves, the Step-5 product M u, C w and the Newton restoring force. Lanes never mix and follow the scalar operation order, so a
+//! linear solves, the Step-5 product M u, C w, the Newton restoring force and a step's load Q(t). Lanes never mix and follow the scalar operation order, so a
 //! case's numbers are bit for bit those of its run alone, in any batch position and with
 //! any partners.
 //!
