@@ -1,9 +1,10 @@
 //! The load Q(t) of W mechanisms of one mesh at once (MODEL.md §6;
-//! [`super::model::MechanismModel::load`] on lanes): each lane's rigid accelerations come
-//! from its own pose, as alone; the element products M_e w_e and their scatter into Q run
-//! on W lanes; each lane's hidden masses, platform and end-node loads follow in the scalar
-//! order. So lane l's Q and [`JointLoads`] are bit for bit case l's own (the lockstep
-//! integrator's per-step load, docs/LOCKSTEP.md).
+//! [`super::model::MechanismModel::load`] on lanes): each lane's pose is its own; the
+//! element accelerations from it, the products M_e w_e and their scatter into Q run on W
+//! lanes, each lane in the scalar order of operations; each lane's hidden masses, platform
+//! and end-node loads follow per lane in the scalar order. So lane l's Q and
+//! [`JointLoads`] are bit for bit case l's own (the lockstep integrator's per-step load,
+//! docs/LOCKSTEP.md).
 
 use super::element::GROUPS;
 use super::element_lanes::{ElementLanes, group_mul};
