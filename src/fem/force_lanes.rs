@@ -41,7 +41,7 @@ pub struct MechanismLanes<const W: usize> {
     locals: Vec<StressLanes<W>>,
     /// One limb's element accelerations on lanes, and the load Q (`fem::load_lanes`).
     pub(super) accelerations: Vec<[Lanes<W>; 12]>,
-    load: LaneVec<W>,
+    pub(super) q_load: LaneVec<W>,
 }
 
 impl<const W: usize> MechanismLanes<W> {
@@ -75,7 +75,7 @@ impl<const W: usize> MechanismLanes<W> {
             platform_inertia: [[[0.0; W]; 3]; 3],
             locals: Vec::new(),
             accelerations: Vec::new(),
-            load: LaneVec::zeros(first.model.n_dof()),
+            q_load: LaneVec::zeros(first.model.n_dof()),
         };
         lanes.refresh(systems).then_some(lanes)
     }
@@ -333,15 +333,15 @@ impl<const W: usize> LaneSystem<W> for MechanismSystem {
         mut out: [Option<&mut [f64]>; W],
     ) -> bool {
         let poses: [Pose; W] = std::array::from_fn(|l| systems[l].model.pose(t));
-        let mut q = std::mem::replace(&mut unit.load, LaneVec::zeros(0));
-        let loads = unit.load(systems.each_ref().map(|s| &**s), poses.each_ref(), &mut q);
+        let loads = unit.load(systems.each_ref().map(|s| &**s), poses.each_ref());
         for (l, out) in out.iter_mut().enumerate() {
             if let Some(out) = out {
-                out.iter_mut().zip(q.iter()).for_each(|(o, v)| *o = v[l]);
+                out.iter_mut()
+                    .zip(unit.q_load.iter())
+                    .for_each(|(o, v)| *o = v[l]);
                 systems[l].set_joint_loads(loads[l]);
             }
         }
-        unit.load = q;
         true
     }
 

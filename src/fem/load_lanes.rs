@@ -128,14 +128,10 @@ impl<const W: usize> MotionLanes<W> {
 }
 
 impl<const W: usize> MechanismLanes<W> {
-    /// `out` = lane l's Q at `poses[l]` for every lane, and each lane's end-node loads
-    /// (what `MechanismModel::load` gives case l alone, bit for bit).
-    pub fn load(
-        &mut self,
-        systems: [&MechanismSystem; W],
-        poses: [&Pose; W],
-        out: &mut [Lanes<W>],
-    ) -> [JointLoads; W] {
+    /// Lane l of `q_load` = lane l's Q at `poses[l]` for every lane, and each lane's
+    /// end-node loads (what `MechanismModel::load` gives case l alone, bit for bit).
+    pub fn load(&mut self, systems: [&MechanismSystem; W], poses: [&Pose; W]) -> [JointLoads; W] {
+        let out = &mut self.q_load;
         out.fill([0.0; W]);
         let mut loads = [[[[0.0; 6]; 2]; LIMBS]; W];
         for i in 0..LIMBS {

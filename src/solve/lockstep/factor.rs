@@ -100,21 +100,7 @@ impl<const W: usize> LaneFactor<W> {
         which: [bool; W],
         vector: impl Fn(&mut Workspace) -> &mut Vec<f64>,
     ) {
-        let own = self.own;
-        let mut l = 0;
-        let vectors = lanes.each_mut().map(|ws| {
-            let this = l;
-            l += 1;
-            (which[this] && !own[this]).then(|| &mut vector(ws)[..])
-        });
-        self.solve_in_lanes(vectors);
-        for (l, ws) in lanes.iter_mut().enumerate() {
-            if which[l] && self.own[l] {
-                let mut v = std::mem::take(vector(ws));
-                ws.factor.solve(&mut v);
-                *vector(ws) = v;
-            }
-        }
+        self.solve_paired(lanes, which, vector, [const { None }; W]);
     }
 
     /// Solves K*_l x = b_l in place for each lane l with `b_l = vectors[l]` given (vectors
@@ -156,32 +142,31 @@ impl<const W: usize> LaneFactor<W> {
         vector: impl Fn(&mut Workspace) -> &mut Vec<f64>,
         mut second: [Option<&mut [f64]>; W],
     ) -> [bool; W] {
-        let paired: [bool; W] =
-            std::array::from_fn(|l| which[l] && !self.own[l] && second[l].is_some());
-        if !paired.contains(&true) {
-            self.solve(lanes, which, vector);
-            return paired;
-        }
         let own = self.own;
+        let paired: [bool; W] = std::array::from_fn(|l| which[l] && !own[l] && second[l].is_some());
         let mut l = 0;
         let mut firsts = lanes.each_mut().map(|ws| {
             let this = l;
             l += 1;
             (which[this] && !own[this]).then(|| &mut vector(ws)[..])
         });
-        for (l, v) in second.iter_mut().enumerate() {
-            if !paired[l] {
-                *v = None;
+        if paired.contains(&true) {
+            for (v, paired) in second.iter_mut().zip(paired) {
+                if !paired {
+                    *v = None;
+                }
             }
+            interleave(&firsts, &mut self.rhs);
+            interleave(&second, &mut self.rhs2);
+            self.factor
+                .solve_two(&self.symbolic.rows, &mut self.rhs, &mut self.rhs2);
+            deinterleave(&self.rhs, &mut firsts);
+            deinterleave(&self.rhs2, &mut second);
+        } else {
+            self.solve_in_lanes(firsts);
         }
-        interleave(&firsts, &mut self.rhs);
-        interleave(&second, &mut self.rhs2);
-        self.factor
-            .solve_two(&self.symbolic.rows, &mut self.rhs, &mut self.rhs2);
-        deinterleave(&self.rhs, &mut firsts);
-        deinterleave(&self.rhs2, &mut second);
         for (l, ws) in lanes.iter_mut().enumerate() {
-            if which[l] && self.own[l] {
+            if which[l] && own[l] {
                 let mut v = std::mem::take(vector(ws));
                 ws.factor.solve(&mut v);
                 *vector(ws) = v;

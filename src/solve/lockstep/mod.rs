@@ -277,8 +277,9 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
         let live: [bool; W] = std::array::from_fn(|l| ended[l].is_none());
         let mut l = 0;
         let loads = lanes.each_mut().map(|ws| {
+            let this = l;
             l += 1;
-            live[l - 1].then_some(&mut ws.load[..])
+            live[this].then_some(&mut ws.load[..])
         });
         let in_lanes = forces.lanes.as_mut();
         if !in_lanes.is_some_and(|unit| S::load_lanes(unit, &mut systems, t_next, loads)) {
