@@ -170,8 +170,20 @@ fn nearest_neighbours_y(bencher: Bencher, variant: &str) {
     });
 }
 
+/// What a case computes at t = 0: every natural frequency, from the eigenvalues alone.
 #[divan::bench(sample_count = 5, sample_size = 1)]
 fn modes_at_t0(bencher: Bencher) {
+    let setup = integrate::MechanismSetup::of(&study().cases[0]).expect("the mechanism");
+    bencher.bench_local(|| {
+        let frozen = setup.model.freeze(&setup.model.pose(0.0));
+        kedsweep::fem::modal::frequencies(&setup.model, &frozen, None)
+    });
+}
+
+/// The `modes` command's six lowest modes with their shapes and energy splits (what a
+/// case computed at t = 0 before 2026-12-24).
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn mode_shapes_at_t0(bencher: Bencher) {
     let setup = integrate::MechanismSetup::of(&study().cases[0]).expect("the mechanism");
     bencher.bench_local(|| {
         let frozen = setup.model.freeze(&setup.model.pose(0.0));

@@ -655,8 +655,8 @@ fn modal_damping_uses_the_two_lowest_frequencies_above_f_min() {
             m.frequency_hz
         );
     }
-    // A case's setup runs that modal analysis once and keeps its lowest six modes for the
-    // case to report: the same coefficients and frequencies, bit for bit.
+    // A case's setup runs that modal analysis once and keeps its frequencies for the case
+    // to report: the same coefficients and frequencies as `modal::frequencies`, bit for bit.
     let setup = kedsweep::case::MechanismSetup::of(&c).unwrap();
     assert_eq!(
         setup
@@ -666,20 +666,28 @@ fn modal_damping_uses_the_two_lowest_frequencies_above_f_min() {
         Ok([a_m.to_bits(), a_k.to_bits()])
     );
     let kept = setup
-        .modes_at_t0
+        .frequencies_at_t0
         .as_ref()
-        .expect("modal damping keeps its modes");
-    let six = modal::modes(&model, &model.freeze(&model.pose(0.0)), None, 6).unwrap();
-    assert_eq!(kept.len(), 6);
-    for (a, b) in kept.iter().zip(&six) {
-        assert_eq!(a.frequency_hz.to_bits(), b.frequency_hz.to_bits());
-        assert_eq!(a.bending.to_bits(), b.bending.to_bits());
-    }
+        .expect("modal damping keeps its frequencies");
+    let all = modal::frequencies(&model, &model.freeze(&model.pose(0.0)), None).unwrap();
+    assert_eq!(kept.len(), model.n_dof());
+    assert!(
+        kept.iter()
+            .zip(&all)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+    let six = setup.lowest_frequencies().unwrap();
+    assert_eq!(six.len(), 6);
+    assert!(
+        six.iter()
+            .zip(&all)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
     // Fixed coefficients run no modal analysis in the setup.
     assert!(
         kedsweep::case::MechanismSetup::of(&case(""))
             .unwrap()
-            .modes_at_t0
+            .frequencies_at_t0
             .is_none()
     );
     let none = case("[damping]\nmode = \"modal\"\nf_min_hz = 1e6\n");
@@ -690,4 +698,74 @@ fn modal_damping_uses_the_two_lowest_frequencies_above_f_min() {
             .contains("needs two natural frequencies above 1000000 Hz"),
         "{err}"
     );
+}
+
+/// `modal::frequencies` (faer's eigenvalues alone, what a case computes) gives `modal::modes`'
+/// frequencies bit for bit (the `modes` command prints what a case reports), and they are
+/// the eigenvalues of the shapes `modes` finds with them: each shape's Rayleigh quotient
+/// φᵀKφ / φᵀMφ (an independent estimate, second order in the shape's error) is its ω² to
+/// 1e−10 relative for the lowest 12 modes. Steel and aluminium, thin and thick limbs, a
+/// heavy platform, and an indefinite stiffness (K_L − σM with σ between the first two ω²:
+/// the M-factored fallback, with one negative ω²; there to 1e−8 of the largest |ω²|).
+#[test]
+fn frequencies_alone_are_the_modes_frequencies_and_their_shapes_eigenvalues() {
+    let w2 = |f: f64| f.signum() * (2.0 * std::f64::consts::PI * f).powi(2);
+    let mut checked = 0;
+    for extra in [
+        "",
+        "[mechanism]\nmaterial = \"aluminium\"\n",
+        "[mechanism]\ndiameter = 0.010\n",
+        "[mechanism]\ndiameter = 0.040\n",
+        "[mechanism]\nplatform_mass = 105.0\n",
+    ] {
+        let model = MechanismModel::new(&case(extra).mechanism().unwrap());
+        let frozen = model.freeze(&model.pose(0.0));
+        let n = model.n_dof();
+        let (m, k) = modal::dense_mass_stiffness(&model, &frozen);
+        let (f1, f2) = {
+            let f = modal::frequencies(&model, &frozen, None).unwrap();
+            (f[0], f[1])
+        };
+        let sigma = w2(0.5 * (f1 + f2));
+        let shifted = faer::Mat::from_fn(n, n, |i, j| k[(i, j)] - sigma * m[(i, j)]);
+        for (stiffness, tolerance) in [(&k, None), (&shifted, Some(1e-8))] {
+            let alone = modal::frequencies(&model, &frozen, Some(stiffness)).unwrap();
+            let modes = modal::modes(&model, &frozen, Some(stiffness), n).unwrap();
+            assert_eq!(alone.len(), n);
+            assert!(alone.windows(2).all(|w| w[0] <= w[1]), "ascending");
+            assert!(
+                alone
+                    .iter()
+                    .zip(&modes)
+                    .all(|(a, m)| a.to_bits() == m.frequency_hz.to_bits()),
+                "{extra:?}: the same frequencies"
+            );
+            let w2_max = alone.iter().map(|&f| w2(f).abs()).fold(0.0, f64::max);
+            for (i, mode) in modes.iter().enumerate().take(12) {
+                let p = &mode.shape;
+                let quadratic = |a: &faer::Mat<f64>| -> f64 {
+                    (0..n)
+                        .map(|r| p[r] * (0..n).map(|c| a[(r, c)] * p[c]).sum::<f64>())
+                        .sum()
+                };
+                let quotient = quadratic(stiffness) / quadratic(&m);
+                let expected = w2(mode.frequency_hz);
+                let error = (quotient - expected).abs();
+                let scale = tolerance.map_or(1e-10 * expected.abs(), |t| t * w2_max);
+                assert!(
+                    error < scale,
+                    "{extra:?} mode {i}: Rayleigh quotient {quotient} against ω² {expected}"
+                );
+            }
+            if tolerance.is_some() {
+                assert!(
+                    alone[0] < 0.0 && alone[1] > 0.0,
+                    "one negative ω²: {:?}",
+                    &alone[..3]
+                );
+            }
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 5);
 }

@@ -7,7 +7,7 @@ use crate::chaos::convergence;
 use crate::duffing::DuffingSystem;
 use crate::fem::buckling::ModeSplit;
 use crate::fem::damping::{self, DampingError};
-use crate::fem::modal::{self, ModalError, Mode};
+use crate::fem::modal::{self, ModalError};
 use crate::fem::model::MechanismModel;
 use crate::fem::system::MechanismSystem;
 use crate::mechanism::trajectory::KinematicsCache;
@@ -128,12 +128,13 @@ pub const REPORTED_MODES: usize = 6;
 
 /// A mechanism case's model and its Rayleigh coefficients, each computed once per case;
 /// the error is the case's failure. Modal damping runs the modal analysis at t = 0 for
-/// them, and keeps its lowest modes for the case to report (one eigen-solve per case).
+/// them, and keeps the frequencies for the case to report (one eigen-solve per case, of
+/// the eigenvalues alone: a case reports no mode shapes).
 pub struct MechanismSetup {
     pub model: MechanismModel,
     pub rayleigh: Result<(f64, f64), DampingError>,
-    /// The lowest [`REPORTED_MODES`] modes at t = 0 when the damping computed them.
-    pub modes_at_t0: Option<Vec<Mode>>,
+    /// Every natural frequency at t = 0, Hz, ascending, when the damping computed them.
+    pub frequencies_at_t0: Option<Vec<f64>>,
 }
 
 impl MechanismSetup {
@@ -141,14 +142,15 @@ impl MechanismSetup {
     pub fn of(case: &ResolvedCase) -> Option<Self> {
         let model = model_of(case)?;
         let d = &case.params.damping;
-        let (rayleigh, modes_at_t0) = match d.coefficients() {
+        let (rayleigh, frequencies_at_t0) = match d.coefficients() {
             Some(c) => (Ok(c), None),
             None => {
                 let frozen = model.freeze(&model.pose(0.0));
-                match modal::modes_and_frequencies(&model, &frozen, None, REPORTED_MODES) {
-                    Ok((modes, frequencies)) => {
-                        (damping::coefficients_from(d, &frequencies), Some(modes))
-                    }
+                match modal::frequencies(&model, &frozen, None) {
+                    Ok(frequencies) => (
+                        damping::coefficients_from(d, &frequencies),
+                        Some(frequencies),
+                    ),
                     Err(e) => (Err(e.into()), None),
                 }
             }
@@ -156,17 +158,21 @@ impl MechanismSetup {
         Some(MechanismSetup {
             model,
             rayleigh,
-            modes_at_t0,
+            frequencies_at_t0,
         })
     }
 
-    /// The lowest [`REPORTED_MODES`] modes at t = 0: those the setup kept, else computed.
-    pub fn lowest_modes(&self) -> Result<std::borrow::Cow<'_, [Mode]>, ModalError> {
-        if let Some(modes) = &self.modes_at_t0 {
-            return Ok(modes.into());
+    /// The lowest [`REPORTED_MODES`] natural frequencies at t = 0, Hz: those the setup
+    /// kept, else computed (fewer only when the model has fewer DOFs).
+    pub fn lowest_frequencies(&self) -> Result<std::borrow::Cow<'_, [f64]>, ModalError> {
+        let lowest = |f: &[f64]| f.len().min(REPORTED_MODES);
+        if let Some(frequencies) = &self.frequencies_at_t0 {
+            return Ok(frequencies[..lowest(frequencies)].into());
         }
         let frozen = self.model.freeze(&self.model.pose(0.0));
-        modal::modes(&self.model, &frozen, None, REPORTED_MODES).map(Into::into)
+        let mut frequencies = modal::frequencies(&self.model, &frozen, None)?;
+        frequencies.truncate(lowest(&frequencies));
+        Ok(frequencies.into())
     }
 }
 
@@ -304,17 +310,7 @@ pub fn slowest_decay_rate(case: &ResolvedCase) -> Option<f64> {
         return decay_rate_at(case, None, None);
     }
     let setup = MechanismSetup::of(case)?;
-    let f1 = match &setup.modes_at_t0 {
-        Some(modes) => modes.first()?.frequency_hz,
-        None => {
-            let model = &setup.model;
-            let frozen = model.freeze(&model.pose(0.0));
-            modal::modes(model, &frozen, None, 1)
-                .ok()?
-                .first()?
-                .frequency_hz
-        }
-    };
+    let f1 = *setup.lowest_frequencies().ok()?.first()?;
     decay_rate_at(case, setup.rayleigh.ok(), Some(f1))
 }
 

@@ -118,8 +118,8 @@ impl Ready {
         faer::set_global_parallelism(faer::Par::Seq);
         let setup = integrate::MechanismSetup::of(case);
         let frequencies_hz = setup.as_ref().and_then(|s| {
-            let modes = s.lowest_modes().ok()?;
-            (modes.len() == REPORTED_MODES).then(|| std::array::from_fn(|k| modes[k].frequency_hz))
+            let f = s.lowest_frequencies().ok()?;
+            (f.len() == REPORTED_MODES).then(|| std::array::from_fn(|k| f[k]))
         });
         let n_dof = setup.as_ref().map_or(1, |s| s.model.n_dof());
         let f1_hz = frequencies_hz.map(|f: [f64; REPORTED_MODES]| f[0]);

@@ -88,7 +88,7 @@ pub fn coefficients(
         return Ok(c);
     }
     let frozen = model.freeze(&model.pose(0.0));
-    let (_, frequencies) = modal::modes_and_frequencies(model, &frozen, None, 0)?;
+    let frequencies = modal::frequencies(model, &frozen, None)?;
     coefficients_from(damping, &frequencies)
 }
 

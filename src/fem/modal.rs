@@ -10,6 +10,7 @@
 //! energy (in K_L) stored in axial, bending and torsion deformation of the limbs, and the
 //! fraction of its kinetic energy carried by the platform.
 
+use faer::linalg::solvers::Llt;
 use faer::{Mat, Side};
 
 use super::model::{Frozen, MechanismModel};
@@ -50,9 +51,9 @@ pub fn dense_mass_stiffness(model: &MechanismModel, frozen: &Frozen) -> (Mat<f64
 /// Eigenvalues ascending and the eigenvectors as columns.
 type Eigenpairs = (Vec<f64>, Mat<f64>);
 
-/// Eigenpairs (λ ascending, columns of shapes) of `a x = λ b x` with `b = L Lᵀ`:
-/// λ from L⁻¹ a L⁻ᵀ, shapes x = L⁻ᵀ y (so xᵀ b x = 1).
-fn generalised(a: &Mat<f64>, b: &Mat<f64>) -> Option<Result<Eigenpairs, ModalError>> {
+/// The standard problem of `a x = λ b x` with `b = L Lᵀ`: L and the symmetric
+/// L⁻¹ a L⁻ᵀ (`None` when b is not positive definite).
+fn reduced(a: &Mat<f64>, b: &Mat<f64>) -> Option<(Llt<f64>, Mat<f64>)> {
     let n = a.nrows();
     let llt = b.llt(Side::Lower).ok()?;
     let l = llt.L();
@@ -61,44 +62,81 @@ fn generalised(a: &Mat<f64>, b: &Mat<f64>) -> Option<Result<Eigenpairs, ModalErr
     let mut c = x.transpose().to_owned();
     l.solve_lower_triangular_in_place(c.as_mut());
     let c = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+    Some((llt, c))
+}
+
+/// Eigenpairs (λ ascending, columns of shapes) of `a x = λ b x` with `b = L Lᵀ`:
+/// λ from L⁻¹ a L⁻ᵀ by the eigenvalues alone ([`generalised_values`]'s, bit for bit),
+/// shapes x = L⁻ᵀ y (so xᵀ b x = 1) from the eigenvectors. faer 0.24's eigenvalues with
+/// vectors are the less accurate of its two: on the M-factored fallback at 180 DOF they
+/// were off by up to 3e−8 relative at near-double pairs (against LAPACK's `dsyevd`: the
+/// eigenvalues alone 1e−14), and a case's frequencies must be what `modes` prints.
+fn generalised(a: &Mat<f64>, b: &Mat<f64>) -> Option<Result<Eigenpairs, ModalError>> {
+    let (llt, c) = reduced(a, b)?;
+    let eigen = |c: &Mat<f64>| {
+        let values = c.self_adjoint_eigenvalues(Side::Lower)?;
+        let eigen = c.self_adjoint_eigen(Side::Lower)?;
+        Ok((values, eigen.U().to_owned()))
+    };
     Some(
-        c.self_adjoint_eigen(Side::Lower)
-            .map_err(|e| ModalError::Eigen(format!("{e:?}")))
-            .map(|eigen| {
-                let values = eigen.S().column_vector().iter().copied().collect();
-                let mut shapes = eigen.U().to_owned();
-                l.transpose()
+        eigen(&c)
+            .map_err(|e: faer::linalg::evd::EvdError| ModalError::Eigen(format!("{e:?}")))
+            .map(|(values, mut shapes)| {
+                llt.L()
+                    .transpose()
                     .solve_upper_triangular_in_place(shapes.as_mut());
                 (values, shapes)
             }),
     )
 }
 
-/// The lowest `count` modes of (K, M), with K = K_L or the given stiffness.
+/// The eigenvalues alone (ascending) of `a x = λ b x`, as [`generalised`] reduces it:
+/// no eigenvectors accumulated and none transformed back (half the cost at 180 DOF).
+fn generalised_values(a: &Mat<f64>, b: &Mat<f64>) -> Option<Result<Vec<f64>, ModalError>> {
+    let (_, c) = reduced(a, b)?;
+    Some(
+        c.self_adjoint_eigenvalues(Side::Lower)
+            .map_err(|e| ModalError::Eigen(format!("{e:?}"))),
+    )
+}
+
+/// f = ω/2π, Hz, of ω² = λ; negative when λ < 0.
+fn frequency_hz(lambda: f64) -> f64 {
+    lambda.signum() * lambda.abs().sqrt() / (2.0 * std::f64::consts::PI)
+}
+
+/// Every natural frequency of (K, M), Hz, ascending, with K = K_L or the given stiffness,
+/// from the eigenvalues alone: what a case needs (its modal damping, its λ₁ transient
+/// and the frequencies it reports), at half the cost of [`modes`]' eigenvectors: the
+/// same reduction and eigenvalues as [`modes`], so the same frequencies, bit for bit.
+pub fn frequencies(
+    model: &MechanismModel,
+    frozen: &Frozen,
+    stiffness: Option<&Mat<f64>>,
+) -> Result<Vec<f64>, ModalError> {
+    let (m, k_linear) = dense_mass_stiffness(model, frozen);
+    let k = stiffness.unwrap_or(&k_linear);
+    let omega2: Vec<f64> = match generalised_values(&m, k) {
+        // M x = μ K x: ω² = 1/μ, the largest μ first.
+        Some(mu) => mu?.iter().rev().map(|mu| 1.0 / mu).collect(),
+        None => generalised_values(k, &m).ok_or(ModalError::MassNotPositiveDefinite)??,
+    };
+    Ok(omega2.into_iter().map(frequency_hz).collect())
+}
+
+/// The lowest `count` modes of (K, M) with their shapes and energy splits, with K = K_L
+/// or the given stiffness (the `modes` command; a case needs only [`frequencies`]).
 pub fn modes(
     model: &MechanismModel,
     frozen: &Frozen,
     stiffness: Option<&Mat<f64>>,
     count: usize,
 ) -> Result<Vec<Mode>, ModalError> {
-    modes_and_frequencies(model, frozen, stiffness, count).map(|(modes, _)| modes)
-}
-
-/// The lowest `count` modes with their energy splits, and every natural frequency, Hz
-/// (ascending), from one eigen-solve: modal damping needs the frequencies and the case
-/// reports the lowest modes.
-pub fn modes_and_frequencies(
-    model: &MechanismModel,
-    frozen: &Frozen,
-    stiffness: Option<&Mat<f64>>,
-    count: usize,
-) -> Result<(Vec<Mode>, Vec<f64>), ModalError> {
     let (m, k_linear) = dense_mass_stiffness(model, frozen);
     let k = stiffness.unwrap_or(&k_linear);
     let n = model.n_dof();
     // ω² ascending, each with its shape's column in `x` and the divisor that
-    // mass-normalises it (the shapes are built only for the modes reported: the damping
-    // wants every frequency, not 180 shapes).
+    // mass-normalises it (the shapes are built only for the `count` modes asked).
     let (omega2, x, columns): (Vec<f64>, Mat<f64>, Vec<(usize, f64)>) = match generalised(&m, k) {
         Some(result) => {
             // M x = μ K x, xᵀ K x = 1: ω² = 1/μ, and x/√μ is mass-normalised.
@@ -112,9 +150,6 @@ pub fn modes_and_frequencies(
         }
     };
     let platform = model.layout.platform();
-    let frequency_hz =
-        |lambda: f64| lambda.signum() * lambda.abs().sqrt() / (2.0 * std::f64::consts::PI);
-    let frequencies = omega2.iter().map(|&lambda| frequency_hz(lambda)).collect();
     let modes = (0..count.min(n))
         .map(|k| {
             let (i, divisor) = columns[k];
@@ -139,7 +174,7 @@ pub fn modes_and_frequencies(
             }
         })
         .collect();
-    Ok((modes, frequencies))
+    Ok(modes)
 }
 
 /// Fractions of ½φᵀK_Lφ in the elements' axial, bending and torsion parts.
