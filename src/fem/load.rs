@@ -36,11 +36,8 @@ impl MechanismModel {
                 out[d] += value;
             }
         }
-        let p = self.layout.platform().start;
-        let (force, moment) = self.platform_load(frozen, pose);
-        for k in 0..3 {
-            out[p + k] += force[k];
-            out[p + 3 + k] -= moment[k];
+        for (d, value) in self.platform_load(frozen, pose) {
+            out[d] += value;
         }
         loads
     }
@@ -52,16 +49,22 @@ impl MechanismModel {
         self.load(frozen, pose, &mut vec![0.0; self.n_dof()])
     }
 
-    /// The platform's load: its translational share m (g − a) and the moment
-    /// I_A α + ω × I_A ω that Q takes away from its rotations.
-    pub(super) fn platform_load(&self, frozen: &Frozen, pose: &Pose) -> (V3, V3) {
+    /// The platform's load at its six DOFs, as [`hidden_load`] gives the hidden masses':
+    /// (DOF, value) with its translational share m (g − a) and the moment
+    /// I_A α + ω × I_A ω that Q takes away from its rotations (added negated: x + (−m) is
+    /// x − m bit for bit).
+    pub(super) fn platform_load(&self, frozen: &Frozen, pose: &Pose) -> [(usize, f64); 6] {
         let (g, pm, i_a) = (self.gravity, &pose.platform, &frozen.platform_inertia);
-        let force = std::array::from_fn(|k| self.platform_mass * (g[k] - pm.acceleration[k]));
+        let force: V3 = std::array::from_fn(|k| self.platform_mass * (g[k] - pm.acceleration[k]));
         let moment = vec3::add(
             mat_vec(i_a, pm.angular_acceleration),
             cross(pm.angular_velocity, mat_vec(i_a, pm.angular_velocity)),
         );
-        (force, moment)
+        let p = self.layout.platform().start;
+        std::array::from_fn(|k| match k {
+            0..3 => (p + k, force[k]),
+            _ => (p + k, -moment[k - 3]),
+        })
     }
 }
 

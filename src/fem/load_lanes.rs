@@ -157,11 +157,8 @@ impl<const W: usize> MechanismLanes<W> {
             }
         }
         for (l, system) in systems.iter().enumerate() {
-            let p = system.model.layout.platform().start;
-            let (force, moment) = system.model.platform_load(&system.frozen, poses[l]);
-            for k in 0..3 {
-                out[p + k][l] += force[k];
-                out[p + 3 + k][l] -= moment[k];
+            for (d, value) in system.model.platform_load(&system.frozen, poses[l]) {
+                out[d][l] += value;
             }
         }
         loads
