@@ -36,6 +36,17 @@ pub fn array_of<T: Zeroed, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T;
     out
 }
 
+/// `array.map(f)` with each element's lane: `[f(0, a₀), f(1, a₁), …]` (for arrays of
+/// borrows, `each_mut().map`, which `from_fn` cannot take apart).
+pub fn map_lanes<T, U, const W: usize>(array: [T; W], mut f: impl FnMut(usize, T) -> U) -> [U; W] {
+    let mut l = 0;
+    array.map(|a| {
+        let u = f(l, a);
+        l += 1;
+        u
+    })
+}
+
 /// A cache line of f64s.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use super::products::interleave_values;
 use crate::solve::factor::{LltError, LltKind, LltSymbolic};
-use crate::solve::lanes::LaneVec;
+use crate::solve::lanes::{LaneVec, map_lanes};
 use crate::solve::row_llt::lanes::RowLltLanes;
 use crate::solve::workspace::Workspace;
 
@@ -111,17 +111,12 @@ impl<const W: usize> LaneFactor<W> {
         vectors: [Option<&mut [f64]>; W],
     ) {
         let mut own: [Option<&mut [f64]>; W] = [const { None }; W];
-        let mut l = 0;
-        let in_lanes = vectors.map(|v| {
-            let this = l;
-            l += 1;
-            match self.own[this] {
-                true => {
-                    own[this] = v;
-                    None
-                }
-                false => v,
+        let in_lanes = map_lanes(vectors, |l, v| match self.own[l] {
+            true => {
+                own[l] = v;
+                None
             }
+            false => v,
         });
         self.solve_in_lanes(in_lanes);
         for (ws, v) in lanes.iter_mut().zip(own) {
@@ -144,11 +139,8 @@ impl<const W: usize> LaneFactor<W> {
     ) -> [bool; W] {
         let own = self.own;
         let paired: [bool; W] = std::array::from_fn(|l| which[l] && !own[l] && second[l].is_some());
-        let mut l = 0;
-        let mut firsts = lanes.each_mut().map(|ws| {
-            let this = l;
-            l += 1;
-            (which[this] && !own[this]).then(|| &mut vector(ws)[..])
+        let mut firsts = map_lanes(lanes.each_mut(), |l, ws| {
+            (which[l] && !own[l]).then(|| &mut vector(ws)[..])
         });
         if paired.contains(&true) {
             for (v, paired) in second.iter_mut().zip(paired) {

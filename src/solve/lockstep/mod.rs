@@ -25,8 +25,8 @@ use self::products::UnitMatrices;
 pub use self::tangents::LaneTangents;
 use self::unit::{LaneMatrix, UnitAssembly};
 use super::constants::NewmarkConstants;
-use super::lanes::LaneVec;
 use super::lanes::Lanes;
+use super::lanes::{LaneVec, map_lanes};
 use super::matrix::{Pattern, SymMatrix};
 use super::newmark::{end_step, linear_finite, start, unit_due, unit_failed};
 use super::outcome::{Observer, Outcome};
@@ -275,11 +275,8 @@ pub fn integrate_with_tangents<const W: usize, S: LaneSystem<W>, O: Observer<S>>
             }
         }
         let live: [bool; W] = std::array::from_fn(|l| ended[l].is_none());
-        let mut l = 0;
-        let loads = lanes.each_mut().map(|ws| {
-            let this = l;
-            l += 1;
-            live[this].then_some(&mut ws.load[..])
+        let loads = map_lanes(lanes.each_mut(), |l, ws| {
+            live[l].then_some(&mut ws.load[..])
         });
         let in_lanes = forces.lanes.as_mut();
         if !in_lanes.is_some_and(|unit| S::load_lanes(unit, &mut systems, t_next, loads)) {

@@ -7,6 +7,7 @@
 
 use super::factor::LaneFactor;
 use super::{LaneSystem, LaneTangents, UnitForces};
+use crate::solve::lanes::map_lanes;
 use crate::solve::outcome::Outcome;
 use crate::solve::stats::IntegrationStats;
 use crate::solve::step::{newton_refactorisation, newton_residual, newton_update, residual_test};
@@ -91,11 +92,10 @@ pub fn newton<const W: usize, S: LaneSystem<W>>(
         if !active.iter().any(|&a| a) {
             return results;
         }
-        let mut l = 0;
-        let mut pending = tangents.each_mut().map(|tangent| {
-            let first = active[l] && solves[l] == 0;
-            l += 1;
-            let tangent = tangent.as_deref_mut().filter(|_| first)?;
+        let mut pending = map_lanes(tangents.each_mut(), |l, tangent| {
+            let tangent = tangent
+                .as_deref_mut()
+                .filter(|_| active[l] && solves[l] == 0)?;
             Some(tangent.pending()).filter(|p| p.awaits_solve())
         });
         let second = pending.each_mut().map(|p| p.as_mut().map(|p| &mut p.x[..]));

@@ -8,6 +8,7 @@
 
 use super::{Batch, LaneSystem, UnitForces};
 use crate::solve::constants::NewmarkConstants;
+use crate::solve::lanes::map_lanes;
 use crate::solve::rider::Pending;
 use crate::solve::tangent::Tangents;
 use crate::solve::workspace::Workspace;
@@ -25,11 +26,8 @@ impl<const W: usize> Batch<W> {
         k: &NewmarkConstants,
         live: [bool; W],
     ) {
-        let mut l = 0;
-        let mut pending: [Option<Pending>; W] = tangents.each_mut().map(|t| {
-            let this = l;
-            l += 1;
-            let t = t.as_deref_mut().filter(|_| live[this])?;
+        let mut pending: [Option<Pending>; W] = map_lanes(tangents.each_mut(), |l, t| {
+            let t = t.as_deref_mut().filter(|_| live[l])?;
             Some(t.prepare_first(k))
         });
         if pending.iter().all(Option::is_none) {
@@ -124,11 +122,8 @@ impl<const W: usize> Batch<W> {
         which: [bool; W],
         first: bool,
     ) {
-        let mut l = 0;
-        let vectors = tangents.each_mut().map(|t| {
-            let this = l;
-            l += 1;
-            let t = t.as_deref_mut().filter(|_| which[this])?;
+        let vectors = map_lanes(tangents.each_mut(), |l, t| {
+            let t = t.as_deref_mut().filter(|_| which[l])?;
             Some(t.solve_target(first))
         });
         self.factor.solve_each(lanes, vectors);
